@@ -544,12 +544,12 @@ static int synth_all(struct route_args *r, struct store *st, const struct sign_i
     char field[DESC_FIELD_MAX + 16];
 
     for (int i = 0; i < r->api->navatars; i++) {
-        const struct avatar *av = &r->api->avatars[i].avatar;
+        const struct api_avatar *aa = &r->api->avatars[i];
         float neutral[SKEL_MAX_BONES * 3];
-        int rc = sign_neutral(st, av, neutral);
+        int rc = sign_neutral(st, &aa->avatar, neutral);
 
         if (rc == 0)
-            rc = synth_sign(&in->desc, av, neutral, NULL, &m[i], &err);
+            rc = synth_sign(&in->desc, &aa->collide, neutral, NULL, &m[i], &err);
         if (rc == -EINVAL || rc == -ERANGE) {
             snprintf(field, sizeof(field), "description.%s", err.field);
             bad_input(r, field, err.message);
@@ -702,7 +702,7 @@ static int make_motion(struct api *api, struct store *st, const struct store_sig
     int rc = posture ? 0 : sign_neutral(st, &aa->avatar, neutral);
 
     if (rc == 0)
-        rc = sign_motion(s, &api->inv, &aa->avatar, posture ? NULL : neutral, NULL, m, &err);
+        rc = sign_motion(s, &api->inv, &aa->collide, posture ? NULL : neutral, NULL, m, &err);
     if (rc < 0)
         return rc;
     rc = store_begin(st);
@@ -812,7 +812,7 @@ static void post_synthesize(struct route_args *r)
     } else {
         rc = st ? sign_neutral(st, &aa->avatar, neutral) : -EIO;
         opts.left_handed = hand && strcmp(json_string_value(hand), "left") == 0;
-        if (rc == 0 && (rc = synth_sign(&d, &aa->avatar, neutral, &opts, &m, &err)) < 0) {
+        if (rc == 0 && (rc = synth_sign(&d, &aa->collide, neutral, &opts, &m, &err)) < 0) {
             snprintf(field, sizeof(field), "description.%s", err.field);
             bad_input(r, field, err.message);
         } else if (rc < 0) {

@@ -364,6 +364,26 @@ static int clip_to_slab(const vec3 p0, const vec3 p1, const vec3 q0, const vec3 
     return 0;
 }
 
+/* Penetration of segment a0..a1 into segment b0..b1 when their radii sum
+ * to r: r minus their distance, 0 when apart, and the closest points (ca
+ * on a, cb_ on b). Against a flat b only the part of a between its end
+ * planes counts. The square root is taken only for capsules that overlap. */
+static float capsule_contact(const vec3 a0, const vec3 a1, const vec3 b0, const vec3 b1, int flat,
+                             float r, vec3 ca, vec3 cb_)
+{
+    vec3 c0, c1;
+    float d2;
+
+    if (!flat) {
+        glm_vec3_copy((float *)a0, c0);
+        glm_vec3_copy((float *)a1, c1);
+    } else if (clip_to_slab(a0, a1, b0, b1, c0, c1) < 0) {
+        return 0.0f;
+    }
+    d2 = segment_closest(c0, c1, b0, b1, ca, cb_);
+    return d2 >= r * r ? 0.0f : r - sqrtf(d2);
+}
+
 static int spheres_apart(const struct posed *ps, int g, int h)
 {
     float r = ps->sphere[g][3] + ps->sphere[h][3];
@@ -371,29 +391,18 @@ static int spheres_apart(const struct posed *ps, int g, int h)
     return glm_vec3_distance2((float *)ps->sphere[g], (float *)ps->sphere[h]) >= r * r;
 }
 
-/* Penetration of pair p with both capsules grown by `margin`: the radii
- * minus the segments' distance, 0 when apart, and the closest points (ca
- * on a's segment, cb_ on b's). Against a flat part only the part of a
- * between its end planes counts. The square root is taken only for
- * capsules that overlap. */
+/* Penetration of pair p with both capsules grown by `margin`, and the
+ * closest points (ca on a's segment, cb_ on b's). */
 static float pair_contact(const struct collide_body *cb, const struct posed *ps, int p,
                           float margin, vec3 ca, vec3 cb_)
 {
     int a = cb->pairs[p].a, b = cb->pairs[p].b;
     const struct collide_part *pa = &cb->parts[a], *pb = &cb->parts[b];
-    float r = pa->radius + pb->radius + margin, d2;
-    vec3 c0, c1;
 
     if (spheres_apart(ps, pa->group, pb->group))
         return 0.0f;
-    if (!pb->flat) {
-        glm_vec3_copy((float *)ps->p0[a], c0);
-        glm_vec3_copy((float *)ps->p1[a], c1);
-    } else if (clip_to_slab(ps->p0[a], ps->p1[a], ps->p0[b], ps->p1[b], c0, c1) < 0) {
-        return 0.0f;
-    }
-    d2 = segment_closest(c0, c1, ps->p0[b], ps->p1[b], ca, cb_);
-    return d2 >= r * r ? 0.0f : r - sqrtf(d2);
+    return capsule_contact(ps->p0[a], ps->p1[a], ps->p0[b], ps->p1[b], pb->flat,
+                           pa->radius + pb->radius + margin, ca, cb_);
 }
 
 static float pair_depth(const struct collide_body *cb, const struct posed *ps, int p)
@@ -506,4 +515,66 @@ float collide_depth(const struct collide_body *cb, const float *pose, int *pair_
     if (pair_b)
         *pair_b = p < 0 ? -1 : cb->parts[cb->pairs[p].b].bone;
     return d;
+}
+
+/* Appends parts [from, to) posed by global to the solids. */
+static void solids_add(const struct collide_body *cb, const mat4 *global, int from, int to,
+                       struct collide_solids *out)
+{
+    for (int i = from; i < to && out->n < COLLIDE_MAX_PARTS; i++) {
+        const struct collide_part *p = &cb->parts[i];
+
+        glm_mat4_mulv3((vec4 *)global[p->bone], (float *)p->p0, 1.0f, out->p0[out->n]);
+        glm_mat4_mulv3((vec4 *)global[p->bone], (float *)p->p1, 1.0f, out->p1[out->n]);
+        out->radius[out->n] = p->radius;
+        out->flat[out->n++] = p->flat;
+    }
+}
+
+void collide_solids_pose(const struct collide_body *cb, const mat4 *global, struct collide_solids *out)
+{
+    out->n = 0;
+    solids_add(cb, global, 2 * HAND_GROUP_N, cb->nparts, out);
+}
+
+void collide_solids_add_hand(const struct collide_body *cb, const mat4 *global, int side,
+                             struct collide_solids *out)
+{
+    solids_add(cb, global, side * HAND_GROUP_N, (side + 1) * HAND_GROUP_N, out);
+}
+
+float collide_capsule_depth(const struct collide_solids *bs, const vec3 a, const vec3 b, float radius)
+{
+    float deepest = 0.0f;
+
+    for (int i = 0; i < bs->n; i++) {
+        vec3 ca, cb_;
+
+        deepest = fmaxf(deepest, capsule_contact(a, b, bs->p0[i], bs->p1[i], bs->flat[i],
+                                                 radius + bs->radius[i], ca, cb_));
+    }
+    return deepest;
+}
+
+static float solids_depth(const void *ctx, const vec3 a, const vec3 b, float radius)
+{
+    return collide_capsule_depth(ctx, a, b, radius);
+}
+
+int collide_arm_body(const struct collide_body *cb, const struct collide_solids *solids, int side,
+                     struct ik_body *out)
+{
+    const struct avatar *a = cb->avatar;
+    const char *pre = side == 0 ? "left" : "right";
+    char name[SKEL_NAME_MAX];
+    int upper, fore;
+
+    snprintf(name, sizeof(name), "%sUpperArm", pre);
+    upper = skel_find(&a->skel, name);
+    snprintf(name, sizeof(name), "%sLowerArm", pre);
+    fore = skel_find(&a->skel, name);
+    if (upper < 0 || fore < 0)
+        return -EINVAL;
+    *out = (struct ik_body){solids_depth, solids, a->capsule_radius[upper], a->capsule_radius[fore]};
+    return 0;
 }

@@ -16,6 +16,7 @@
 #define ZHEST_COLLIDE_H
 
 #include "avatar.h"
+#include "ik.h"
 
 /* 2 x 17 hand-group parts, and at most 2 for each of the 7 body bones. */
 #define COLLIDE_MAX_PARTS 64
@@ -89,6 +90,34 @@ float collide_excess(const struct collide_body *cb, const mat4 *global, const fl
  * pair is that close). */
 float collide_escape(const struct collide_body *cb, const mat4 *global, int side, float margin,
                      vec3 out);
+
+/* The body's own parts (torso, neck, head, jaw) where a pose puts them,
+ * for the many checks of one arm against a body that stands still. */
+struct collide_solids {
+    int n;
+    vec3 p0[COLLIDE_MAX_PARTS], p1[COLLIDE_MAX_PARTS];
+    float radius[COLLIDE_MAX_PARTS];
+    int flat[COLLIDE_MAX_PARTS];
+};
+
+/* Fills *out with cb's body parts posed by `global` (from skel_fk). */
+void collide_solids_pose(const struct collide_body *cb, const mat4 *global, struct collide_solids *out);
+
+/* Adds the hand group of `side` (0 left, 1 right: the forearm, the hand
+ * and its fingers) posed by `global` to the solids, for the other arm to
+ * keep out of (crossed forearms lie one in front of the other). */
+void collide_solids_add_hand(const struct collide_body *cb, const mat4 *global, int side,
+                             struct collide_solids *out);
+
+/* How deep in metres the capsule a..b of `radius` (world space) goes into
+ * the posed body: the deepest over its parts, 0 when clear. */
+float collide_capsule_depth(const struct collide_solids *bs, const vec3 a, const vec3 b, float radius);
+
+/* What arm `side` (enum hand_side) of cb's avatar keeps out of in ik_arm:
+ * the solids (which must outlive *out) with that arm's capsule radii.
+ * Returns 0, or -EINVAL when the avatar has no such upper arm or forearm. */
+int collide_arm_body(const struct collide_body *cb, const struct collide_solids *solids, int side,
+                     struct ik_body *out);
 
 /* The deepest penetration in metres (0 when none) of a pose (s->n angle
  * triples, radians), and the bones of its two parts (*pair_a, *pair_b; -1

@@ -44,6 +44,10 @@
 #define IK_SWIVEL_SAMPLES 24          /* the whole circle, every 15 degrees */
 #define IK_SWIVEL_WEIGHT 0.1f         /* per squared radian away from the natural elbow */
 #define IK_LIFT_WEIGHT 8.0f           /* per squared upper arm the elbow rises above shoulder and wrist */
+#define IK_BODY_WEIGHT 1000.0f        /* per squared metre the arm goes into the body beyond: */
+#define IK_BODY_SLACK 0.01f           /* metres: the capsules are rounder than the skin */
+#define IK_ARMPIT 0.4f                /* of the upper arm from the shoulder: meets the chest's side */
+#define IK_WRIST_END 0.6f             /* of the forearm from the elbow: beyond, the hand's contact */
 
 enum { UPPER, FORE, HAND, NARM };
 
@@ -63,6 +67,7 @@ struct goal {
     vec3 target;
     mat4 rot; /* the hand's world rotation (translation zero) */
     vec3 point; /* in the hand bone's frame */
+    const struct ik_body *body; /* NULL: none */
 };
 
 /* The world matrix of bone b in pose `angles`, walking up to the root
@@ -331,15 +336,40 @@ static float elbow_lift(const struct arm *arm, const struct reach_geom *g, float
     return over > 0 ? over / arm->upper : 0.0f;
 }
 
-/* The cost of swivel φ: leaving the ranges or lifting the elbow costs far
- * more than leaving the natural elbow. */
+/* How deep (metres) swivel φ puts the upper arm below the armpit or the
+ * forearm short of the wrist into the body. */
+static float body_depth(const struct arm *arm, const struct ik_body *body, const struct reach_geom *g,
+                        float phi)
+{
+    vec3 elbow, wrist, a, b;
+
+    glm_vec3_copy((float *)arm->joint, elbow);
+    glm_vec3_muladds((float *)g->u, g->a, elbow);
+    glm_vec3_muladds((float *)g->v0, g->r * cosf(phi), elbow);
+    glm_vec3_muladds((float *)g->w0, g->r * sinf(phi), elbow);
+    glm_vec3_copy((float *)arm->joint, wrist);
+    glm_vec3_muladds((float *)g->u, g->d, wrist);
+    glm_vec3_lerp((float *)arm->joint, elbow, IK_ARMPIT, a);
+    glm_vec3_lerp(elbow, wrist, IK_WRIST_END, b);
+    return fmaxf(body->depth(body->ctx, a, elbow, body->upper_radius),
+                 body->depth(body->ctx, elbow, b, body->fore_radius));
+}
+
+/* The cost of swivel φ: leaving the ranges, lifting the elbow or putting
+ * the arm into the body costs far more than leaving the natural elbow. */
 static float swivel_cost(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float phi,
                          float *angles)
 {
-    float lift = elbow_lift(arm, g, phi);
+    float lift = elbow_lift(arm, g, phi), cost;
 
     pose_at_swivel(arm, goal, g, phi, angles);
-    return range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
+    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
+    if (goal->body) {
+        float depth = fmaxf(body_depth(arm, goal->body, g, phi) - IK_BODY_SLACK, 0.0f);
+
+        cost += IK_BODY_WEIGHT * depth * depth;
+    }
+    return cost;
 }
 
 /* The best swivel: a scan of the whole circle (a raised hand may need the
@@ -511,7 +541,7 @@ static bool goal_finite(const vec3 target, const mat4 rot, const vec3 point)
 }
 
 int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_rot, const vec3 hand_point,
-           float *angles, float *miss)
+           const struct ik_body *body, float *angles, float *miss)
 {
     struct arm arm;
     struct goal goal;
@@ -519,7 +549,7 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
     int rc;
 
     if (!s || !angles || !miss || (side != HAND_LEFT && side != HAND_RIGHT) ||
-        !goal_finite(target, hand_rot, hand_point))
+        !goal_finite(target, hand_rot, hand_point) || (body && !body->depth))
         return -EINVAL;
     rc = arm_setup(s, side, angles, &arm);
     if (rc < 0)
@@ -527,6 +557,7 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
     glm_vec3_copy((float *)target, goal.target);
     rotation_of(hand_rot, goal.rot);
     glm_vec3_copy((float *)hand_point, goal.point);
+    goal.body = body;
     /* beyond the straight arm the analytic pose is the nearest; a wrist too
      * near the shoulder for this orientation may still let the point be
      * reached with another one, so that is refined all the same */

@@ -9,13 +9,26 @@
 
 #include "skeleton.h"
 
+/* What the arm keeps out of, when it may: `depth` says how far (metres)
+ * the capsule a..b of `radius` (world space) goes into the body, 0 when
+ * clear; the radii are the upper arm's and the forearm's. The swivel of
+ * the elbow is then chosen to keep both out as well as the joint ranges
+ * allow, weighing depth over the hand's orientation where both cannot be
+ * had. The top of the upper arm (the armpit) and the wrist end of the
+ * forearm (where a hand touching the body brings it) are not checked. */
+struct ik_body {
+    float (*depth)(const void *ctx, const vec3 a, const vec3 b, float radius);
+    const void *ctx;
+    float upper_radius, fore_radius;
+};
+
 /* Solves the arm of side (enum hand_side) of skeleton s. `angles` (s->n
  * triples, radians) holds the pose to start from (the torso, clavicle and
  * fingers as they are to be) and receives the arm's angles. *miss gets the
  * remaining distance in metres between the hand point and the target (0
- * when reached). Returns 0, or -ERANGE when the target is beyond reach (the
+ * when reached). `body` may be NULL: nothing to keep out of. Returns 0, or -ERANGE when the target is beyond reach (the
  * closest pose is written), or -EINVAL. */
 int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_rot,
-           const vec3 hand_point, float *angles, float *miss);
+           const vec3 hand_point, const struct ik_body *body, float *angles, float *miss);
 
 #endif

@@ -55,6 +55,7 @@ static int parse_entry(json_t *entry, const char *file, size_t i, struct store_s
 struct seeding {
     struct store *st;
     const struct avatar *a;
+    const struct collide_body *body; /* of a */
     const struct inventory *inv;
     struct motion neutral;
     int have_neutral;
@@ -76,7 +77,7 @@ static int seed_entry(struct seeding *sd, json_t *entry, const char *file, size_
         rc = -EINVAL;
     }
     if (rc == 0) {
-        rc = sign_motion(&sign, sd->inv, sd->a, sd->have_neutral ? sd->neutral.frames : NULL, NULL,
+        rc = sign_motion(&sign, sd->inv, sd->body, sd->have_neutral ? sd->neutral.frames : NULL, NULL,
                          &m, &derr);
         if (rc < 0)
             snprintf(err, errlen, "%s: signs[%zu] (%s).%s: %s", file, i, sign.gloss, derr.field,
@@ -162,6 +163,7 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
 {
     struct seeding sd = {.st = st};
     struct avatar a;
+    struct collide_body *body = NULL; /* large: on the heap */
     struct inventory inv = {0};
     json_t *doc = NULL;
     int rc = store_avatar_get(st, "default", &a);
@@ -170,7 +172,11 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
         return rc;
     sd.a = &a;
     sd.inv = &inv;
-    rc = store_inventory_get(st, &doc);
+    body = malloc(sizeof(*body));
+    rc = body ? collide_init(&a, body) : -ENOMEM;
+    sd.body = body;
+    if (rc == 0)
+        rc = store_inventory_get(st, &doc);
     if (rc == 0)
         rc = inv_load(doc, &inv, err, errlen);
     json_decref(doc);
@@ -181,6 +187,7 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
     if (sd.have_neutral)
         motion_free(&sd.neutral);
     inv_free(&inv);
+    free(body);
     avatar_free(&a);
     return rc;
 }

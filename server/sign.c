@@ -4,10 +4,11 @@
 #include <stdio.h>
 #include <string.h>
 
-int sign_motion(const struct store_sign *s, const struct inventory *inv, const struct avatar *a,
+int sign_motion(const struct store_sign *s, const struct inventory *inv, const struct collide_body *body,
                 const float *neutral, const struct synth_opts *opts, struct motion *m,
                 struct desc_error *err)
 {
+    const struct avatar *a = body->avatar;
     json_error_t jerr;
     json_t *j;
     struct desc d;
@@ -22,7 +23,7 @@ int sign_motion(const struct store_sign *s, const struct inventory *inv, const s
     if (s->description) {
         rc = desc_parse(j, inv, &d, err);
         if (rc == 0)
-            rc = synth_sign(&d, a, neutral, opts, m, err);
+            rc = synth_sign(&d, body, neutral, opts, m, err);
     } else {
         rc = motion_from_keys(j, &a->skel, neutral, a->mesh.nmorphs,
                               (const char(*)[AVATAR_MORPH_NAME_MAX])a->mesh.morph_names, m,

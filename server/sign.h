@@ -11,12 +11,13 @@
 #include "store.h"
 #include "synth.h"
 
-/* Makes the motion of entry s on avatar a. `neutral` (s->n triples,
+/* Makes the motion of entry s on the avatar of `body` (from collide_init).
+ * `neutral` (s->n triples,
  * radians) is the posture that bones the entry leaves alone keep; NULL
  * only for the neutral posture itself. On success *m owns its arrays
  * (motion_free). On failure err names the field. Returns 0, -EINVAL,
  * -ERANGE or -ENOMEM. */
-int sign_motion(const struct store_sign *s, const struct inventory *inv, const struct avatar *a,
+int sign_motion(const struct store_sign *s, const struct inventory *inv, const struct collide_body *body,
                 const float *neutral, const struct synth_opts *opts, struct motion *m,
                 struct desc_error *err);
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "body.h"
+#include "collide.h"
 #include "ik.h"
 #include "rom.h"
 
@@ -67,12 +68,15 @@ struct hand_skin {
 
 struct synth {
     const struct desc *d;
+    const struct collide_body *cb;
     const struct avatar *a;
     const struct skel *s;
     struct desc_error *err;
     struct body_grid *grid;      /* made when a phase has a contact */
     unsigned char wraps[SKEL_MAX_BONES * 3]; /* 1: the angle has no range, go the short way */
     struct hand_skin skin[2];    /* by enum hand_side */
+    struct collide_solids solids; /* the body as the pose being solved stands */
+    struct ik_body arm_body[2];   /* by enum hand_side: what each arm keeps out of, the solids */
     vec3 rest[SKEL_MAX_BONES];
     int nchan;
     int nframes, cap;
@@ -391,25 +395,35 @@ static void shoulder_of(const struct skel *s, int side, const float *pose, vec3 
     skel_bone_start(g, skel_find(s, side == HAND_LEFT ? "leftUpperArm" : "rightUpperArm"), out);
 }
 
-/* Brings each hand's point to its target (plus disp). A hand in the air
- * whose target lies beyond the arm's reach stops short, towards the
- * shoulder, as a signer's stretched arm does; a contact must be reached. */
+/* Brings each hand's point to its target (plus disp), the arms kept out
+ * of the body as it stands in pose. A hand in the air whose target lies
+ * beyond the arm's reach stops short, towards the shoulder, as a signer's
+ * stretched arm does; a contact must be reached. */
 static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands,
                        const vec3 disp[2], float *pose)
 {
+    mat4 g[SKEL_MAX_BONES];
+
+    skel_fk(sy->s, pose, g);
+    collide_solids_pose(sy->cb, g, &sy->solids);
     for (int i = 0; i < nhands; i++) {
         vec3 t, sh, in;
         float miss = 0;
         int rc;
 
+        if (i > 0) {
+            /* the second arm keeps out of the first as it now stands */
+            skel_fk(sy->s, pose, g);
+            collide_solids_add_hand(sy->cb, g, hp[0].side, &sy->solids); /* HAND_LEFT is 0 */
+        }
         glm_vec3_add(hp[i].target, (float *)disp[i], t);
-        rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, pose, &miss);
+        rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, &sy->arm_body[hp[i].side], pose, &miss);
         for (int k = 0; rc == -ERANGE && !hp[i].h.contact && k < PULL_TRIES && miss > REACH_SLACK; k++) {
             shoulder_of(sy->s, hp[i].side, pose, sh);
             glm_vec3_sub(sh, t, in);
             glm_vec3_scale_as(in, fminf(miss + 0.01f, glm_vec3_norm(in) * 0.5f), in);
             glm_vec3_add(t, in, t);
-            rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, pose, &miss);
+            rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, &sy->arm_body[hp[i].side], pose, &miss);
         }
         if ((rc < 0 && rc != -ERANGE) || miss > REACH_SLACK) {
             char field[DESC_FIELD_MAX];
@@ -755,10 +769,11 @@ static int build(struct synth *sy, const float *neutral, float *keys, int *at)
     return 0;
 }
 
-int synth_sign(const struct desc *d, const struct avatar *a, const float *neutral,
+int synth_sign(const struct desc *d, const struct collide_body *body, const float *neutral,
                const struct synth_opts *opts, struct motion *m, struct desc_error *err)
 {
-    struct synth sy = {.d = d, .a = a, .s = &a->skel, .err = err, .nchan = a->skel.n * 3,
+    const struct avatar *a = body->avatar;
+    struct synth sy = {.d = d, .cb = body, .a = a, .s = &a->skel, .err = err, .nchan = a->skel.n * 3,
                        .nmorphs = a->mesh.nmorphs};
     float *keys = malloc(sizeof(float) * (size_t)d->nphases * (size_t)sy.nchan);
     int at[DESC_MAX_PHASES];
@@ -768,6 +783,11 @@ int synth_sign(const struct desc *d, const struct avatar *a, const float *neutra
     memset(err, 0, sizeof(*err));
     if (!keys || sy.nmorphs > MOTION_MAX_MORPHS)
         goto fail;
+    if (collide_arm_body(body, &sy.solids, HAND_LEFT, &sy.arm_body[HAND_LEFT]) < 0 ||
+        collide_arm_body(body, &sy.solids, HAND_RIGHT, &sy.arm_body[HAND_RIGHT]) < 0) {
+        rc = desc_fail(err, "avatar", "has no upper arm or forearm");
+        goto fail;
+    }
     for (int b = 0; b < a->skel.n; b++) {
         vec3 lo, hi;
 

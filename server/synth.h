@@ -7,6 +7,7 @@
 #define ZHEST_SYNTH_H
 
 #include "avatar.h"
+#include "collide.h"
 #include "desc.h"
 #include "motion.h"
 
@@ -14,12 +15,13 @@ struct synth_opts {
     int left_handed; /* mirror the whole sign: the left hand dominates */
 };
 
-/* Synthesises d on avatar a. Bones the sign does not move keep `neutral`
+/* Synthesises d on the avatar of `body` (from collide_init: the solids
+ * its arms keep out of). Bones the sign does not move keep `neutral`
  * (s->n triples, radians: the neutral posture). On success *m owns its
  * arrays (motion_free): one key state per phase and every frame at
  * MOTION_FPS. On failure err names the field (e.g. a location out of this
  * avatar's reach). Returns 0, -EINVAL, -ERANGE or -ENOMEM. */
-int synth_sign(const struct desc *d, const struct avatar *a, const float *neutral,
+int synth_sign(const struct desc *d, const struct collide_body *body, const float *neutral,
                const struct synth_opts *opts, struct motion *m, struct desc_error *err);
 
 /* Mirrors a motion left to right in place: left and right bones swap, with

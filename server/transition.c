@@ -231,19 +231,26 @@ static void nudge_candidate(const struct plan *p, const float *base, int c, floa
 }
 
 /* Brings the wrist of arm k of pose v to target by IK, the hand keeping the
- * world orientation it has in hand_global. Out of reach is no failure:
- * ik_arm leaves the closest pose, as good a candidate; v is checked like
- * any other. */
+ * world orientation it has in hand_global and the arm out of the body and
+ * the other arm as v has them. Out of reach is no failure: ik_arm leaves
+ * the closest pose, as good a candidate; v is checked like any other. */
 static void place_wrist(const struct plan *p, int k, const mat4 hand_global, const vec3 target,
                         float *v)
 {
+    struct collide_solids solids;
+    struct ik_body body;
     vec3 zero = {0.0f, 0.0f, 0.0f};
-    mat4 rot;
+    mat4 rot, g[SKEL_MAX_BONES];
     float miss;
 
+    skel_fk(p->s, v, g);
+    collide_solids_pose(p->cb, g, &solids);
+    collide_solids_add_hand(p->cb, g, 1 - k, &solids);
+    if (collide_arm_body(p->cb, &solids, k, &body) < 0)
+        return;
     glm_mat4_copy((vec4 *)hand_global, rot);
     glm_vec4_copy((vec4){0.0f, 0.0f, 0.0f, 1.0f}, rot[3]);
-    (void)ik_arm(p->s, k == 0 ? HAND_LEFT : HAND_RIGHT, target, rot, zero, v, &miss);
+    (void)ik_arm(p->s, k == 0 ? HAND_LEFT : HAND_RIGHT, target, rot, zero, &body, v, &miss);
 }
 
 /* Forward candidate c (forward[c / 3] for the arms of nudge_arms[c % 3])

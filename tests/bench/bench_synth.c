@@ -61,7 +61,7 @@ int main(void)
         double t0 = now_ms();
 
         if (n == MAX_SIGNS || desc_parse(json_object_get(e, "description"), &inv, &d, &de) < 0 ||
-            synth_sign(&d, &a, neutral.frames, NULL, &made[n], &de) < 0)
+            synth_sign(&d, &cb, neutral.frames, NULL, &made[n], &de) < 0)
             continue;
         took[n] = now_ms() - t0;
         total += took[n++];

@@ -77,7 +77,7 @@ static int add_sign(const json_t *entry)
     if (nsigns >= MAX_STATES)
         return -1;
     if (desc_parse(json_object_get(entry, "description"), &inv, &d, &err) < 0 ||
-        synth_sign(&d, &avatar, neutral, &o, &m, &err) < 0) {
+        synth_sign(&d, &body, neutral, &o, &m, &err) < 0) {
         print_message("skipped %s: %s: %s\n", gloss, err.field, err.message);
         return 0;
     }

@@ -102,7 +102,7 @@ static void solve(int side, const vec3 target, const mat4 rot, const vec3 point,
     int hand = side_bone(side, "Hand");
 
     memset(r, 0, sizeof(*r));
-    r->rc = ik_arm(skel, side, target, rot, point, r->angles, &r->miss);
+    r->rc = ik_arm(skel, side, target, rot, point, NULL, r->angles, &r->miss);
     assert_int_equal(skel_fk(skel, r->angles, g), 0);
     glm_mat4_mulv3(g[hand], (float *)point, 1.0f, r->point);
     r->pos_err = glm_vec3_distance(r->point, (float *)target);
@@ -391,10 +391,10 @@ static void test_einval(void **state)
     mat4 rot = GLM_MAT4_IDENTITY_INIT;
 
     (void)state;
-    assert_int_equal(ik_arm(skel, 2, (vec3){0, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, angles, &miss), -EINVAL);
-    assert_int_equal(ik_arm(skel, HAND_LEFT, (vec3){NAN, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, angles, &miss),
+    assert_int_equal(ik_arm(skel, 2, (vec3){0, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, NULL, angles, &miss), -EINVAL);
+    assert_int_equal(ik_arm(skel, HAND_LEFT, (vec3){NAN, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, NULL, angles, &miss),
                      -EINVAL);
-    assert_int_equal(ik_arm(NULL, HAND_LEFT, (vec3){0, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, angles, &miss),
+    assert_int_equal(ik_arm(NULL, HAND_LEFT, (vec3){0, 1.3f, 0.3f}, rot, (vec3){0, 0, 0}, NULL, angles, &miss),
                      -EINVAL);
 }
 

@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "body.h"
+#include "collide.h"
 #include "desc.h"
 #include "inv.h"
 #include "rom.h"
@@ -25,6 +26,7 @@
 #define CONTACT_MM 10.0f
 
 static struct avatar avatar;
+static struct collide_body body;
 static struct inventory inv;
 static json_t *lexicon;
 static float neutral[SKEL_MAX_BONES * 3];
@@ -38,7 +40,7 @@ static int setup(void **state)
 
     (void)state;
     lexicon = json_load_file("schema/seed/lexicon.json", 0, NULL);
-    if (!doc || !demo || !lexicon || avatar_generate(&avatar) < 0 ||
+    if (!doc || !demo || !lexicon || avatar_generate(&avatar) < 0 || collide_init(&avatar, &body) < 0 ||
         inv_load(doc, &inv, err, sizeof(err)) < 0)
         return -1;
     /* The neutral posture is the first hand-keyed entry. */
@@ -69,7 +71,7 @@ static int make(const json_t *description, int left, struct motion *m, struct de
     int rc = desc_parse(description, &inv, &d, err);
 
     if (rc == 0)
-        rc = synth_sign(&d, &avatar, neutral, &o, m, err);
+        rc = synth_sign(&d, &body, neutral, &o, m, err);
     return rc;
 }
 
