@@ -471,14 +471,18 @@ static float route(struct plan *p, const float *a, const float *b, int depth)
 
 /* Appends to p->way the route from a to b through their detached poses
  * (those ends with a contact to leave) and returns its worst excess,
- * INFINITY when neither end has a contact; stops looking above `stop`.
+ * INFINITY when neither end has one; stops looking above `stop`. A
+ * stand-off that is itself too deep is no way out (stacked fists deep in
+ * each other are pushed out past each other, the forearms crossed): that
+ * end is left as it stands.
  * The short legs to and from a contact are routed too (one via at most):
  * joint angles interpolated from a stand-off may still swing a thumb into
  * the head or a hand through the other forearm. */
 static float route_detached(struct plan *p, const float *a, const float *b, float stop)
 {
     float da[NCHAN_MAX], db[NCHAN_MAX], e = 0.0f;
-    int from_a = detached(p, a, da), to_b = detached(p, b, db);
+    int from_a = detached(p, a, da) && pose_excess(p, da) <= 0.0f;
+    int to_b = detached(p, b, db) && pose_excess(p, db) <= 0.0f;
 
     if (!from_a && !to_b)
         return INFINITY;
