@@ -3,7 +3,8 @@
  * angles inside rom_range, the elbow bent the right way and hanging low;
  * orientations the wrist's range forbids are reported with the reachable
  * one; unreachable targets give -ERANGE; the two arms mirror each other;
- * contacts with body sites land on the skin. */
+ * contacts with body sites land on the skin; given the body's solids, the
+ * arm keeps out of them. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,6 +17,7 @@
 #include <string.h>
 
 #include "body.h"
+#include "collide.h"
 #include "hand.h"
 #include "ik.h"
 #include "rom.h"
@@ -96,13 +98,14 @@ struct result {
     float angles[3 * SKEL_MAX_BONES];
 };
 
-static void solve(int side, const vec3 target, const mat4 rot, const vec3 point, struct result *r)
+static void solve_with(int side, const vec3 target, const mat4 rot, const vec3 point,
+                       const struct ik_body *body, struct result *r)
 {
     mat4 g[SKEL_MAX_BONES];
     int hand = side_bone(side, "Hand");
 
     memset(r, 0, sizeof(*r));
-    r->rc = ik_arm(skel, side, target, rot, point, NULL, r->angles, &r->miss);
+    r->rc = ik_arm(skel, side, target, rot, point, body, r->angles, &r->miss);
     assert_int_equal(skel_fk(skel, r->angles, g), 0);
     glm_mat4_mulv3(g[hand], (float *)point, 1.0f, r->point);
     r->pos_err = glm_vec3_distance(r->point, (float *)target);
@@ -110,6 +113,11 @@ static void solve(int side, const vec3 target, const mat4 rot, const vec3 point,
     skel_bone_start(g, side_bone(side, "UpperArm"), r->shoulder);
     skel_bone_start(g, side_bone(side, "LowerArm"), r->elbow);
     skel_bone_start(g, hand, r->wrist);
+}
+
+static void solve(int side, const vec3 target, const mat4 rot, const vec3 point, struct result *r)
+{
+    solve_with(side, target, rot, point, NULL, r);
 }
 
 /* Every angle inside its range; the elbow bent forwards only (the left
@@ -342,6 +350,70 @@ static void test_contacts(void **state)
             }
 }
 
+/* How deep the arm of a solved pose goes into the body: the upper arm
+ * from 40% of its length (below the armpit) and the forearm's first 60%,
+ * as ik.h leaves the armpit and the wrist out. */
+static float arm_in_body(const struct result *r, const struct ik_body *body)
+{
+    vec3 a, b;
+
+    glm_vec3_lerp((float *)r->shoulder, (float *)r->elbow, 0.4f, a);
+    glm_vec3_lerp((float *)r->elbow, (float *)r->wrist, 0.6f, b);
+    return fmaxf(body->depth(body->ctx, a, r->elbow, body->upper_radius),
+                 body->depth(body->ctx, r->elbow, b, body->fore_radius));
+}
+
+/* With the body's solids to keep out of (collide.h), the elbow goes out
+ * instead of the arm into the chest, the hand still on its target;
+ * without them, the same contacts (the palm on the chest, across to its
+ * other side the most) put the arm into it. */
+static void test_keeps_out_of_body(void **state)
+{
+    static const struct {
+        int side;
+        vec3 palm, fingers; /* for the right hand */
+    } cases[] = {
+        {SIDE_CENTRE, {0, 0, -1}, {1, 0, 0}},
+        {SIDE_LEFT, {0, 0, -1}, {1, 0, 0}},
+        {SIDE_RIGHT, {0, 0, -1}, {1, 0, 0}},
+    };
+    static struct collide_body cb;
+    struct collide_solids solids;
+    struct ik_body body;
+    mat4 g[SKEL_MAX_BONES];
+    float rest[3 * SKEL_MAX_BONES] = {0}, worst_free = 0.0f;
+
+    (void)state;
+    assert_int_equal(collide_init(&avatar, &cb), 0);
+    assert_int_equal(skel_fk(skel, rest, g), 0);
+    collide_solids_pose(&cb, g, &solids);
+    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
+        struct body_site site;
+        struct result free_arm, kept;
+        vec3 point;
+        mat4 rot;
+        float before, after;
+
+        assert_int_equal(body_site(&avatar, LEVEL_CHEST, cases[c].side, &site), 0);
+        orientation(HAND_RIGHT, cases[c].palm, cases[c].fingers, rot);
+        palm_point(HAND_RIGHT, point);
+        solve(HAND_RIGHT, site.point, rot, point, &free_arm);
+        solve_with(HAND_RIGHT, site.point, rot, point, &body, &kept);
+        before = arm_in_body(&free_arm, &body);
+        after = arm_in_body(&kept, &body);
+        print_message("target %zu: arm %.1f mm into the body when free, %.1f mm when kept out; "
+                      "%.2f mm from the target, orientation off by %.1f deg\n",
+                      c, 1000 * before, 1000 * after, 1000 * kept.pos_err, kept.rot_err);
+        worst_free = fmaxf(worst_free, before);
+        assert_true(after < 0.015f);
+        assert_int_equal(kept.rc, 0);
+        assert_true(kept.pos_err < POS_TOL);
+        assert_anatomical(HAND_RIGHT, &kept);
+    }
+    assert_true(worst_free > 0.03f);
+}
+
 /* Head level and over the head, where signs touch the ear, the temple, the
  * forehead and the top of the head: the point is reached within 1 mm with
  * every angle in range; at the ear the elbow is out to the side (for the
@@ -404,6 +476,7 @@ int main(void)
         cmocka_unit_test(test_reach_grid), cmocka_unit_test(test_reachable_orientation),
         cmocka_unit_test(test_unreachable), cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_contacts),   cmocka_unit_test(test_head_level),
+        cmocka_unit_test(test_keeps_out_of_body),
         cmocka_unit_test(test_einval),
     };
 

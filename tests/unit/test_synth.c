@@ -1,6 +1,7 @@
 /* Unit tests of synthesis on the default avatar: every inventory member and
  * every seed sign synthesises, every joint stays in range, contacts land on
- * the skin, letters differ where their descriptions differ, left-handed
+ * the skin, the arms stay out of the body, letters differ where their
+ * descriptions differ, left-handed
  * signing mirrors, and bad descriptions are refused with the field's path. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -24,9 +25,13 @@
 
 #define RANGE_SLACK 0.0175f /* 1 degree */
 #define CONTACT_MM 10.0f
+#define ARM_SINK_MM 15.0f /* arm skin under the body's: capsule IK against a skinned mesh */
+#define ARMPIT 0.5f       /* of the upper arm from the shoulder: left out of the arm check */
+#define ARM_EVERY 3       /* frames between two arm checks */
 
 static struct avatar avatar;
 static struct collide_body body;
+static struct body_grid *grid;
 static struct inventory inv;
 static json_t *lexicon;
 static float neutral[SKEL_MAX_BONES * 3];
@@ -41,6 +46,7 @@ static int setup(void **state)
     (void)state;
     lexicon = json_load_file("schema/seed/lexicon.json", 0, NULL);
     if (!doc || !demo || !lexicon || avatar_generate(&avatar) < 0 || collide_init(&avatar, &body) < 0 ||
+        body_grid_new(&avatar, &grid) < 0 ||
         inv_load(doc, &inv, err, sizeof(err)) < 0)
         return -1;
     /* The neutral posture is the first hand-keyed entry. */
@@ -58,6 +64,7 @@ static int teardown(void **state)
 {
     (void)state;
     inv_free(&inv);
+    body_grid_free(grid);
     avatar_free(&avatar);
     json_decref(lexicon);
     return 0;
@@ -103,35 +110,85 @@ static int right_hand_bone(int b)
             strstr(n, "Middle") || strstr(n, "Ring") || strstr(n, "Little"));
 }
 
+/* Vertex v of the mesh skinned (linear blend, as the page does) by the
+ * global matrices g, rest the bones' rest positions. */
+static void skinned(const mat4 *g, const vec3 *rest, uint32_t v, vec3 out)
+{
+    const struct avatar_mesh *me = &avatar.mesh;
+
+    glm_vec3_zero(out);
+    for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+        int b = me->joints[4 * v + j];
+        vec3 local, t;
+
+        glm_vec3_sub(&me->pos[3 * v], (float *)rest[b], local);
+        glm_mat4_mulv3((vec4 *)g[b], local, 1.0f, t);
+        glm_vec3_muladds(t, me->weights[4 * v + j], out);
+    }
+}
+
 /* The smallest signed distance from the skin of the posed right hand (a
  * sample of its mesh vertices, skinned) to the body: about 0 when it
  * touches, negative when it is inside. */
-static float hand_to_body(const float *pose, int right)
+static float hand_to_body(const float *pose)
 {
     const struct avatar_mesh *me = &avatar.mesh;
     mat4 g[SKEL_MAX_BONES];
     vec3 rest[SKEL_MAX_BONES];
     float best = INFINITY;
 
-    (void)right;
     skel_fk(&avatar.skel, pose, g);
     skel_rest_positions(&avatar.skel, rest);
     for (uint32_t v = 0; v < me->nverts; v += 17) {
-        vec3 p = {0, 0, 0};
+        vec3 p;
 
         if (me->weights[4 * v] < 0.5f || !right_hand_bone(me->joints[4 * v]))
             continue;
-        for (int j = 0; j < AVATAR_INFLUENCES; j++) {
-            int b = me->joints[4 * v + j];
-            vec3 local, t;
-
-            glm_vec3_sub(&me->pos[3 * v], rest[b], local);
-            glm_mat4_mulv3(g[b], local, 1.0f, t);
-            glm_vec3_muladds(t, me->weights[4 * v + j], p);
-        }
+        skinned(g, rest, v, p);
         best = fminf(best, body_distance(&avatar, p));
     }
     return best;
+}
+
+/* Whether vertex v is arm skin the body must keep out of: bound mostly
+ * to a forearm, or to an upper arm below its top half (the armpit and the
+ * shoulder, whose skin folds against the chest's side). */
+static int arm_skin(uint32_t v, const vec3 *rest)
+{
+    const struct avatar_mesh *me = &avatar.mesh;
+    const char *n = avatar.skel.bones[me->joints[4 * v]].name;
+    int b = me->joints[4 * v];
+    vec3 off;
+
+    if (me->weights[4 * v] < 0.5f || (!strstr(n, "UpperArm") && !strstr(n, "LowerArm")))
+        return 0;
+    if (strstr(n, "LowerArm"))
+        return 1;
+    glm_vec3_sub(&me->pos[3 * v], (float *)rest[b], off);
+    return glm_vec3_dot(off, avatar.skel.bones[b].tail) > ARMPIT * glm_vec3_norm2(avatar.skel.bones[b].tail);
+}
+
+/* How deep (negative, metres) the posed arms' skin goes into the body's
+ * (the grid's signed distance: right within BODY_GRID_REACH of the skin,
+ * which an arm crossing into the body passes on its way in). */
+static float arms_in_body(const float *pose)
+{
+    const struct avatar_mesh *me = &avatar.mesh;
+    mat4 g[SKEL_MAX_BONES];
+    vec3 rest[SKEL_MAX_BONES];
+    float deepest = BODY_GRID_REACH;
+
+    skel_fk(&avatar.skel, pose, g);
+    skel_rest_positions(&avatar.skel, rest);
+    for (uint32_t v = 0; v < me->nverts; v++) {
+        vec3 p;
+
+        if (!arm_skin(v, rest))
+            continue;
+        skinned(g, rest, v, p);
+        deepest = fminf(deepest, body_grid_distance(grid, p));
+    }
+    return deepest;
 }
 
 /* Checks one seed entry; returns 0 or prints what is wrong and returns -1. */
@@ -162,11 +219,20 @@ static int check_entry(json_t *entry)
             break;
         }
     }
+    for (int f = 0; f < m.nframes; f += ARM_EVERY) {
+        float d = arms_in_body(&m.frames[(size_t)f * 3 * (size_t)m.nbones]);
+
+        if (-d * 1000.0f > ARM_SINK_MM) {
+            print_error("%s: frame %d: an arm is %.1f mm inside the body\n", gloss, f, -d * 1000.0f);
+            bad = -1;
+            break;
+        }
+    }
     for (int k = 0; k < m.nkeys; k++) {
         json_t *ph = json_array_get(phases, (size_t)k);
         const float *key = &m.key_states[(size_t)k * 3 * (size_t)m.nbones];
         json_t *dom = json_object_get(json_object_get(ph, "dominant"), "location");
-        float d = json_is_true(json_object_get(dom, "contact")) ? hand_to_body(key, 1) : 0.0f;
+        float d = json_is_true(json_object_get(dom, "contact")) ? hand_to_body(key) : 0.0f;
 
         if (fabsf(d) * 1000.0f > CONTACT_MM) {
             print_error("%s: phase %d: the hand is %.1f mm from the body, not touching it\n", gloss,
