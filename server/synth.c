@@ -20,6 +20,7 @@
 #define APART 0.09f           /* m between two hands that do not touch */
 #define REACH_SLACK 0.02f     /* m a target may be missed before it is refused */
 #define PULL_TRIES 3          /* times a target beyond reach is pulled towards the shoulder */
+#define LEAN_STEPS 4          /* shares of the trunk's ranges a contact out of reach tries */
 #define MAX_SECONDS 30.0f
 #define WRIST_CYCLE 0.45f     /* s per cycle of a wrist movement */
 
@@ -395,10 +396,81 @@ static void shoulder_of(const struct skel *s, int side, const float *pose, vec3 
     skel_bone_start(g, skel_find(s, side == HAND_LEFT ? "leftUpperArm" : "rightUpperArm"), out);
 }
 
+/* Brings hand p's point to t, the arm kept out of the solids. A hand in
+ * the air whose target lies beyond the arm's reach stops short, towards
+ * the shoulder, as a signer's stretched arm does. Returns ik_arm's code;
+ * *miss the distance left. */
+static int reach(struct synth *sy, const struct placed *p, const vec3 target, float *pose, float *miss)
+{
+    vec3 t, sh, in;
+    int rc;
+
+    glm_vec3_copy((float *)target, t);
+    rc = ik_arm(sy->s, p->side, t, p->rot, p->point, &sy->arm_body[p->side], pose, miss);
+    for (int k = 0; rc == -ERANGE && !p->h.contact && k < PULL_TRIES && *miss > REACH_SLACK; k++) {
+        shoulder_of(sy->s, p->side, pose, sh);
+        glm_vec3_sub(sh, t, in);
+        glm_vec3_scale_as(in, fminf(*miss + 0.01f, glm_vec3_norm(in) * 0.5f), in);
+        glm_vec3_add(t, in, t);
+        rc = ik_arm(sy->s, p->side, t, p->rot, p->point, &sy->arm_body[p->side], pose, miss);
+    }
+    return rc;
+}
+
+/* The trunk bones a lean turns, each by the same share of its range. */
+static const char *const trunk_bones[] = {"spine", "chest", "upperChest"};
+
+/* Sets the trunk of pose to share t of its ranges: bent forward and
+ * turned (twist > 0: towards +y's limit); not sideways, which would swing
+ * the other arm out. */
+static void set_lean(const struct skel *s, float t, int twist, float *pose)
+{
+    for (size_t i = 0; i < sizeof(trunk_bones) / sizeof(trunk_bones[0]); i++) {
+        int b = skel_find(s, trunk_bones[i]);
+        vec3 lo, hi;
+
+        if (b < 0)
+            continue;
+        rom_range(s, b, lo, hi);
+        pose[3 * b + 0] = t * hi[0];
+        pose[3 * b + 1] = t * (twist > 0 ? hi[1] : lo[1]);
+    }
+}
+
+/* A contact beyond the arm's reach as the trunk stands (the right hand on
+ * the left thigh) is reached as a signer does: leaning, in LEAN_STEPS
+ * growing shares of the trunk's ranges, each time turned the way that
+ * brings the shoulder nearer the target. Returns as reach;
+ * the pose keeps the lean that reached, or the deepest tried. */
+static int lean_to_reach(struct synth *sy, const struct placed *p, const vec3 target, float *pose,
+                         float *miss)
+{
+    mat4 g[SKEL_MAX_BONES];
+    int rc = -ERANGE;
+
+    for (int k = 1; k <= LEAN_STEPS && rc == -ERANGE; k++) {
+        float t = (float)k / LEAN_STEPS, far[2];
+
+        for (int w = 0; w < 2; w++) {
+            vec3 sh;
+
+            set_lean(sy->s, t, w ? 1 : -1, pose);
+            shoulder_of(sy->s, p->side, pose, sh);
+            far[w] = glm_vec3_distance(sh, (float *)target);
+        }
+        set_lean(sy->s, t, far[1] < far[0] ? 1 : -1, pose);
+        skel_fk(sy->s, pose, g);
+        collide_solids_pose(sy->cb, g, &sy->solids);
+        rc = reach(sy, p, target, pose, miss);
+        if (rc == -ERANGE && *miss <= REACH_SLACK)
+            rc = 0;
+    }
+    return rc;
+}
+
 /* Brings each hand's point to its target (plus disp), the arms kept out
- * of the body as it stands in pose. A hand in the air whose target lies
- * beyond the arm's reach stops short, towards the shoulder, as a signer's
- * stretched arm does; a contact must be reached. */
+ * of the body as it stands in pose; a contact must be reached, the first
+ * hand's leaning the trunk when it has to. */
 static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands,
                        const vec3 disp[2], float *pose)
 {
@@ -407,7 +479,7 @@ static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands
     skel_fk(sy->s, pose, g);
     collide_solids_pose(sy->cb, g, &sy->solids);
     for (int i = 0; i < nhands; i++) {
-        vec3 t, sh, in;
+        vec3 t;
         float miss = 0;
         int rc;
 
@@ -417,14 +489,10 @@ static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands
             collide_solids_add_hand(sy->cb, g, hp[0].side, &sy->solids); /* HAND_LEFT is 0 */
         }
         glm_vec3_add(hp[i].target, (float *)disp[i], t);
-        rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, &sy->arm_body[hp[i].side], pose, &miss);
-        for (int k = 0; rc == -ERANGE && !hp[i].h.contact && k < PULL_TRIES && miss > REACH_SLACK; k++) {
-            shoulder_of(sy->s, hp[i].side, pose, sh);
-            glm_vec3_sub(sh, t, in);
-            glm_vec3_scale_as(in, fminf(miss + 0.01f, glm_vec3_norm(in) * 0.5f), in);
-            glm_vec3_add(t, in, t);
-            rc = ik_arm(sy->s, hp[i].side, t, hp[i].rot, hp[i].point, &sy->arm_body[hp[i].side], pose, &miss);
-        }
+        rc = reach(sy, &hp[i], t, pose, &miss);
+        /* the second hand's lean would move the first one */
+        if (rc == -ERANGE && miss > REACH_SLACK && hp[i].h.contact && i == 0)
+            rc = lean_to_reach(sy, &hp[i], t, pose, &miss);
         if ((rc < 0 && rc != -ERANGE) || miss > REACH_SLACK) {
             char field[DESC_FIELD_MAX];
 

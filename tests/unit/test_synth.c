@@ -313,11 +313,6 @@ static void test_every_location(void **state)
             for (int c = 0; c < 2; c++) {
                 char what[96];
 
-                /* The right hand on the left thigh needs the body to turn,
-                 * which synthesis does not do (yet). */
-                if (l == LEVEL_BELOW_WAIST && s == SIDE_LEFT && c)
-                    continue;
-
                 snprintf(what, sizeof(what), "%s %s %s", phon_id(PHON_LEVEL, l),
                          phon_id(PHON_SIDE, s), c ? "contact" : "no contact");
                 /* Over the head the flat hand lies on it; at the waist and
@@ -330,6 +325,37 @@ static void test_every_location(void **state)
                                    phon_id(PHON_SIDE, s), c),
                          what);
             }
+}
+
+/* The right hand on the left thigh is beyond the arm's reach as the trunk
+ * stands: the signer leans (the spine turns inside its range) and the
+ * hand touches the skin; on the right thigh no lean is needed. */
+static void test_lean_reaches_far_contact(void **state)
+{
+    int spine = skel_find(&avatar.skel, "spine");
+
+    (void)state;
+    for (int s = SIDE_LEFT; s <= SIDE_RIGHT; s += SIDE_RIGHT - SIDE_LEFT) {
+        json_t *d = one("index", "left", "down", "below_waist", phon_id(PHON_SIDE, s), 1);
+        struct desc_error err;
+        struct motion m;
+        float lean, touch;
+
+        if (make(d, 0, &m, &err) < 0)
+            fail_msg("%s: %s: %s", phon_id(PHON_SIDE, s), err.field, err.message);
+        assert_joints_in_range(&m, phon_id(PHON_SIDE, s));
+        lean = glm_vec3_norm(&m.key_states[3 * spine]);
+        touch = hand_to_body(m.key_states);
+        print_message("thigh %s: spine turned %.1f deg, hand %.1f mm from the skin\n",
+                      phon_id(PHON_SIDE, s), glm_deg(lean), 1000.0f * touch);
+        assert_true(fabsf(touch) * 1000.0f < CONTACT_MM);
+        if (s == SIDE_LEFT)
+            assert_true(lean > glm_rad(3.0f));
+        else
+            assert_true(lean < 1e-4f);
+        motion_free(&m);
+        json_decref(d);
+    }
 }
 
 static json_t *moving(const char *key, const char *id, const char *speed, int repeat, int hands)
@@ -573,6 +599,7 @@ int main(void)
         cmocka_unit_test(test_every_handshape),
         cmocka_unit_test(test_every_orientation),
         cmocka_unit_test(test_every_location),
+        cmocka_unit_test(test_lean_reaches_far_contact),
         cmocka_unit_test(test_every_movement),
         cmocka_unit_test(test_every_relation_and_symmetry),
         cmocka_unit_test(test_face_and_head),
