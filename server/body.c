@@ -12,7 +12,6 @@
 
 #include <errno.h>
 #include <float.h>
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -328,25 +327,59 @@ float body_distance(const struct avatar *a, const vec3 p)
 
 /* --- the grid --- */
 
-#define GRID_CELL BODY_GRID_REACH /* so the 27 cells around p hold all skin within reach */
-#define GRID_BUCKETS 4096
+/* Cells as wide as the reach, so the 27 around p hold all skin within it,
+ * over the body's bounding box (one padding cell each side): each cell's
+ * vertices stored together (by a counting sort), positions copied
+ * alongside, so a query reads a few short runs and a point far from the
+ * body none. */
+#define GRID_CELL BODY_GRID_REACH
+#define GRID_CELLS_MAX (1 << 20)
 
 struct body_grid {
     const struct avatar_mesh *m;
-    uint32_t *first;  /* GRID_BUCKETS heads of vertex chains, UINT32_MAX for none */
-    uint32_t *next;   /* per vertex */
+    vec3 lo;          /* the corner of cell (0, 0, 0) */
+    int dim[3];       /* cells along x, y, z */
+    uint32_t *start;  /* per cell: its first entry; one more at the end */
+    uint32_t *vert;   /* per entry: the vertex */
+    float *pos;       /* per entry: its position */
 };
 
-static int cell_of(float x)
+/* The cell of p along each axis (may be outside the grid). */
+static void cell_of(const struct body_grid *g, const float *p, int c[3])
 {
-    return (int)floorf(x / GRID_CELL);
+    for (int k = 0; k < 3; k++)
+        c[k] = (int)floorf((p[k] - g->lo[k]) / GRID_CELL);
 }
 
-static uint32_t bucket(int x, int y, int z)
+static int cell_index(const struct body_grid *g, const int c[3])
 {
-    uint32_t h = (uint32_t)x * 73856093u ^ (uint32_t)y * 19349663u ^ (uint32_t)z * 83492791u;
+    for (int k = 0; k < 3; k++)
+        if (c[k] < 0 || c[k] >= g->dim[k])
+            return -1;
+    return (c[2] * g->dim[1] + c[1]) * g->dim[0] + c[0];
+}
 
-    return h % GRID_BUCKETS;
+/* The bounding box of the body's vertices, padded by a cell, into g's
+ * lo and dim. Returns the number of cells, 0 for no body skin. */
+static size_t grid_box(const struct avatar_mesh *m, const bool *body, struct body_grid *g)
+{
+    vec3 lo = {FLT_MAX, FLT_MAX, FLT_MAX}, hi = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+    size_t n = 1;
+
+    for (uint32_t v = 0; v < m->nverts; v++) {
+        if (!vertex_is_body(m, body, v))
+            continue;
+        glm_vec3_minv(lo, &m->pos[3 * v], lo);
+        glm_vec3_maxv(hi, &m->pos[3 * v], hi);
+    }
+    if (lo[0] > hi[0])
+        return 0;
+    for (int k = 0; k < 3; k++) {
+        g->lo[k] = lo[k] - GRID_CELL;
+        g->dim[k] = (int)floorf((hi[k] - g->lo[k]) / GRID_CELL) + 2;
+        n *= (size_t)g->dim[k];
+    }
+    return n;
 }
 
 int body_grid_new(const struct avatar *a, struct body_grid **out)
@@ -354,29 +387,50 @@ int body_grid_new(const struct avatar *a, struct body_grid **out)
     const struct avatar_mesh *m = &a->mesh;
     struct body_grid *g = calloc(1, sizeof(*g));
     bool body[SKEL_MAX_BONES];
+    size_t ncells;
 
     if (!g)
         return -ENOMEM;
     g->m = m;
-    g->first = malloc(sizeof(uint32_t) * GRID_BUCKETS);
-    g->next = malloc(sizeof(uint32_t) * (m->nverts ? m->nverts : 1));
-    if (!g->first || !g->next) {
+    body_mask(&a->skel, body);
+    ncells = grid_box(m, body, g);
+    if (ncells > GRID_CELLS_MAX) {
+        free(g);
+        return -EINVAL;
+    }
+    g->start = calloc(ncells + 1, sizeof(uint32_t));
+    g->vert = malloc(sizeof(uint32_t) * (m->nverts ? m->nverts : 1));
+    g->pos = malloc(sizeof(float) * 3 * (m->nverts ? m->nverts : 1));
+    if (!g->start || !g->vert || !g->pos) {
         body_grid_free(g);
         return -ENOMEM;
     }
-    memset(g->first, 0xff, sizeof(uint32_t) * GRID_BUCKETS);
-    body_mask(&a->skel, body);
+    /* count per cell, then each cell's start, then place */
     for (uint32_t v = 0; v < m->nverts; v++) {
-        const float *p = &m->pos[3 * v];
-        uint32_t b;
+        int c[3];
 
-        g->next[v] = UINT32_MAX;
         if (!vertex_is_body(m, body, v))
             continue;
-        b = bucket(cell_of(p[0]), cell_of(p[1]), cell_of(p[2]));
-        g->next[v] = g->first[b];
-        g->first[b] = v;
+        cell_of(g, &m->pos[3 * v], c);
+        g->start[cell_index(g, c) + 1]++;
     }
+    for (size_t c = 1; c <= ncells; c++)
+        g->start[c] += g->start[c - 1];
+    for (uint32_t v = 0; v < m->nverts; v++) {
+        int c[3];
+        uint32_t e;
+
+        if (!vertex_is_body(m, body, v))
+            continue;
+        cell_of(g, &m->pos[3 * v], c);
+        /* start[cell] counts up as its entries are placed, then is put back */
+        e = g->start[cell_index(g, c)]++;
+        g->vert[e] = v;
+        glm_vec3_copy(&m->pos[3 * v], &g->pos[3 * e]);
+    }
+    for (size_t c = ncells; c > 0; c--)
+        g->start[c] = g->start[c - 1];
+    g->start[0] = 0;
     *out = g;
     return 0;
 }
@@ -385,35 +439,39 @@ void body_grid_free(struct body_grid *g)
 {
     if (!g)
         return;
-    free(g->first);
-    free(g->next);
+    free(g->start);
+    free(g->vert);
+    free(g->pos);
     free(g);
 }
 
 float body_grid_distance(const struct body_grid *g, const vec3 p)
 {
-    int cx = cell_of(p[0]), cy = cell_of(p[1]), cz = cell_of(p[2]);
     float best = BODY_GRID_REACH * BODY_GRID_REACH;
     uint32_t near = UINT32_MAX;
+    int c[3];
     vec3 off;
+    float d;
 
-    for (int dx = -1; dx <= 1; dx++)
+    cell_of(g, p, c);
+    for (int dz = -1; dz <= 1; dz++)
         for (int dy = -1; dy <= 1; dy++)
-            for (int dz = -1; dz <= 1; dz++)
-                for (uint32_t v = g->first[bucket(cx + dx, cy + dy, cz + dz)]; v != UINT32_MAX;
-                     v = g->next[v]) {
-                    float d = glm_vec3_distance2((float *)p, &g->m->pos[3 * v]);
+            for (int dx = -1; dx <= 1; dx++) {
+                int cell = cell_index(g, (int[3]){c[0] + dx, c[1] + dy, c[2] + dz});
 
-                    if (d < best)
-                        best = d, near = v;
+                if (cell < 0)
+                    continue;
+                for (uint32_t e = g->start[cell]; e < g->start[cell + 1]; e++) {
+                    float d2 = glm_vec3_distance2((float *)p, &g->pos[3 * e]);
+
+                    if (d2 < best)
+                        best = d2, near = g->vert[e];
                 }
+            }
     if (near == UINT32_MAX)
         return BODY_GRID_REACH;
     glm_vec3_sub((float *)p, &g->m->pos[3 * near], off);
-    {
-        /* As vertex_distance: the tangent plane's distance near the vertex. */
-        float d = vertex_distance(p, &g->m->pos[3 * near], &g->m->nrm[3 * near]);
-
-        return glm_vec3_dot(off, &g->m->nrm[3 * near]) < 0.0f ? -d : d;
-    }
+    /* As vertex_distance: the tangent plane's distance near the vertex. */
+    d = vertex_distance(p, &g->m->pos[3 * near], &g->m->nrm[3 * near]);
+    return glm_vec3_dot(off, &g->m->nrm[3 * near]) < 0.0f ? -d : d;
 }

@@ -59,6 +59,7 @@ struct placed {
 
 #define CLEAR_TRIES 6       /* push-outs of a contact whose hand sinks into the body */
 #define CLEARANCE 0.01f     /* m between the body and a hand that does not touch it */
+#define WRIST_ROOM 0.02f    /* m more for a hand that nods or wags its wrist */
 #define SINK_ALLOWED 0.002f /* m a contact may press in or stay short of the skin */
 
 /* The skin of one hand: the vertices its bones carry most. */
@@ -568,29 +569,88 @@ static float hand_sink(const struct synth *sy, const struct placed *p, const flo
 /* A contact made by one point of the hand can leave another inside a
  * curved body (fingers up at the chin go into the face), or the skin short
  * of it: move the hand along the body's normal until its skin just touches.
- * A hand in the air is moved out until it is clear of the body. */
+ * A hand in the air is moved out until it is clear of the body, with room
+ * for a nod or wag of the wrist. The arm's IK may answer a small move with
+ * a larger one (another elbow), so a step that overshoots halves the next,
+ * and the best pose tried is kept. */
 static int clear_hands(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
 {
     const vec3 zero[2] = {{0, 0, 0}, {0, 0, 0}};
+    float kept[SKEL_MAX_BONES * 3];
+    int rc = contact_tools(sy);
 
-    for (int i = 0; i < nhands; i++) {
-        for (int k = 0; k < CLEAR_TRIES; k++) {
-            int rc = contact_tools(sy);
-            float sink = rc == 0 ? hand_sink(sy, &hp[i], pose) : 0.0f;
-            /* A contact ends on the skin; a hand in the air clear of it. */
-            float want = hp[i].h.contact ? 0.0f : CLEARANCE;
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        float want = hp[i].h.contact ? 0.0f
+                     : CLEARANCE + (sy->d->phase[pi].wrist >= 0 ? WRIST_ROOM : 0.0f);
+        float step = 1.0f, last = 0.0f, best = INFINITY;
+        vec3 best_target;
 
-            if (rc < 0)
-                return rc;
-            if (hp[i].h.contact ? fabsf(sink) <= SINK_ALLOWED : sink >= want)
+        glm_vec3_copy(hp[i].target, best_target);
+        for (int k = 0; rc == 0 && k <= CLEAR_TRIES; k++) {
+            float err = want - hand_sink(sy, &hp[i], pose);
+            float off = hp[i].h.contact ? fabsf(err) - SINK_ALLOWED : err; /* > 0: not there */
+
+            if (off < best) {
+                best = off;
+                glm_vec3_copy(hp[i].target, best_target);
+                memcpy(kept, pose, sizeof(float) * (size_t)sy->nchan);
+            }
+            if (off <= 0.0f || k == CLEAR_TRIES)
                 break;
-            glm_vec3_muladds(hp[i].normal, want - sink, hp[i].target);
+            if (k > 0 && (err > 0.0f) != (last > 0.0f))
+                step *= 0.5f;
+            last = err;
+            glm_vec3_muladds(hp[i].normal, step * err, hp[i].target);
             rc = solve_hands(sy, pi, hp, nhands, zero, pose);
-            if (rc < 0)
-                return rc;
+        }
+        glm_vec3_copy(best_target, hp[i].target);
+        memcpy(pose, kept, sizeof(float) * (size_t)sy->nchan);
+    }
+    return rc;
+}
+
+/* What keep_out knows of each hand from the frames before: how far it was
+ * moved back (the next frame starts there: the skin under a moving hand
+ * changes little from frame to frame), and where it was last measured. */
+struct kept_out {
+    float lift[2];
+    float clear[2]; /* the hand's skin this far from the body's... */
+    vec3 at[2];     /* ...at this displacement; clear < 0: not measured */
+};
+
+/* A movement may carry the hand into the body (fingertips moving towards
+ * the mouth, a hand sliding over a curved chest): the frame's displacement
+ * is moved back along the site's normal until the skin is not pierced
+ * (a contact may press SINK_ALLOWED in). The hand keeps its orientation,
+ * so its skin moves as far as its displacement: no closer to the body than
+ * it was by more than that, which spares measuring a hand well clear. */
+static int keep_out(struct synth *sy, int pi, struct placed hp[2], int nhands, vec3 disp[2],
+                    struct kept_out *ko, float *pose)
+{
+    int rc = 0;
+
+    for (int i = 0; i < nhands; i++)
+        glm_vec3_muladds(hp[i].normal, ko->lift[i], disp[i]);
+    if (ko->lift[0] > 0.0f || ko->lift[1] > 0.0f)
+        rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        float floor = hp[i].h.contact ? -SINK_ALLOWED : 0.0f;
+
+        if (ko->clear[i] >= 0.0f && ko->clear[i] - glm_vec3_distance(disp[i], ko->at[i]) > floor)
+            continue;
+        for (int k = 0; rc == 0 && k < CLEAR_TRIES; k++) {
+            float sink = hand_sink(sy, &hp[i], pose), push = floor + SINK_ALLOWED / 2 - sink;
+
+            ko->clear[i] = sink;
+            glm_vec3_copy(disp[i], ko->at[i]);
+            if (sink >= floor)
+                break;
+            ko->lift[i] += push;
+            glm_vec3_muladds(hp[i].normal, push, disp[i]);
+            rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
         }
     }
-    return 0;
+    return rc;
 }
 
 /* The key state of phase pi: fingers, then orientation and place by IK. */
@@ -732,6 +792,7 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
 {
     const struct desc_phase *ph = &sy->d->phase[pi];
     float pose[SKEL_MAX_BONES * 3];
+    struct kept_out ko = {.clear = {-1.0f, -1.0f}};
     float seconds = 0.0f, cycles = 0.0f;
     int n, rc = 0;
 
@@ -754,6 +815,8 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
                 rc = other_displacement(sy, &ph->movement, t, disp[1]);
             if (rc == 0)
                 rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
+            if (rc == 0)
+                rc = keep_out(sy, pi, hp, nhands, disp, &ko, pose);
         }
         for (int i = 0; rc == 0 && ph->wrist >= 0 && i < nhands; i++)
             wrist_at(sy->s, ph->wrist, hp[i].side, cycles, t, pose);

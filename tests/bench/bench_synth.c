@@ -44,7 +44,8 @@ int main(void)
     json_t *lex = json_load_file("schema/seed/lexicon.json", 0, NULL), *e;
     size_t i;
     int n = 0;
-    double total = 0;
+    double total = 0, slowest_ms = -1;
+    const char *slowest = "";
 
     if (!doc || !demo || !lex || avatar_generate(&a) < 0 || inv_load(doc, &inv, err, sizeof(err)) < 0 ||
         collide_init(&a, &cb) < 0 ||
@@ -64,13 +65,17 @@ int main(void)
             synth_sign(&d, &cb, neutral.frames, NULL, &made[n], &de) < 0)
             continue;
         took[n] = now_ms() - t0;
+        if (took[n] > slowest_ms) {
+            slowest_ms = took[n];
+            slowest = json_string_value(json_object_get(e, "gloss"));
+        }
         total += took[n++];
     }
     qsort(took, (size_t)n, sizeof(took[0]), cmp_double);
     printf("synth_signs %d\n", n);
     printf("synth_ms_per_sign_mean %.2f\n", total / n);
     printf("synth_ms_per_sign_median %.2f\n", took[n / 2]);
-    printf("synth_ms_per_sign_max %.2f\n", took[n - 1]);
+    printf("synth_ms_per_sign_max %.2f (%s)\n", took[n - 1], slowest);
 
     for (int len = 1; len <= 50; len = len == 1 ? 10 : 50) {
         struct seq_part parts[50], posture = {.m = &neutral, .gloss = "neutral", .kind = "posture", .word = -1};

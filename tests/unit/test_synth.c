@@ -27,7 +27,7 @@
 #define CONTACT_MM 10.0f
 #define ARM_SINK_MM 15.0f /* arm skin under the body's: capsule IK against a skinned mesh */
 #define ARMPIT 0.5f       /* of the upper arm from the shoulder: left out of the arm check */
-#define ARM_EVERY 3       /* frames between two arm checks */
+#define ARM_EVERY 3       /* frames between two checks of arms and hands */
 
 static struct avatar avatar;
 static struct collide_body body;
@@ -100,13 +100,14 @@ static void assert_joints_in_range(const struct motion *m, const char *what)
     }
 }
 
-/* 1 when bone b is the right hand or one of its fingers. */
-static int right_hand_bone(int b)
+/* 1 when bone b is a hand or one of its fingers (of the right one when
+ * right_only). */
+static int hand_bone(int b, int right_only)
 {
     const char *n = avatar.skel.bones[b].name;
 
-    return strncmp(n, "right", 5) == 0 &&
-           (strcmp(n, "rightHand") == 0 || strstr(n, "Thumb") || strstr(n, "Index") ||
+    return (strncmp(n, "right", 5) == 0 || (!right_only && strncmp(n, "left", 4) == 0)) &&
+           (strstr(n, "Hand") || strstr(n, "Thumb") || strstr(n, "Index") ||
             strstr(n, "Middle") || strstr(n, "Ring") || strstr(n, "Little"));
 }
 
@@ -142,7 +143,7 @@ static float hand_to_body(const float *pose)
     for (uint32_t v = 0; v < me->nverts; v += 17) {
         vec3 p;
 
-        if (me->weights[4 * v] < 0.5f || !right_hand_bone(me->joints[4 * v]))
+        if (me->weights[4 * v] < 0.5f || !hand_bone(me->joints[4 * v], 1))
             continue;
         skinned(g, rest, v, p);
         best = fminf(best, body_distance(&avatar, p));
@@ -150,28 +151,37 @@ static float hand_to_body(const float *pose)
     return best;
 }
 
-/* Whether vertex v is arm skin the body must keep out of: bound mostly
- * to a forearm, or to an upper arm below its top half (the armpit and the
- * shoulder, whose skin folds against the chest's side). */
-static int arm_skin(uint32_t v, const vec3 *rest)
+/* Which limb's skin vertex v is, as the body must keep it out: LIMB_HAND
+ * bound mostly to a hand or finger, LIMB_ARM to a forearm or to an upper
+ * arm below its top half (the armpit and the shoulder, whose skin folds
+ * against the chest's side), else 0. */
+enum { LIMB_ARM = 1, LIMB_HAND };
+
+static int limb_skin(uint32_t v, const vec3 *rest)
 {
     const struct avatar_mesh *me = &avatar.mesh;
     const char *n = avatar.skel.bones[me->joints[4 * v]].name;
     int b = me->joints[4 * v];
     vec3 off;
 
-    if (me->weights[4 * v] < 0.5f || (!strstr(n, "UpperArm") && !strstr(n, "LowerArm")))
+    if (me->weights[4 * v] < 0.5f)
         return 0;
+    if (hand_bone(b, 0))
+        return LIMB_HAND;
     if (strstr(n, "LowerArm"))
-        return 1;
+        return LIMB_ARM;
+    if (!strstr(n, "UpperArm"))
+        return 0;
     glm_vec3_sub(&me->pos[3 * v], (float *)rest[b], off);
-    return glm_vec3_dot(off, avatar.skel.bones[b].tail) > ARMPIT * glm_vec3_norm2(avatar.skel.bones[b].tail);
+    return glm_vec3_dot(off, avatar.skel.bones[b].tail) > ARMPIT * glm_vec3_norm2(avatar.skel.bones[b].tail)
+               ? LIMB_ARM
+               : 0;
 }
 
-/* How deep (negative, metres) the posed arms' skin goes into the body's
- * (the grid's signed distance: right within BODY_GRID_REACH of the skin,
- * which an arm crossing into the body passes on its way in). */
-static float arms_in_body(const float *pose)
+/* How deep (negative, metres) the posed skin of `limb` goes into the
+ * body's (the grid's signed distance: right within BODY_GRID_REACH of the
+ * skin, which a limb crossing into the body passes on its way in). */
+static float limb_in_body(const float *pose, int limb)
 {
     const struct avatar_mesh *me = &avatar.mesh;
     mat4 g[SKEL_MAX_BONES];
@@ -183,7 +193,7 @@ static float arms_in_body(const float *pose)
     for (uint32_t v = 0; v < me->nverts; v++) {
         vec3 p;
 
-        if (!arm_skin(v, rest))
+        if (limb_skin(v, rest) != limb)
             continue;
         skinned(g, rest, v, p);
         deepest = fminf(deepest, body_grid_distance(grid, p));
@@ -220,10 +230,12 @@ static int check_entry(json_t *entry)
         }
     }
     for (int f = 0; f < m.nframes; f += ARM_EVERY) {
-        float d = arms_in_body(&m.frames[(size_t)f * 3 * (size_t)m.nbones]);
+        const float *pose = &m.frames[(size_t)f * 3 * (size_t)m.nbones];
+        float arm = limb_in_body(pose, LIMB_ARM), hand = limb_in_body(pose, LIMB_HAND);
 
-        if (-d * 1000.0f > ARM_SINK_MM) {
-            print_error("%s: frame %d: an arm is %.1f mm inside the body\n", gloss, f, -d * 1000.0f);
+        if (-arm * 1000.0f > ARM_SINK_MM || -hand * 1000.0f > CONTACT_MM) {
+            print_error("%s: frame %d: an arm is %.1f mm and a hand %.1f mm inside the body\n", gloss,
+                        f, -arm * 1000.0f, -hand * 1000.0f);
             bad = -1;
             break;
         }
