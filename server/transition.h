@@ -77,7 +77,8 @@ int transition_estimate_koef(const struct skel *s, const struct motion *clips, i
  * three levels deep). When that does not clear, the route is planned again
  * between the end poses with each hand first stood off what it touches
  * (out along the contacts' normals and forward, by IK with the end
- * orientation), so a contact is left and reached head-on; the legs to and
+ * orientation; an end whose stand-off is itself too deep is left as it
+ * stands), so a contact is left and reached head-on; the legs to and
  * from the stand-offs are routed too. At most TRANSITION_MAX_VIA via states; if no
  * plan clears, the one with the shallowest excess is used.
  *
