@@ -18,6 +18,7 @@
 
 #include "body.h"
 #include "collide.h"
+#include "hand.h"
 #include "desc.h"
 #include "inv.h"
 #include "rom.h"
@@ -28,6 +29,7 @@
 #define ARM_SINK_MM 15.0f /* arm skin under the body's: capsule IK against a skinned mesh */
 #define ARMPIT 0.5f       /* of the upper arm from the shoulder: left out of the arm check */
 #define ARM_EVERY 3       /* frames between two checks of arms and hands */
+#define CROSSED_MM 25.0f  /* the left arm in the right one's capsules (ik's slack is 10) */
 
 static struct avatar avatar;
 static struct collide_body body;
@@ -201,6 +203,26 @@ static float limb_in_body(const float *pose, int limb)
     return deepest;
 }
 
+/* How deep (metres) the left arm (the upper arm below the armpit, the
+ * forearm's elbow side: what ik.h keeps out) goes into the capsules of the
+ * right hand group (forearm, hand, fingers), which it was solved against:
+ * crossed forearms lie one over the other. */
+static float arms_crossed(const float *pose)
+{
+    int up = skel_find(&avatar.skel, "leftUpperArm"), fore = skel_find(&avatar.skel, "leftLowerArm");
+    int hand = skel_find(&avatar.skel, "leftHand");
+    struct collide_solids right = {.n = 0};
+    mat4 g[SKEL_MAX_BONES];
+    vec3 a, b;
+
+    skel_fk(&avatar.skel, pose, g);
+    collide_solids_add_hand(&body, g, HAND_RIGHT, &right);
+    glm_vec3_lerp(g[up][3], g[fore][3], ARMPIT, a);
+    glm_vec3_lerp(g[fore][3], g[hand][3], 0.6f, b);
+    return fmaxf(collide_capsule_depth(&right, a, g[fore][3], avatar.capsule_radius[up]),
+                 collide_capsule_depth(&right, g[fore][3], b, avatar.capsule_radius[fore]));
+}
+
 /* Checks one seed entry; returns 0 or prints what is wrong and returns -1. */
 static int check_entry(json_t *entry)
 {
@@ -232,10 +254,11 @@ static int check_entry(json_t *entry)
     for (int f = 0; f < m.nframes; f += ARM_EVERY) {
         const float *pose = &m.frames[(size_t)f * 3 * (size_t)m.nbones];
         float arm = limb_in_body(pose, LIMB_ARM), hand = limb_in_body(pose, LIMB_HAND);
+        float crossed = arms_crossed(pose);
 
-        if (-arm * 1000.0f > ARM_SINK_MM || -hand * 1000.0f > CONTACT_MM) {
-            print_error("%s: frame %d: an arm is %.1f mm and a hand %.1f mm inside the body\n", gloss,
-                        f, -arm * 1000.0f, -hand * 1000.0f);
+        if (-arm * 1000.0f > ARM_SINK_MM || -hand * 1000.0f > CONTACT_MM || crossed * 1000.0f > CROSSED_MM) {
+            print_error("%s: frame %d: an arm is %.1f mm and a hand %.1f mm inside the body, the left arm "
+                        "%.1f mm in the right\n", gloss, f, -arm * 1000.0f, -hand * 1000.0f, crossed * 1000.0f);
             bad = -1;
             break;
         }
