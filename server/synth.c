@@ -347,6 +347,21 @@ static int hands_of(struct synth *sy, int pi, struct placed out[2], int *nhands)
     return 0;
 }
 
+/* The way a hand in the air is held off its site: along the normal at the
+ * face (beside the cheek, in front of the mouth), level at the torso,
+ * whose skin faces up over the collarbones and chest: "30 cm in front of
+ * the neck" is at the neck's height, not the chin's. */
+static void away_from(const struct body_site *site, int face, vec3 out)
+{
+    glm_vec3_copy((float *)site->normal, out);
+    if (face)
+        return;
+    out[1] = 0.0f;
+    if (glm_vec3_norm2(out) < 1e-6f)
+        glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, out);
+    glm_vec3_normalize(out);
+}
+
 /* Where each hand goes: on or in front of its body site; two hands at one
  * site sit side by side (or one above the other), touching where a
  * relation says so. */
@@ -373,8 +388,12 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
         touch_point(sy->s, g, p->side, p->touch, p->point);
         glm_vec3_copy(site[i].point, p->target);
         glm_vec3_copy(site[i].normal, p->normal);
-        if (!p->h.contact)
-            glm_vec3_muladds(site[i].normal, dist, p->target);
+        if (!p->h.contact) {
+            vec3 out;
+
+            away_from(&site[i], is_face_level(p->h.level), out);
+            glm_vec3_muladds(out, dist, p->target);
+        }
     }
     if (shared) {
         /* Side by side across the midline, or stacked; touching points meet. */
