@@ -91,8 +91,9 @@ float collide_excess(const struct collide_body *cb, const mat4 *global, const fl
 float collide_escape(const struct collide_body *cb, const mat4 *global, int side, float margin,
                      vec3 out);
 
-/* The body's own parts (torso, neck, head, jaw) where a pose puts them,
- * for the many checks of one arm against a body that stands still. */
+/* Parts where a pose puts them, for the many checks of one arm against a
+ * body that stands still: the body's own (torso, neck, head, jaw), and the
+ * other arm's hand group when it is added. */
 struct collide_solids {
     int n;
     vec3 p0[COLLIDE_MAX_PARTS], p1[COLLIDE_MAX_PARTS];

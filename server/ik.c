@@ -319,6 +319,14 @@ static float range_excess(const struct arm *arm, const float *angles)
     return sum;
 }
 
+/* Where swivel φ puts the elbow, from the shoulder. */
+static void elbow_from_shoulder(const struct reach_geom *g, float phi, vec3 out)
+{
+    glm_vec3_scale((float *)g->u, g->a, out);
+    glm_vec3_muladds((float *)g->v0, g->r * cosf(phi), out);
+    glm_vec3_muladds((float *)g->w0, g->r * sinf(phi), out);
+}
+
 /* How far (in upper-arm lengths) swivel φ lifts the elbow above both the
  * shoulder and the wrist: a hand held low with the elbow in the air is what
  * a signer never does, so it costs like leaving the ranges (a hand held
@@ -329,9 +337,7 @@ static float elbow_lift(const struct arm *arm, const struct reach_geom *g, float
     vec3 elbow;
     float wrist_h = g->d * glm_vec3_dot((float *)g->u, (float *)up), over;
 
-    glm_vec3_scale((float *)g->u, g->a, elbow);
-    glm_vec3_muladds((float *)g->v0, g->r * cosf(phi), elbow);
-    glm_vec3_muladds((float *)g->w0, g->r * sinf(phi), elbow);
+    elbow_from_shoulder(g, phi, elbow);
     over = glm_vec3_dot(elbow, (float *)up) - fmaxf(wrist_h, 0.0f);
     return over > 0 ? over / arm->upper : 0.0f;
 }
@@ -343,10 +349,8 @@ static float body_depth(const struct arm *arm, const struct ik_body *body, const
 {
     vec3 elbow, wrist, a, b;
 
-    glm_vec3_copy((float *)arm->joint, elbow);
-    glm_vec3_muladds((float *)g->u, g->a, elbow);
-    glm_vec3_muladds((float *)g->v0, g->r * cosf(phi), elbow);
-    glm_vec3_muladds((float *)g->w0, g->r * sinf(phi), elbow);
+    elbow_from_shoulder(g, phi, elbow);
+    glm_vec3_add(elbow, (float *)arm->joint, elbow);
     glm_vec3_copy((float *)arm->joint, wrist);
     glm_vec3_muladds((float *)g->u, g->d, wrist);
     glm_vec3_lerp((float *)arm->joint, elbow, IK_ARMPIT, a);

@@ -26,8 +26,9 @@ struct ik_body {
  * triples, radians) holds the pose to start from (the torso, clavicle and
  * fingers as they are to be) and receives the arm's angles. *miss gets the
  * remaining distance in metres between the hand point and the target (0
- * when reached). `body` may be NULL: nothing to keep out of. Returns 0, or -ERANGE when the target is beyond reach (the
- * closest pose is written), or -EINVAL. */
+ * when reached). `body` may be NULL: nothing to keep out of. Returns 0,
+ * or -ERANGE when the target is beyond reach (the closest pose is
+ * written), or -EINVAL. */
 int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_rot,
            const vec3 hand_point, const struct ik_body *body, float *angles, float *miss);
 

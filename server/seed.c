@@ -54,8 +54,7 @@ static int parse_entry(json_t *entry, const char *file, size_t i, struct store_s
  * neutral posture the entries start from (NULL until it is made). */
 struct seeding {
     struct store *st;
-    const struct avatar *a;
-    const struct collide_body *body; /* of a */
+    const struct collide_body *body; /* the avatar and its solids */
     const struct inventory *inv;
     struct motion neutral;
     int have_neutral;
@@ -86,7 +85,7 @@ static int seed_entry(struct seeding *sd, json_t *entry, const char *file, size_
     if (rc == 0) {
         rc = store_sign_insert(sd->st, &sign, &id);
         if (rc == 0)
-            rc = store_motion_put(sd->st, id, 1, sd->a->id, sd->a->revision, &m);
+            rc = store_motion_put(sd->st, id, 1, sd->body->avatar->id, sd->body->avatar->revision, &m);
         if (rc < 0)
             snprintf(err, errlen, "%s: signs[%zu] (%s): cannot store it", file, i, sign.gloss);
         if (rc == 0 && !sd->have_neutral) {
@@ -170,7 +169,6 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
 
     if (rc < 0)
         return rc;
-    sd.a = &a;
     sd.inv = &inv;
     body = malloc(sizeof(*body));
     rc = body ? collide_init(&a, body) : -ENOMEM;

@@ -12,9 +12,8 @@
 #include "synth.h"
 
 /* Makes the motion of entry s on the avatar of `body` (from collide_init).
- * `neutral` (s->n triples,
- * radians) is the posture that bones the entry leaves alone keep; NULL
- * only for the neutral posture itself. On success *m owns its arrays
+ * `neutral` (s->n triples, radians) is the posture that bones the entry
+ * leaves alone keep; NULL only for the neutral posture itself. On success *m owns its arrays
  * (motion_free). On failure err names the field. Returns 0, -EINVAL,
  * -ERANGE or -ENOMEM. */
 int sign_motion(const struct store_sign *s, const struct inventory *inv, const struct collide_body *body,

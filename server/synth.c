@@ -74,7 +74,7 @@ struct synth {
     const struct avatar *a;
     const struct skel *s;
     struct desc_error *err;
-    struct body_grid *grid;      /* made when a phase has a contact */
+    struct body_grid *grid;      /* made with the first key state */
     unsigned char wraps[SKEL_MAX_BONES * 3]; /* 1: the angle has no range, go the short way */
     struct hand_skin skin[2];    /* by enum hand_side */
     struct collide_solids solids; /* the body as the pose being solved stands */
@@ -482,7 +482,7 @@ static int lean_to_reach(struct synth *sy, const struct placed *p, const vec3 ta
         skel_fk(sy->s, pose, g);
         collide_solids_pose(sy->cb, g, &sy->solids);
         rc = reach(sy, p, target, pose, miss);
-        if (rc == -ERANGE && *miss <= REACH_SLACK)
+        if (rc == -ERANGE && *miss <= REACH_SLACK) /* near enough: lean no further */
             rc = 0;
     }
     return rc;
