@@ -102,13 +102,12 @@ static void assert_joints_in_range(const struct motion *m, const char *what)
     }
 }
 
-/* 1 when bone b is a hand or one of its fingers (of the right one when
- * right_only). */
-static int hand_bone(int b, int right_only)
+/* 1 when bone b is a hand or one of its fingers. */
+static int hand_bone(int b)
 {
     const char *n = avatar.skel.bones[b].name;
 
-    return (strncmp(n, "right", 5) == 0 || (!right_only && strncmp(n, "left", 4) == 0)) &&
+    return (strncmp(n, "right", 5) == 0 || strncmp(n, "left", 4) == 0) &&
            (strstr(n, "Hand") || strstr(n, "Thumb") || strstr(n, "Index") ||
             strstr(n, "Middle") || strstr(n, "Ring") || strstr(n, "Little"));
 }
@@ -130,29 +129,6 @@ static void skinned(const mat4 *g, const vec3 *rest, uint32_t v, vec3 out)
     }
 }
 
-/* The smallest signed distance from the skin of the posed right hand (a
- * sample of its mesh vertices, skinned) to the body: about 0 when it
- * touches, negative when it is inside. */
-static float hand_to_body(const float *pose)
-{
-    const struct avatar_mesh *me = &avatar.mesh;
-    mat4 g[SKEL_MAX_BONES];
-    vec3 rest[SKEL_MAX_BONES];
-    float best = INFINITY;
-
-    skel_fk(&avatar.skel, pose, g);
-    skel_rest_positions(&avatar.skel, rest);
-    for (uint32_t v = 0; v < me->nverts; v += 17) {
-        vec3 p;
-
-        if (me->weights[4 * v] < 0.5f || !hand_bone(me->joints[4 * v], 1))
-            continue;
-        skinned(g, rest, v, p);
-        best = fminf(best, body_distance(&avatar, p));
-    }
-    return best;
-}
-
 /* Which limb's skin vertex v is, as the body must keep it out: LIMB_HAND
  * bound mostly to a hand or finger, LIMB_ARM to a forearm or to an upper
  * arm below its top half (the armpit and the shoulder, whose skin folds
@@ -168,7 +144,7 @@ static int limb_skin(uint32_t v, const vec3 *rest)
 
     if (me->weights[4 * v] < 0.5f)
         return 0;
-    if (hand_bone(b, 0))
+    if (hand_bone(b))
         return LIMB_HAND;
     if (strstr(n, "LowerArm"))
         return LIMB_ARM;
@@ -180,27 +156,48 @@ static int limb_skin(uint32_t v, const vec3 *rest)
                : 0;
 }
 
-/* How deep (negative, metres) the posed skin of `limb` goes into the
- * body's (the grid's signed distance: right within BODY_GRID_REACH of the
- * skin, which a limb crossing into the body passes on its way in). */
-static float limb_in_body(const float *pose, int limb)
+static float exact_distance(const vec3 p)
+{
+    return body_distance(&avatar, p);
+}
+
+/* The grid's signed distance: right within BODY_GRID_REACH of the skin,
+ * which a limb crossing into the body passes on its way in. */
+static float grid_distance(const vec3 p)
+{
+    return body_grid_distance(grid, p);
+}
+
+/* The smallest signed distance (metres, negative inside) from the posed
+ * skin of `limb` to the body's, by `dist`: every `every`th vertex, of the
+ * right side only when right_only. */
+static float skin_to_body(const float *pose, int limb, int right_only, uint32_t every,
+                          float (*dist)(const vec3 p))
 {
     const struct avatar_mesh *me = &avatar.mesh;
     mat4 g[SKEL_MAX_BONES];
     vec3 rest[SKEL_MAX_BONES];
-    float deepest = BODY_GRID_REACH;
+    float best = INFINITY;
 
     skel_fk(&avatar.skel, pose, g);
     skel_rest_positions(&avatar.skel, rest);
-    for (uint32_t v = 0; v < me->nverts; v++) {
+    for (uint32_t v = 0; v < me->nverts; v += every) {
         vec3 p;
 
-        if (limb_skin(v, rest) != limb)
+        if (limb_skin(v, rest) != limb ||
+            (right_only && strncmp(avatar.skel.bones[me->joints[4 * v]].name, "right", 5) != 0))
             continue;
         skinned(g, rest, v, p);
-        deepest = fminf(deepest, body_grid_distance(grid, p));
+        best = fminf(best, dist(p));
     }
-    return deepest;
+    return best;
+}
+
+/* The right hand's skin (a sample) to the body, exactly: about 0 when it
+ * touches. */
+static float hand_to_body(const float *pose)
+{
+    return skin_to_body(pose, LIMB_HAND, 1, 17, exact_distance);
 }
 
 /* How deep (metres) the left arm (the upper arm below the armpit, the
@@ -253,7 +250,8 @@ static int check_entry(json_t *entry)
     }
     for (int f = 0; f < m.nframes; f += ARM_EVERY) {
         const float *pose = &m.frames[(size_t)f * 3 * (size_t)m.nbones];
-        float arm = limb_in_body(pose, LIMB_ARM), hand = limb_in_body(pose, LIMB_HAND);
+        float arm = skin_to_body(pose, LIMB_ARM, 0, 1, grid_distance);
+        float hand = skin_to_body(pose, LIMB_HAND, 0, 1, grid_distance);
         float crossed = arms_crossed(pose);
 
         if (-arm * 1000.0f > ARM_SINK_MM || -hand * 1000.0f > CONTACT_MM || crossed * 1000.0f > CROSSED_MM) {
