@@ -20,7 +20,8 @@ APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlit
 APT_TEST  = libcmocka-dev chromium
 APT_BENCH = wrk nginx-light
 
-SRCS     = $(filter-out server/main.c,$(wildcard server/*.c))
+SRCS     = $(filter-out server/main.c,$(wildcard server/*.c server/*/*.c))
+HDRS     = $(wildcard server/*.h server/*/*.h)
 OBJS     = $(SRCS:server/%.c=build/obj/%.o)
 SAN_OBJS = $(SRCS:server/%.c=build/san/%.o)
 UNIT     = $(patsubst tests/unit/%.c,build/%,$(wildcard tests/unit/test_*.c))
@@ -65,10 +66,12 @@ tests/node_modules/.package-lock.json: tests/package.json tests/package-lock.jso
 	cd tests && npm ci --no-audit --no-fund
 	@touch $@
 
-build/obj/%.o: server/%.c $(wildcard server/*.h) | build/obj
+build/obj/%.o: server/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) -c $< -o $@
 
-build/san/%.o: server/%.c $(wildcard server/*.h) | build/san
+build/san/%.o: server/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -O1 $(SAN) $(PKG_CFLAGS) -c $< -o $@
 
 build/zhestd: server/main.c $(OBJS)
@@ -80,7 +83,7 @@ build/test_%: tests/unit/test_%.c $(SAN_OBJS)
 build/bench_%: tests/bench/bench_%.c $(OBJS)
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
 
-build/obj build/san var:
+var:
 	mkdir -p $@
 
 run: deps-build build/zhestd | var

@@ -7,17 +7,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "auth.h"
-#include "cache.h"
-#include "clip.h"
-#include "collide.h"
-#include "glb.h"
-#include "inv.h"
-#include "seed.h"
-#include "sequence.h"
-#include "sign.h"
-#include "store.h"
-#include "text.h"
+#include "store/auth.h"
+#include "net/cache.h"
+#include "store/clip.h"
+#include "engine/collide.h"
+#include "formats/glb.h"
+#include "notation/inv.h"
+#include "store/seed.h"
+#include "engine/sequence.h"
+#include "store/sign.h"
+#include "store/store.h"
+#include "notation/text.h"
 
 #define API_PREFIX "/api/v1/"
 #define MAX_AVATARS 16
@@ -30,8 +30,8 @@
 struct api_avatar {
     struct avatar avatar;
     struct collide_body collide;
-    struct http_blob *json;
-    struct http_blob *glb;
+    struct blob *json;
+    struct blob *glb;
 };
 
 struct api {
@@ -40,7 +40,7 @@ struct api {
     int navatars;
     struct api_avatar avatars[MAX_AVATARS];
     struct inventory inv;
-    struct http_blob *inventory; /* GET /api/v1/inventory */
+    struct blob *inventory; /* GET /api/v1/inventory */
     float koef;                  /* transition frames per metre (setting "koef") */
     int nclips;                  /* the recorded clips koef was estimated from */
     struct cache *cache;
@@ -116,7 +116,7 @@ static int avatar_blobs(struct api_avatar *aa)
     json_decref(j);
     if (!text)
         return -ENOMEM;
-    rc = http_blob_new(JSON_TYPE, text, strlen(text), HTTP_GZIP_BEST, &aa->json);
+    rc = blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_BEST, &aa->json);
     if (rc < 0) {
         free(text);
         return rc;
@@ -124,7 +124,7 @@ static int avatar_blobs(struct api_avatar *aa)
     rc = glb_write(&aa->avatar, &glb, &len);
     if (rc < 0)
         return rc;
-    rc = http_blob_new("model/gltf-binary", glb, len, HTTP_GZIP_BEST, &aa->glb);
+    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, &aa->glb);
     if (rc < 0)
         free(glb);
     return rc;
@@ -142,7 +142,7 @@ static int load_inventory(struct api *a, struct store *st, char *err, size_t err
     json_decref(doc);
     if (rc < 0)
         return rc;
-    rc = text ? http_blob_new(JSON_TYPE, text, strlen(text), HTTP_GZIP_BEST, &a->inventory)
+    rc = text ? blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_BEST, &a->inventory)
               : -ENOMEM;
     if (rc < 0)
         free(text);
@@ -217,9 +217,9 @@ void api_free(struct api *a)
     for (int i = 0; i < a->navatars; i++) {
         avatar_free(&a->avatars[i].avatar);
         if (a->avatars[i].json)
-            http_blob_unref(a->avatars[i].json);
+            blob_unref(a->avatars[i].json);
         if (a->avatars[i].glb)
-            http_blob_unref(a->avatars[i].glb);
+            blob_unref(a->avatars[i].glb);
     }
     /* The calling thread's connection; the workers' closed as they ended. */
     st = pthread_getspecific(a->conn_key);
@@ -228,7 +228,7 @@ void api_free(struct api *a)
     cache_free(a->cache);
     inv_free(&a->inv);
     if (a->inventory)
-        http_blob_unref(a->inventory);
+        blob_unref(a->inventory);
     free(a);
 }
 
@@ -252,9 +252,9 @@ static const struct api_avatar *find_avatar(const struct api *a, const char *id)
     return NULL;
 }
 
-static void reply_blob(struct http_reply *rep, struct http_blob *b, const char *type)
+static void reply_blob(struct http_reply *rep, struct blob *b, const char *type)
 {
-    http_blob_ref(b);
+    blob_ref(b);
     rep->status = 200;
     rep->blob = b;
     rep->content_type = type;
@@ -677,10 +677,10 @@ static void delete_sign(struct route_args *r)
 static void reply_cached_json(struct route_args *r, const char *key, json_t *json)
 {
     char *text = json ? json_dumps(json, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
-    struct http_blob *b = NULL;
+    struct blob *b = NULL;
 
     json_decref(json);
-    if (!text || http_blob_new(JSON_TYPE, text, strlen(text), HTTP_GZIP_QUICK, &b) < 0) {
+    if (!text || blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_QUICK, &b) < 0) {
         free(text);
         http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
         return;

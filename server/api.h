@@ -4,7 +4,7 @@
 #ifndef ZHEST_API_H
 #define ZHEST_API_H
 
-#include "http.h"
+#include "net/http.h"
 
 struct api;
 

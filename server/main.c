@@ -11,10 +11,10 @@
 #include <unistd.h>
 
 #include "api.h"
-#include "auth.h"
-#include "clip.h"
-#include "http.h"
-#include "store.h"
+#include "store/auth.h"
+#include "store/clip.h"
+#include "net/http.h"
+#include "store/store.h"
 
 #define EXIT_USAGE 2
 

@@ -1,5 +1,5 @@
 // The seed data (schema/seed/inventory.json, schema/seed/lexicon.json)
-// against the ids of server/phon.c and the rules of schema/NOTATION.md.
+// against the ids of server/notation/phon.c and the rules of schema/NOTATION.md.
 // Reads the files directly; no daemon. Every check below can fail: the
 // validator's own test at the end feeds it broken descriptions.
 import { test } from 'node:test';
@@ -12,7 +12,7 @@ const inventory = JSON.parse(read('schema/seed/inventory.json'));
 const lexicon = JSON.parse(read('schema/seed/lexicon.json'));
 const demos = JSON.parse(read('schema/seed/signs.json'));
 
-// --- server/phon.c: the id tables and the set names, in order -------------
+// --- server/notation/phon.c: the id tables and the set names, in order -------------
 function parsePhon(src) {
   const tables = {};
   for (const m of src.matchAll(/static const char \*const (\w+)\[\]\s*=\s*\{([^}]*)\};/g))
@@ -24,9 +24,9 @@ function parsePhon(src) {
   }
   return sets;
 }
-const phonSets = parsePhon(read('server/phon.c'));
+const phonSets = parsePhon(read('server/notation/phon.c'));
 const phon = Object.fromEntries(phonSets.map((s) => [s.name, s.ids]));
-const nsets = (read('server/phon.h').match(/enum phon_set \{([^}]*)\}/)[1].match(/PHON_\w+/g) || [])
+const nsets = (read('server/notation/phon.h').match(/enum phon_set \{([^}]*)\}/)[1].match(/PHON_\w+/g) || [])
   .filter((x) => x !== 'PHON_NSETS').length;
 
 const CYRILLIC = /[\u0400-\u04FF]/;

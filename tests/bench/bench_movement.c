@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <time.h>
 
-#include "movement.h"
-#include "phon.h"
+#include "engine/movement.h"
+#include "notation/phon.h"
 
 #define SAMPLES 200000
 
@@ -19,7 +19,7 @@ static double now_ns(void)
 
 /* ns per sample over SAMPLES samples spread across the movement; the sum of
  * the samples goes to *sink so the calls are not optimised away. */
-static int bench(const struct movement *m, double *ns, float *sink)
+static int bench(const struct desc_movement *m, double *ns, float *sink)
 {
     vec3 p;
     double start = now_ns();
@@ -43,7 +43,7 @@ int main(void)
     printf("%-22s %10s %14s\n", "kind", "normal", "intermittent");
     for (int i = 0; i < MOVE_N + PATH_N; i++) {
         int dir = i < MOVE_N;
-        struct movement m = {dir ? i : -1, dir ? -1 : i - MOVE_N, 0.2f, 2, SPEED_NORMAL};
+        struct desc_movement m = {dir ? i : -1, dir ? -1 : i - MOVE_N, 0.2f, 2, SPEED_NORMAL};
         double normal, inter;
 
         if (bench(&m, &normal, &sink))

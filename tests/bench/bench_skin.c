@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "avatar.h"
+#include "model/avatar.h"
 
 static double now_us(void)
 {
@@ -24,12 +24,12 @@ static void pose(const struct skel *s, int frame, float *angles)
 
 /* v' = sum w G_i (v - rest_i), n' = sum w R_i n: the paper's formula with
  * translation-only bind matrices. */
-static void skin(const struct avatar_mesh *m, const mat4 *g, const vec3 *rest, float *pos, float *nrm)
+static void skin(const struct mesh *m, const mat4 *g, const vec3 *rest, float *pos, float *nrm)
 {
     for (uint32_t i = 0; i < m->nverts; i++) {
         vec3 p = {0, 0, 0}, n = {0, 0, 0};
 
-        for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+        for (int j = 0; j < MESH_INFLUENCES; j++) {
             float w = m->weights[4 * i + j];
             int b = m->joints[4 * i + j];
             vec3 local, t;

@@ -7,11 +7,11 @@
 #include <string.h>
 #include <time.h>
 
-#include "collide.h"
-#include "desc.h"
-#include "inv.h"
-#include "sequence.h"
-#include "synth.h"
+#include "engine/collide.h"
+#include "notation/desc.h"
+#include "notation/inv.h"
+#include "engine/sequence.h"
+#include "engine/synth.h"
 
 #define MAX_SIGNS 256
 
@@ -51,7 +51,7 @@ int main(void)
         collide_init(&a, &cb) < 0 ||
         motion_from_keys(json_object_get(json_array_get(json_object_get(demo, "signs"), 0), "keys"),
                          &a.skel, NULL, a.mesh.nmorphs,
-                         (const char(*)[AVATAR_MORPH_NAME_MAX])a.mesh.morph_names, &neutral, err,
+                         (const char(*)[MESH_MORPH_NAME_MAX])a.mesh.morph_names, &neutral, err,
                          sizeof(err)) < 0) {
         fprintf(stderr, "bench_synth: cannot load the seed data (run from the repository root)\n");
         return 1;

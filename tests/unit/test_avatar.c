@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "avatar.h"
+#include "model/avatar.h"
 
 static struct avatar av;
 
@@ -42,14 +42,14 @@ static void skin(const float *angles, float *out)
 {
     mat4 g[SKEL_MAX_BONES];
     vec3 rest[SKEL_MAX_BONES];
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     assert_int_equal(skel_fk(&av.skel, angles, g), 0);
     skel_rest_positions(&av.skel, rest);
     for (uint32_t i = 0; i < m->nverts; i++) {
         vec3 p = {0, 0, 0};
 
-        for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+        for (int j = 0; j < MESH_INFLUENCES; j++) {
             float w = m->weights[4 * i + j];
             int b = m->joints[4 * i + j];
             vec3 local, moved;
@@ -75,7 +75,7 @@ static void test_identity(void **state)
 static void test_deterministic(void **state)
 {
     struct avatar b;
-    const struct avatar_mesh *x = &av.mesh, *y = &b.mesh;
+    const struct mesh *x = &av.mesh, *y = &b.mesh;
     size_t n = x->nverts;
 
     (void)state;
@@ -90,7 +90,7 @@ static void test_deterministic(void **state)
     assert_memory_equal(x->joints, y->joints, 4 * n);
     assert_memory_equal(x->weights, y->weights, 4 * n * sizeof(float));
     assert_memory_equal(x->idx, y->idx, 3 * (size_t)x->ntris * sizeof(uint32_t));
-    assert_memory_equal(x->morph_names, y->morph_names, (size_t)x->nmorphs * AVATAR_MORPH_NAME_MAX);
+    assert_memory_equal(x->morph_names, y->morph_names, (size_t)x->nmorphs * MESH_MORPH_NAME_MAX);
     assert_memory_equal(x->morph_pos, y->morph_pos, (size_t)x->nmorphs * 3 * n * sizeof(float));
     assert_memory_equal(av.capsule_radius, b.capsule_radius, sizeof(av.capsule_radius));
     avatar_free(&b);
@@ -112,7 +112,7 @@ static void test_free_zeroes(void **state)
 
 static void test_counts_and_indices(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     (void)state;
     assert_true(m->ntris >= 10000);
@@ -123,7 +123,7 @@ static void test_counts_and_indices(void **state)
 
 static void test_finite_and_uv(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     (void)state;
     for (uint32_t i = 0; i < 3 * m->nverts; i++) {
@@ -138,7 +138,7 @@ static void test_finite_and_uv(void **state)
     }
 }
 
-static void face_normal(const struct avatar_mesh *m, uint32_t t, vec3 out)
+static void face_normal(const struct mesh *m, uint32_t t, vec3 out)
 {
     const uint32_t *k = &m->idx[3 * t];
     vec3 e1, e2;
@@ -150,7 +150,7 @@ static void face_normal(const struct avatar_mesh *m, uint32_t t, vec3 out)
 
 static void test_no_degenerate_triangles(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     (void)state;
     for (uint32_t t = 0; t < m->ntris; t++) {
@@ -165,7 +165,7 @@ static void test_no_degenerate_triangles(void **state)
 
 static void test_normals_unit(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     (void)state;
     for (uint32_t i = 0; i < m->nverts; i++)
@@ -176,7 +176,7 @@ static void test_normals_unit(void **state)
  * smooth normals of its corners. */
 static void test_winding_consistent(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     uint32_t bad = 0;
 
     (void)state;
@@ -195,7 +195,7 @@ static void test_winding_consistent(void **state)
 /* Outward: normals point away from the body's vertical axis on the torso. */
 static void test_normals_outward(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     int spine = bone("spine");
     uint32_t n = 0, out = 0;
 
@@ -214,13 +214,13 @@ static void test_normals_outward(void **state)
 
 static void test_weights(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
 
     (void)state;
     for (uint32_t i = 0; i < m->nverts; i++) {
         float sum = 0;
 
-        for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+        for (int j = 0; j < MESH_INFLUENCES; j++) {
             float w = m->weights[4 * i + j];
 
             assert_true(isfinite(w) && w >= 0 && w <= 1);
@@ -238,7 +238,7 @@ static void test_weights(void **state)
 
 static void test_rest_skinning_is_identity(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     float *p = malloc(3 * sizeof(float) * m->nverts);
 
     (void)state;
@@ -269,13 +269,13 @@ struct slab {
     float min0, min1, rms0, rms1;
 };
 
-static bool in_slab(const struct avatar_mesh *m, uint32_t i, int pb, int cb, const vec3 origin, const vec3 axis,
+static bool in_slab(const struct mesh *m, uint32_t i, int pb, int cb, const vec3 origin, const vec3 axis,
                     float s, float half)
 {
     bool p = false, c = false;
     vec3 rel;
 
-    for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+    for (int j = 0; j < MESH_INFLUENCES; j++) {
         int b = m->joints[4 * i + j];
 
         if (m->weights[4 * i + j] == 0)
@@ -301,7 +301,7 @@ static float axis_distance(const float *p, const vec3 origin, const vec3 axis)
 /* Keeps the slab's outer skin only: caps of neighbouring parts tucked
  * inside a limb (the palm's dome in the forearm) are no cross-section.
  * Returns the new count. */
-static int outer_skin(const struct avatar_mesh *m, const vec3 origin, const vec3 axis, uint32_t *ids, int n)
+static int outer_skin(const struct mesh *m, const vec3 origin, const vec3 axis, uint32_t *ids, int n)
 {
     float far = 0;
     int k = 0;
@@ -333,7 +333,7 @@ static void slab_stats(const float *pos, const uint32_t *ids, int n, vec3 c, flo
 
 static void check_joint(const struct joint_check *jc)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     float angles[3 * SKEL_MAX_BONES] = {0};
     int pb = bone(jc->parent), cb = bone(jc->child);
     vec3 rest[SKEL_MAX_BONES];
@@ -425,7 +425,7 @@ static void test_fingers_apart(void **state)
 {
     static const char *names[] = {"leftIndexIntermediate", "leftMiddleIntermediate", "leftRingIntermediate",
                                   "leftLittleIntermediate"};
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     vec3 rest[SKEL_MAX_BONES];
 
     (void)state;
@@ -454,7 +454,7 @@ static void test_thumb_placement(void **state)
     mat4 g[SKEL_MAX_BONES];
     vec3 tip;
     int d = bone("leftThumbDistal"), meta = bone("leftThumbMetacarpal");
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     float zmax = -1;
 
     (void)state;
@@ -524,7 +524,7 @@ static const float *morph(const char *name)
 /* Every morph moves something, only on the face, and by a sensible amount. */
 static void test_morphs_local(void **state)
 {
-    const struct avatar_mesh *m = &av.mesh;
+    const struct mesh *m = &av.mesh;
     vec3 rest[SKEL_MAX_BONES];
     const float *eye;
 

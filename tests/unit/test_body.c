@@ -12,7 +12,7 @@
 #include <errno.h>
 #include <math.h>
 
-#include "body.h"
+#include "engine/body.h"
 
 static struct avatar avatar;
 static struct body_site sites[LEVEL_N][SIDE_N];

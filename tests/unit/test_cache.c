@@ -11,23 +11,23 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cache.h"
+#include "net/cache.h"
 
-static struct http_blob *blob_of(size_t len, char fill)
+static struct blob *blob_of(size_t len, char fill)
 {
     char *data = malloc(len);
-    struct http_blob *b = NULL;
+    struct blob *b = NULL;
 
     assert_non_null(data);
     memset(data, fill, len);
-    assert_int_equal(http_blob_new("text/plain", data, len, 0, &b), 0);
+    assert_int_equal(blob_new("text/plain", data, len, 0, &b), 0);
     return b;
 }
 
 static void test_hit_and_miss(void **state)
 {
     struct cache *c;
-    struct http_blob *b = blob_of(100, 'a'), *got;
+    struct blob *b = blob_of(100, 'a'), *got;
     struct cache_stats st;
 
     (void)state;
@@ -36,20 +36,20 @@ static void test_hit_and_miss(void **state)
     assert_int_equal(cache_put(c, "k", b), 0);
     got = cache_get(c, "k");
     assert_ptr_equal(got, b);
-    http_blob_unref(got);
+    blob_unref(got);
     cache_get_stats(c, &st);
     assert_int_equal(st.entries, 1);
     assert_int_equal(st.hits, 1);
     assert_int_equal(st.misses, 1);
     assert_true(st.bytes >= 100);
-    http_blob_unref(b);
+    blob_unref(b);
     cache_free(c);
 }
 
 static void test_replace(void **state)
 {
     struct cache *c;
-    struct http_blob *a = blob_of(10, 'a'), *b = blob_of(20, 'b'), *got;
+    struct blob *a = blob_of(10, 'a'), *b = blob_of(20, 'b'), *got;
     struct cache_stats st;
 
     (void)state;
@@ -58,11 +58,11 @@ static void test_replace(void **state)
     cache_put(c, "k", b);
     got = cache_get(c, "k");
     assert_ptr_equal(got, b);
-    http_blob_unref(got);
+    blob_unref(got);
     cache_get_stats(c, &st);
     assert_int_equal(st.entries, 1);
-    http_blob_unref(a);
-    http_blob_unref(b);
+    blob_unref(a);
+    blob_unref(b);
     cache_free(c);
 }
 
@@ -70,7 +70,7 @@ static void test_replace(void **state)
 static void test_lru_eviction(void **state)
 {
     struct cache *c;
-    struct http_blob *b[4], *got;
+    struct blob *b[4], *got;
     const char *keys[] = {"k0", "k1", "k2", "k3"};
     struct cache_stats st;
 
@@ -81,7 +81,7 @@ static void test_lru_eviction(void **state)
         cache_put(c, keys[i], b[i]);
     }
     got = cache_get(c, "k0"); /* k0 is now the most recent, k1 the oldest */
-    http_blob_unref(got);
+    blob_unref(got);
     b[3] = blob_of(1000, 'd');
     cache_put(c, "k3", b[3]);
     got = cache_get(c, "k1");
@@ -91,27 +91,27 @@ static void test_lru_eviction(void **state)
             continue;
         got = cache_get(c, keys[i]);
         assert_ptr_equal(got, b[i]);
-        http_blob_unref(got);
+        blob_unref(got);
     }
     cache_get_stats(c, &st);
     assert_int_equal(st.entries, 3);
     assert_int_equal(st.evictions, 1);
     assert_true(st.bytes <= 3 * 1000 + 3 * 200);
     for (int i = 0; i < 4; i++)
-        http_blob_unref(b[i]);
+        blob_unref(b[i]);
     cache_free(c);
 }
 
 static void test_too_big_is_not_kept(void **state)
 {
     struct cache *c;
-    struct http_blob *b = blob_of(5000, 'x');
+    struct blob *b = blob_of(5000, 'x');
 
     (void)state;
     assert_int_equal(cache_new(1000, &c), 0);
     assert_int_equal(cache_put(c, "big", b), 0);
     assert_null(cache_get(c, "big"));
-    http_blob_unref(b);
+    blob_unref(b);
     cache_free(c);
 }
 
@@ -119,18 +119,18 @@ static void test_too_big_is_not_kept(void **state)
 static void test_reference_outlives_eviction(void **state)
 {
     struct cache *c;
-    struct http_blob *a = blob_of(600, 'a'), *b = blob_of(600, 'b'), *held;
+    struct blob *a = blob_of(600, 'a'), *b = blob_of(600, 'b'), *held;
 
     (void)state;
     assert_int_equal(cache_new(1000, &c), 0);
     cache_put(c, "a", a);
-    http_blob_unref(a);
+    blob_unref(a);
     held = cache_get(c, "a");
     cache_put(c, "b", b); /* evicts a */
-    http_blob_unref(b);
+    blob_unref(b);
     assert_null(cache_get(c, "a"));
-    assert_int_equal(http_blob_size(held), 600);
-    http_blob_unref(held);
+    assert_int_equal(blob_size(held), 600);
+    blob_unref(held);
     cache_free(c);
 }
 

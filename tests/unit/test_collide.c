@@ -16,12 +16,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "body.h"
-#include "collide.h"
-#include "desc.h"
-#include "inv.h"
-#include "synth.h"
-#include "transition.h"
+#include "engine/body.h"
+#include "engine/collide.h"
+#include "notation/desc.h"
+#include "notation/inv.h"
+#include "engine/synth.h"
+#include "engine/transition.h"
 
 #define NCHAN (SKEL_MAX_BONES * 3)
 #define MAX_STATES 160

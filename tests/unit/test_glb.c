@@ -15,7 +15,7 @@
 
 #include <jansson.h>
 
-#include "glb.h"
+#include "formats/glb.h"
 
 #define NV 5
 #define NT 3
@@ -35,7 +35,7 @@ static uint32_t idx[3 * NT] = {0, 1, 2, 0, 2, 3, 0, 1, 4};
 static uint8_t joints[4 * NV] = {0, 0, 0, 0, 0, 2, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 2, 1, 7, 0};
 static float weights[4 * NV] = {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0,
                                 0.75f, 0.25f, 0, 0, 0.5f, 0.5f, 0, 0};
-static char morph_names[1][AVATAR_MORPH_NAME_MAX] = {"jawOpen"};
+static char morph_names[1][MESH_MORPH_NAME_MAX] = {"jawOpen"};
 static float morph_pos[3 * NV] = {0, 0, 0, 0, 0, 0, 0, 0.02f, 0, 0, 0, 0, 0, -0.05f, 0.02f};
 
 static void add_bone(struct skel *s, const char *name, int parent, float x, float y, float z)
@@ -60,7 +60,7 @@ static void make_avatar(struct avatar *a)
     add_bone(&a->skel, "spine", 0, 0, 0.2f, 0);
     add_bone(&a->skel, "leftUpperLeg", 0, 0.1f, -0.05f, 0);
     a->capsule_radius[1] = 0.12f;
-    a->mesh = (struct avatar_mesh){
+    a->mesh = (struct mesh){
         .nverts = NV, .ntris = NT, .pos = pos, .nrm = nrm, .uv = uv, .color = color, .idx = idx,
         .joints = joints, .weights = weights, .nmorphs = 1, .morph_names = morph_names,
         .morph_pos = morph_pos,

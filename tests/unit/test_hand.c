@@ -14,8 +14,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "hand.h"
-#include "rom.h"
+#include "engine/hand.h"
+#include "engine/rom.h"
 
 #define SLACK 1e-4f
 #define MIRROR_EPS 1e-4f
@@ -63,10 +63,10 @@ static int bone(int side, const char *name)
 /* Poses one hand of the rest skeleton; angles gets s->n triples. */
 static void pose(const int st[FINGER_N], int mutual, int thumb, int side, float *angles)
 {
-    struct hand_shape shape;
+    struct handshape shape;
 
     memset(angles, 0, sizeof(float) * 3 * (size_t)skel.n);
-    hand_shape_make(st, mutual, thumb, &shape);
+    handshape_make(st, mutual, thumb, &shape);
     assert_int_equal(hand_pose(&skel, side, &shape, angles), 0);
 }
 
@@ -283,10 +283,10 @@ static void test_rom_thumb_hinge(void **state)
 static void test_shape_make(void **state)
 {
     int st[FINGER_N] = {0, FSTATE_STRAIGHT_HORIZONTAL, FSTATE_BENT, FSTATE_HALF_BENT, 99};
-    struct hand_shape s;
+    struct handshape s;
 
     (void)state;
-    hand_shape_make(st, MUTUAL_SPREAD, THUMB_OUT, &s);
+    handshape_make(st, MUTUAL_SPREAD, THUMB_OUT, &s);
     assert_int_equal(s.mutual, MUTUAL_SPREAD);
     assert_int_equal(s.thumb, THUMB_OUT);
     assert_float_equal(s.flex[FINGER_INDEX][0], 88, 1e-5f);
@@ -298,7 +298,7 @@ static void test_shape_make(void **state)
     assert_float_equal(s.spread[FINGER_LITTLE], 0, 1e-5f);
     assert_float_equal(s.spread[FINGER_INDEX], 15, 1e-5f);
     assert_float_equal(s.spread[FINGER_RING], 5, 1e-5f);
-    hand_shape_make(st, MUTUAL_TOGETHER, THUMB_OUT, &s);
+    handshape_make(st, MUTUAL_TOGETHER, THUMB_OUT, &s);
     for (int f = 0; f < FINGER_N; f++)
         assert_float_equal(s.spread[f], 0, 1e-5f);
 }
@@ -340,9 +340,9 @@ static void test_pose_touches_only_fingers(void **state)
     for (int i = 0; i < 3 * skel.n; i++)
         angles[i] = 0.25f;
     {
-        struct hand_shape shape;
+        struct handshape shape;
 
-        hand_shape_make(st, MUTUAL_TOGETHER, THUMB_ACROSS, &shape);
+        handshape_make(st, MUTUAL_TOGETHER, THUMB_ACROSS, &shape);
         assert_int_equal(hand_pose(&skel, HAND_LEFT, &shape, angles), 0);
     }
     for (int b = 0; b < skel.n; b++) {
@@ -665,8 +665,8 @@ static void test_orientation(void **state)
                 mat4 r;
                 int rc;
 
-                hand_palm_axis(p, palm);
-                hand_direction_axis(d, fingers);
+                phon_palm_axis(p, palm);
+                phon_direction_axis(d, fingers);
                 rc = hand_orientation(side, palm, fingers, r);
                 if (fabsf(glm_vec3_dot(palm, fingers)) > 0.5f) {
                     assert_int_equal(rc, -EINVAL);
@@ -707,21 +707,21 @@ static void test_axes(void **state)
     vec3 v, away = {0, 0, 1}, self = {0, 0, -1}, left = {1, 0, 0}, down = {0, -1, 0}, zero = {0};
 
     (void)state;
-    hand_palm_axis(PALM_AWAY, v);
+    phon_palm_axis(PALM_AWAY, v);
     assert_vec3_near(v, away, 0);
-    hand_direction_axis(DIR_AWAY, v);
+    phon_direction_axis(DIR_AWAY, v);
     assert_vec3_near(v, away, 0);
-    hand_palm_axis(PALM_SELF, v);
+    phon_palm_axis(PALM_SELF, v);
     assert_vec3_near(v, self, 0);
-    hand_direction_axis(DIR_SELF, v);
+    phon_direction_axis(DIR_SELF, v);
     assert_vec3_near(v, self, 0);
-    hand_direction_axis(DIR_LEFT, v);
+    phon_direction_axis(DIR_LEFT, v);
     assert_vec3_near(v, left, 0);
-    hand_palm_axis(PALM_DOWN, v);
+    phon_palm_axis(PALM_DOWN, v);
     assert_vec3_near(v, down, 0);
-    hand_palm_axis(PALM_N, v);
+    phon_palm_axis(PALM_N, v);
     assert_vec3_near(v, zero, 0);
-    hand_direction_axis(-1, v);
+    phon_direction_axis(-1, v);
     assert_vec3_near(v, zero, 0);
 }
 
@@ -729,12 +729,12 @@ static void test_axes(void **state)
 static void test_pose_invalid(void **state)
 {
     struct skel broken = skel;
-    struct hand_shape shape;
+    struct handshape shape;
     float angles[3 * SKEL_MAX_BONES] = {0};
     int st[FINGER_N] = {0};
 
     (void)state;
-    hand_shape_make(st, MUTUAL_TOGETHER, THUMB_SIDE, &shape);
+    handshape_make(st, MUTUAL_TOGETHER, THUMB_SIDE, &shape);
     assert_int_equal(hand_pose(&skel, 2, &shape, angles), -EINVAL);
     strcpy(broken.bones[bone(HAND_RIGHT, "RingDistal")].name, "rightRingTip");
     assert_int_equal(hand_pose(&broken, HAND_RIGHT, &shape, angles), -EINVAL);

@@ -16,11 +16,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "body.h"
-#include "collide.h"
-#include "hand.h"
-#include "ik.h"
-#include "rom.h"
+#include "engine/body.h"
+#include "engine/collide.h"
+#include "engine/hand.h"
+#include "engine/ik.h"
+#include "engine/rom.h"
 
 #define POS_TOL 1e-3f  /* metres */
 #define ROT_TOL 3.0f   /* degrees */

@@ -12,7 +12,7 @@
 #include <errno.h>
 #include <math.h>
 
-#include "movement.h"
+#include "engine/movement.h"
 
 #define SIZE 0.2f
 #define N 400       /* samples of a trace */
@@ -21,25 +21,25 @@
 
 static const float hands[2] = {1.0f, -1.0f};
 
-static struct movement mv(int direction, int path, float size, int repeat, int speed)
+static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
-    return (struct movement){direction, path, size, repeat, speed};
+    return (struct desc_movement){direction, path, size, repeat, speed};
 }
 
 /* Kind i of all of them: the directions, then the paths. */
-static struct movement kind(int i, int repeat, int speed)
+static struct desc_movement kind(int i, int repeat, int speed)
 {
     return i < MOVE_N ? mv(i, -1, SIZE, repeat, speed) : mv(-1, i - MOVE_N, SIZE, repeat, speed);
 }
 
-static void at(const struct movement *m, float hand, float t, vec3 out)
+static void at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
     assert_int_equal(movement_at(m, hand, t, out), 0);
     assert_true(isfinite(out[0]) && isfinite(out[1]) && isfinite(out[2]));
 }
 
 /* n + 1 samples at t = i / n into p (the caller's, n + 1 long). */
-static void trace(const struct movement *m, float hand, int n, vec3 *p)
+static void trace(const struct desc_movement *m, float hand, int n, vec3 *p)
 {
     for (int i = 0; i <= n; i++)
         at(m, hand, (float)i / (float)n, p[i]);
@@ -58,7 +58,7 @@ static float step(vec3 *p, int i, int c)
 }
 
 /* The longest step between consecutive samples of a trace of n + 1. */
-static float max_step(const struct movement *m, float hand, int n, vec3 *p)
+static float max_step(const struct desc_movement *m, float hand, int n, vec3 *p)
 {
     float longest = 0;
 
@@ -148,7 +148,7 @@ static void test_all_start_at_zero(void **state)
         for (int r = 0; r < 3; r++)
             for (int s = 0; s < SPEED_N; s++)
                 for (int h = 0; h < 2; h++) {
-                    struct movement m = kind(i, repeats[r], s);
+                    struct desc_movement m = kind(i, repeats[r], s);
 
                     at(&m, hands[h], 0.0f, p);
                     assert_true(glm_vec3_norm(p) < 1e-6f);
@@ -186,7 +186,7 @@ static void test_directions_end_along_their_vector(void **state)
 
             for (int r = 0; r < 3; r++)
                 for (int s = 0; s < SPEED_N; s++) {
-                    struct movement m = mv(ends[e].dir, -1, SIZE, repeats[r], s);
+                    struct desc_movement m = mv(ends[e].dir, -1, SIZE, repeats[r], s);
                     vec3 p;
 
                     at(&m, hands[h], 1.0f, p);
@@ -202,7 +202,7 @@ static void test_directions_are_straight(void **state)
     (void)state;
     for (int e = 0; e < MOVE_N; e++)
         for (int h = 0; h < 2; h++) {
-            struct movement m = mv(ends[e].dir, -1, SIZE, 2, SPEED_NORMAL);
+            struct desc_movement m = mv(ends[e].dir, -1, SIZE, 2, SPEED_NORMAL);
             const float *w = h == 0 ? ends[e].right : ends[e].left;
             vec3 u = {w[0], w[1], w[2]}, p, off;
 
@@ -222,8 +222,8 @@ static void test_directions_are_straight(void **state)
  * hands in antiphase, one continuous cosine over its repetitions. */
 static void test_profiles(void **state)
 {
-    struct movement up = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
-    struct movement alt = mv(MOVE_ALTERNATE_UP_DOWN, -1, SIZE, 3, SPEED_NORMAL);
+    struct desc_movement up = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
+    struct desc_movement alt = mv(MOVE_ALTERNATE_UP_DOWN, -1, SIZE, 3, SPEED_NORMAL);
     vec3 p, q;
 
     (void)state;
@@ -248,7 +248,7 @@ static void test_closed(void **state)
 {
     (void)state;
     for (int i = 0; i < NKINDS; i++) {
-        struct movement m = kind(i, 3, SPEED_NORMAL);
+        struct desc_movement m = kind(i, 3, SPEED_NORMAL);
         int want = i == MOVE_N + PATH_CIRCLE_CW || i == MOVE_N + PATH_CIRCLE_CCW ||
                    i == MOVE_N + PATH_RHOMBUS;
 
@@ -258,7 +258,7 @@ static void test_closed(void **state)
         for (int r = 1; r <= 3; r++)
             for (int s = 0; s < SPEED_N; s++)
                 for (int h = 0; h < 2; h++) {
-                    struct movement c = kind(i, r, s);
+                    struct desc_movement c = kind(i, r, s);
                     vec3 p;
 
                     at(&c, hands[h], 1.0f, p);
@@ -275,7 +275,7 @@ static void test_circle_radius(void **state)
     (void)state;
     for (int path = PATH_CIRCLE_CW; path <= PATH_CIRCLE_CCW; path++)
         for (int h = 0; h < 2; h++) {
-            struct movement m = mv(-1, path, SIZE, 2, SPEED_NORMAL);
+            struct desc_movement m = mv(-1, path, SIZE, 2, SPEED_NORMAL);
             vec3 centre = {0, -SIZE / 2, 0};
             float lo = 1, hi = -1;
 
@@ -302,8 +302,8 @@ static void test_circle_winding(void **state)
     (void)state;
     glm_vec3_cross(forward, up, right);
     for (int h = 0; h < 2; h++) {
-        struct movement cw = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_NORMAL);
-        struct movement ccw = mv(-1, PATH_CIRCLE_CCW, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement cw = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement ccw = mv(-1, PATH_CIRCLE_CCW, SIZE, 1, SPEED_NORMAL);
         float a_cw, a_ccw;
 
         trace(&cw, hands[h], N, p);
@@ -316,7 +316,7 @@ static void test_circle_winding(void **state)
     }
     /* and the right hand's cw circle sets off to the viewer's right */
     {
-        struct movement cw = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement cw = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_NORMAL);
         vec3 q;
 
         at(&cw, 1, 0.1f, q);
@@ -343,7 +343,7 @@ static void test_semicircles(void **state)
     (void)state;
     for (int b = 0; b < 4; b++)
         for (int h = 0; h < 2; h++) {
-            struct movement m = mv(-1, bulges[b].path, SIZE, 1, SPEED_NORMAL);
+            struct desc_movement m = mv(-1, bulges[b].path, SIZE, 1, SPEED_NORMAL);
             vec3 mid = {hands[h] * SIZE / 2, 0, 0};
             int other = 3 - bulges[b].axis;
             float peak = 0;
@@ -385,7 +385,7 @@ static void test_rhombus(void **state)
 
     (void)state;
     for (int h = 0; h < 2; h++) {
-        struct movement m = mv(-1, PATH_RHOMBUS, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement m = mv(-1, PATH_RHOMBUS, SIZE, 1, SPEED_NORMAL);
         vec3 corner[5] = {{0, 0, 0}, {hands[h] * r, -r, 0}, {0, -SIZE, 0}, {-hands[h] * r, -r, 0},
                           {0, 0, 0}};
         vec3 heading = {0, 0, 0}, first = {0, 0, 0}, d;
@@ -431,7 +431,7 @@ static void test_waves(void **state)
 
     (void)state;
     for (int w = 0; w < 2; w++) {
-        struct movement m = mv(-1, w ? PATH_WAVE_DEEP : PATH_WAVE_SHALLOW, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement m = mv(-1, w ? PATH_WAVE_DEEP : PATH_WAVE_SHALLOW, SIZE, 1, SPEED_NORMAL);
         int crossings = 0, last = 0;
 
         amp[w] = 0;
@@ -460,7 +460,7 @@ static void test_waves(void **state)
 static void test_curve(void **state)
 {
     static vec3 p[N + 1];
-    struct movement m = mv(-1, PATH_CURVE, SIZE, 1, SPEED_NORMAL);
+    struct desc_movement m = mv(-1, PATH_CURVE, SIZE, 1, SPEED_NORMAL);
 
     (void)state;
     for (int h = 0; h < 2; h++) {
@@ -482,7 +482,7 @@ static void test_curve(void **state)
 static void test_stepped(void **state)
 {
     static vec3 p[N + 1];
-    struct movement m = mv(-1, PATH_STEPPED, SIZE, 1, SPEED_NORMAL);
+    struct desc_movement m = mv(-1, PATH_STEPPED, SIZE, 1, SPEED_NORMAL);
     int landing[2];
 
     (void)state;
@@ -508,9 +508,9 @@ static void test_repetition(void **state)
 
     (void)state;
     for (int n = 1; n <= 6; n++) {
-        struct movement up = mv(MOVE_UP, -1, SIZE, n, SPEED_NORMAL);
-        struct movement semi = mv(-1, PATH_SEMICIRCLE_DOWN, SIZE, n, SPEED_NORMAL);
-        struct movement circ = mv(-1, PATH_CIRCLE_CW, SIZE, n, SPEED_NORMAL);
+        struct desc_movement up = mv(MOVE_UP, -1, SIZE, n, SPEED_NORMAL);
+        struct desc_movement semi = mv(-1, PATH_SEMICIRCLE_DOWN, SIZE, n, SPEED_NORMAL);
+        struct desc_movement circ = mv(-1, PATH_CIRCLE_CW, SIZE, n, SPEED_NORMAL);
 
         trace(&up, 1, 3 * N, p);
         assert_int_equal(arrivals(p, 3 * N, top, 1e-3f * SIZE), n);
@@ -529,7 +529,7 @@ static void test_durations(void **state)
     (void)state;
     for (int i = 0; i < NKINDS; i++)
         for (int r = 1; r <= 6; r++) {
-            struct movement m = kind(i, r, SPEED_NORMAL);
+            struct desc_movement m = kind(i, r, SPEED_NORMAL);
             float normal = movement_duration(&m);
             int legs = movement_closed(&m) ? 1 : 2 * r - 1;
 
@@ -552,10 +552,10 @@ static void test_durations(void **state)
 /* From a hand speed of 0.4 m/s along the path, at least 0.3 s a repetition. */
 static void test_duration_from_path_length(void **state)
 {
-    struct movement line = mv(MOVE_RIGHT, -1, 0.4f, 1, SPEED_NORMAL);
-    struct movement circ = mv(-1, PATH_CIRCLE_CCW, 0.2f, 1, SPEED_NORMAL);
-    struct movement semi = mv(-1, PATH_SEMICIRCLE_UP, 0.2f, 1, SPEED_NORMAL);
-    struct movement tiny = mv(MOVE_UP, -1, 0.05f, 2, SPEED_NORMAL);
+    struct desc_movement line = mv(MOVE_RIGHT, -1, 0.4f, 1, SPEED_NORMAL);
+    struct desc_movement circ = mv(-1, PATH_CIRCLE_CCW, 0.2f, 1, SPEED_NORMAL);
+    struct desc_movement semi = mv(-1, PATH_SEMICIRCLE_UP, 0.2f, 1, SPEED_NORMAL);
+    struct desc_movement tiny = mv(MOVE_UP, -1, 0.05f, 2, SPEED_NORMAL);
 
     (void)state;
     assert_float_equal(movement_duration(&line), 1.0f, 1e-5f);
@@ -571,8 +571,8 @@ static void test_duration_from_path_length(void **state)
 static void test_intermittent(void **state)
 {
     static vec3 p[1000 + 1];
-    struct movement m = mv(MOVE_RIGHT, -1, 0.3f, 1, SPEED_INTERMITTENT);
-    struct movement circ = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_INTERMITTENT);
+    struct desc_movement m = mv(MOVE_RIGHT, -1, 0.3f, 1, SPEED_INTERMITTENT);
+    struct desc_movement circ = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_INTERMITTENT);
     float dur = movement_duration(&m);
     int min_len = (int)(0.1f / dur * 1000), hold[2];
 
@@ -616,7 +616,7 @@ static void test_continuity(void **state)
     for (int i = 0; i < NKINDS; i++)
         for (int s = 0; s < SPEED_N; s++)
             for (int h = 0; h < 2; h++) {
-                struct movement m = kind(i, 1, s);
+                struct desc_movement m = kind(i, 1, s);
 
                 assert_true(max_step(&m, hands[h], 200, p) < SIZE / 10);
                 for (int r = 0; r < 2; r++) {
@@ -636,7 +636,7 @@ static void test_peak_speed(void **state)
 
     (void)state;
     for (int i = 0; i < NKINDS; i++) {
-        struct movement m = kind(i, 1, SPEED_NORMAL);
+        struct desc_movement m = kind(i, 1, SPEED_NORMAL);
         float peak = max_step(&m, 1, 1000, p) / (movement_duration(&m) / 1000);
 
         assert_true(peak > 0.4f && peak < 1.2f);
@@ -652,7 +652,7 @@ static void test_mirror(void **state)
         int vertical = i == MOVE_TOGETHER_V || i == MOVE_APART_V || i == MOVE_ALTERNATE_UP_DOWN;
 
         for (int s = 0; s < SPEED_N; s++) {
-            struct movement m = kind(i, 2, s);
+            struct desc_movement m = kind(i, 2, s);
 
             for (int k = 0; k <= 50; k++) {
                 vec3 r, l;
@@ -677,7 +677,7 @@ static void test_finite_and_bounded(void **state)
     for (int i = 0; i < NKINDS; i++)
         for (int z = 0; z < 2; z++)
             for (int s = 0; s < SPEED_N; s++) {
-                struct movement m = kind(i, 6, s);
+                struct desc_movement m = kind(i, 6, s);
 
                 m.size = sizes[z];
                 assert_true(isfinite(movement_duration(&m)) && movement_duration(&m) > 0);
@@ -690,7 +690,7 @@ static void test_finite_and_bounded(void **state)
             }
 }
 
-static void assert_refused(struct movement m, float hand, float t)
+static void assert_refused(struct desc_movement m, float hand, float t)
 {
     vec3 out = {42, 42, 42};
 
@@ -700,8 +700,8 @@ static void assert_refused(struct movement m, float hand, float t)
 
 static void test_einval(void **state)
 {
-    struct movement ok = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
-    struct movement bad[] = {
+    struct desc_movement ok = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
+    struct desc_movement bad[] = {
         mv(MOVE_UP, PATH_RHOMBUS, SIZE, 1, SPEED_NORMAL),
         mv(-1, -1, SIZE, 1, SPEED_NORMAL),
         mv(MOVE_N, -1, SIZE, 1, SPEED_NORMAL),

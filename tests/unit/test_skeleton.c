@@ -14,7 +14,7 @@
 
 #include <jansson.h>
 
-#include "skeleton.h"
+#include "model/skeleton.h"
 
 #define VECTORS "tests/vectors/euler.json"
 #define EPS 1e-5f

@@ -15,11 +15,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "avatar.h"
-#include "motion.h"
-#include "seed.h"
-#include "store.h"
-#include "text.h"
+#include "model/avatar.h"
+#include "model/motion.h"
+#include "store/seed.h"
+#include "store/store.h"
+#include "notation/text.h"
 
 struct fixture {
     char dir[64];
@@ -86,7 +86,7 @@ static void test_avatar_round_trip(void **state)
 {
     struct fixture *f = *state;
     struct avatar a, b;
-    const struct avatar_mesh *m = &a.mesh;
+    const struct mesh *m = &a.mesh;
 
     assert_int_equal(avatar_generate(&a), 0);
     assert_int_equal(store_avatar_put(f->st, &a), 0);
@@ -300,7 +300,7 @@ static void test_motion_from_keys(void **state)
 {
     struct skel s;
     struct motion m;
-    char names[2][AVATAR_MORPH_NAME_MAX] = {"jawOpen", "browInnerUp"};
+    char names[2][MESH_MORPH_NAME_MAX] = {"jawOpen", "browInnerUp"};
     char err[128] = "";
     json_t *keys = json_loads("[{\"at\":0,\"pose\":{\"head\":[0,0,170]}},"
                               "{\"at\":1,\"pose\":{\"head\":[0,0,-170]},\"face\":{\"jawOpen\":1}}]",

@@ -16,13 +16,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "body.h"
-#include "collide.h"
-#include "hand.h"
-#include "desc.h"
-#include "inv.h"
-#include "rom.h"
-#include "synth.h"
+#include "engine/body.h"
+#include "engine/collide.h"
+#include "engine/hand.h"
+#include "notation/desc.h"
+#include "notation/inv.h"
+#include "engine/rom.h"
+#include "engine/synth.h"
 
 #define RANGE_SLACK 0.0175f /* 1 degree */
 #define CONTACT_MM 10.0f
@@ -116,10 +116,10 @@ static int hand_bone(int b)
  * global matrices g, rest the bones' rest positions. */
 static void skinned(const mat4 *g, const vec3 *rest, uint32_t v, vec3 out)
 {
-    const struct avatar_mesh *me = &avatar.mesh;
+    const struct mesh *me = &avatar.mesh;
 
     glm_vec3_zero(out);
-    for (int j = 0; j < AVATAR_INFLUENCES; j++) {
+    for (int j = 0; j < MESH_INFLUENCES; j++) {
         int b = me->joints[4 * v + j];
         vec3 local, t;
 
@@ -137,7 +137,7 @@ enum { LIMB_ARM = 1, LIMB_HAND };
 
 static int limb_skin(uint32_t v, const vec3 *rest)
 {
-    const struct avatar_mesh *me = &avatar.mesh;
+    const struct mesh *me = &avatar.mesh;
     const char *n = avatar.skel.bones[me->joints[4 * v]].name;
     int b = me->joints[4 * v];
     vec3 off;
@@ -174,7 +174,7 @@ static float grid_distance(const vec3 p)
 static float skin_to_body(const float *pose, int limb, int right_only, uint32_t every,
                           float (*dist)(const vec3 p))
 {
-    const struct avatar_mesh *me = &avatar.mesh;
+    const struct mesh *me = &avatar.mesh;
     mat4 g[SKEL_MAX_BONES];
     vec3 rest[SKEL_MAX_BONES];
     float best = INFINITY;
@@ -326,8 +326,8 @@ static void test_every_orientation(void **state)
             vec3 pv, fv;
             char what[64];
 
-            hand_palm_axis(p, pv);
-            hand_direction_axis(f, fv);
+            phon_palm_axis(p, pv);
+            phon_direction_axis(f, fv);
             if (fabsf(glm_vec3_dot(pv, fv)) > 0.5f)
                 continue;
             snprintf(what, sizeof(what), "palm %s, fingers %s", phon_id(PHON_PALM, p),

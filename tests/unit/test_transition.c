@@ -13,7 +13,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "transition.h"
+#include "engine/transition.h"
 
 #define EPS 1e-5f
 

@@ -1,0 +1,359 @@
+/* movement: the trajectory generators of paper §4.
+ *
+ * Frame: the signer's own (DESIGN §2): +X the signer's left, +Y up, +Z away
+ * from the body (the signer faces +Z), metres. Every shape below is written
+ * at unit size for the hand on the signer's right (hand = +1); movement_at
+ * scales it by `size` and, for hand = -1, negates X (the mirror image in the
+ * midsagittal plane), so a 'mirror' two-handed sign is the same call with
+ * the other hand's sign. The vertical two-handed directions
+ * (together_vertical, apart_vertical, alternate_up_down) negate Y as well:
+ * there the hands move opposite ways vertically, and hand = +1 (the right,
+ * dominant hand) is the one that goes down in together_vertical. Nothing
+ * else depends on the hand (Z never does). So left-handed signing is the
+ * right-handed call with X negated afterwards, not a swap of the signs,
+ * which would also swap the vertical roles.
+ *
+ * "Sideways" below is +X for hand = +1: the right hand travels towards the
+ * midline, the left hand (mirrored) likewise. Open kinds end `size` from
+ * where they started (the chord); closed kinds end where they started.
+ *
+ * Time is layered: t (0..1 of the whole movement) -> a leg (one traversal:
+ * a go or a return of an open kind; all the laps of a closed one) and the
+ * time within it -> the progress s along one traversal (the kind's profile,
+ * or three pieces with holds when intermittent) -> the point. */
+#include "engine/movement.h"
+
+#include <errno.h>
+#include <math.h>
+
+#define MOVE_SIZE_MIN 0.005f
+#define MOVE_SIZE_MAX 0.6f
+#define MOVE_REPEAT_MAX 6
+#define T_SLACK 1e-4f        /* rounding overshoot of t that is clamped, not refused */
+#define HAND_SPEED 0.4f      /* m/s along the path: an unhurried signing hand */
+#define MIN_STROKE_S 0.3f    /* no repetition is quicker than this, however small */
+#define HOLD_S 0.12f         /* an intermittent movement's hold between pieces */
+#define WAVE_CYCLES 2.0f     /* full sine oscillations over a wave's travel */
+#define STEPS 3              /* the stairs of a stepped movement */
+#define STEP_PAUSE 0.15f     /* the pause on each inner landing, fraction of the traversal */
+#define LENGTH_SAMPLES 64    /* chords summed for a path's length (corners fall on samples) */
+#define DIAG 0.70710678f     /* cos 45 deg */
+
+typedef float (*profile_fn)(float f);
+typedef void (*shape_fn)(float s, vec3 arg, vec3 out);
+
+/* One movement kind: what a direction or path id stands for. */
+struct kind {
+    shape_fn shape;     /* the point at progress s of one traversal, unit size, hand +1 */
+    vec3 arg;           /* the shape's parameter (see each shape) */
+    profile_fn profile; /* progress over the time of one traversal */
+    int closed;         /* ends where it started: repeats are laps, not returns */
+    int y_hand;         /* Y follows the hand too (vertical two-handed directions) */
+};
+
+/* Minimum jerk: the speed profile of a natural point-to-point reach, at
+ * rest at both ends so legs and pieces join without a jolt. The second half
+ * is taken from its mirror image, 1 - minjerk(1 - f): straight on, float
+ * rounding near 1 would make the hand tremble back and forth at the end. */
+static float minjerk(float f)
+{
+    float g = f > 0.5f ? 1.0f - f : f;
+    float h = g * g * g * (10.0f + g * (-15.0f + 6.0f * g));
+
+    return f > 0.5f ? 1.0f - h : h;
+}
+
+/* Half a cosine: strung leg after leg it is one continuous sine, for the
+ * alternating hands that swing rather than stop and start. */
+static float sine(float f)
+{
+    return 0.5f * (1.0f - cosf(GLM_PIf * f));
+}
+
+/* For shapes that pace themselves (stop at their own corners). */
+static float linear(float f)
+{
+    return f;
+}
+
+/* Which of n equal pieces separated by holds (each `hold` of the whole) the
+ * time f falls in, and the time within it: 0..1, held at 1 during the hold
+ * that follows the piece. (f = 1 falls in the last piece while hold > 0.) */
+static void split(float f, int n, float hold, int *piece, float *within)
+{
+    float len = (1.0f - (float)(n - 1) * hold) / (float)n;
+    int k = (int)(f / (len + hold));
+
+    *piece = k;
+    *within = glm_clamp((f - (float)k * (len + hold)) / len, 0.0f, 1.0f);
+}
+
+/* A straight stroke; arg: the unit direction. */
+static void straight(float s, vec3 arg, vec3 out)
+{
+    glm_vec3_scale(arg, s, out);
+}
+
+/* Half a circle whose diameter is the chord to (1, 0, 0); arg: the unit
+ * direction it bulges in (down, up, away, towards the body). */
+static void semicircle(float s, vec3 arg, vec3 out)
+{
+    vec3 chord = {0.5f * (1.0f - cosf(GLM_PIf * s)), 0.0f, 0.0f};
+
+    glm_vec3_copy(chord, out);
+    glm_vec3_muladds(arg, 0.5f * sinf(GLM_PIf * s), out);
+}
+
+/* A circle of diameter 1 in the frontal plane hanging from the start (its
+ * centre 0.5 below), starting at its top; arg[0] = +1 goes first towards +X,
+ * which is clockwise as seen by the viewer facing the signer (the viewer's
+ * right is the signer's left, +X), -1 counter-clockwise. */
+static void circle(float s, vec3 arg, vec3 out)
+{
+    float a = 2.0f * GLM_PIf * s;
+
+    out[0] = arg[0] * 0.5f * sinf(a);
+    out[1] = 0.5f * (cosf(a) - 1.0f);
+    out[2] = 0.0f;
+}
+
+/* A diamond in the frontal plane, vertical diagonal 1 hanging from the start
+ * (its top corner), then the +X corner, the bottom, the -X corner and back
+ * (clockwise as seen by the viewer); arg[0]: half the horizontal diagonal.
+ * Each edge starts and stops, so the corners stay sharp. */
+static void rhombus(float s, vec3 arg, vec3 out)
+{
+    vec3 corner[5] = {{0, 0, 0}, {arg[0], -0.5f, 0}, {0, -1, 0}, {-arg[0], -0.5f, 0}, {0, 0, 0}};
+    int e = (int)(4.0f * s);
+
+    if (e > 3)
+        e = 3;
+    glm_vec3_lerp(corner[e], corner[e + 1], minjerk(4.0f * s - (float)e), out);
+}
+
+/* Sideways travel of 1 with WAVE_CYCLES vertical sine oscillations, rising
+ * first; arg[0]: their amplitude. */
+static void wave(float s, vec3 arg, vec3 out)
+{
+    out[0] = s;
+    out[1] = arg[0] * sinf(2.0f * GLM_PIf * WAVE_CYCLES * s);
+    out[2] = 0.0f;
+}
+
+/* A quadratic Bezier to arg (the unit chord, sideways and up) through the
+ * control point level with the start: it sets off sideways and arrives
+ * moving up. */
+static void curve(float s, vec3 arg, vec3 out)
+{
+    float u = 1.0f - s;
+
+    out[0] = arg[0] * (1.0f - u * u); /* = s (2 - s), but monotone in float near the end */
+    out[1] = arg[1] * s * s;
+    out[2] = 0.0f;
+}
+
+/* A staircase of STEPS steps to arg (the unit chord, sideways and down):
+ * each step moves sideways, then drops, then pauses on its landing. */
+static void stepped(float s, vec3 arg, vec3 out)
+{
+    int k;
+    float g;
+
+    split(s, STEPS, STEP_PAUSE, &k, &g);
+    out[0] = arg[0] * ((float)k + minjerk(glm_clamp(2.0f * g, 0.0f, 1.0f))) / STEPS;
+    out[1] = arg[1] * ((float)k + minjerk(glm_clamp(2.0f * g - 1.0f, 0.0f, 1.0f))) / STEPS;
+    out[2] = 0.0f;
+}
+
+#define DIRECTION(x, y, z, profile, y_hand) {straight, {x, y, z}, profile, 0, y_hand}
+
+/* Unit vectors for the right hand; together/apart are towards/away from the
+ * midline (the right hand is on -X), together_vertical brings the right
+ * hand down and the left one up, apart_vertical and alternate_up_down send
+ * the right hand up and the left one down. */
+static const struct kind directions[MOVE_N] = {
+    [MOVE_LEFT] = DIRECTION(1, 0, 0, minjerk, 0),
+    [MOVE_RIGHT] = DIRECTION(-1, 0, 0, minjerk, 0),
+    [MOVE_UP] = DIRECTION(0, 1, 0, minjerk, 0),
+    [MOVE_DOWN] = DIRECTION(0, -1, 0, minjerk, 0),
+    [MOVE_UP_LEFT] = DIRECTION(DIAG, DIAG, 0, minjerk, 0),
+    [MOVE_UP_RIGHT] = DIRECTION(-DIAG, DIAG, 0, minjerk, 0),
+    [MOVE_DOWN_RIGHT] = DIRECTION(-DIAG, -DIAG, 0, minjerk, 0),
+    [MOVE_DOWN_LEFT] = DIRECTION(DIAG, -DIAG, 0, minjerk, 0),
+    [MOVE_TOGETHER_H] = DIRECTION(1, 0, 0, minjerk, 0),
+    [MOVE_APART_H] = DIRECTION(-1, 0, 0, minjerk, 0),
+    [MOVE_TOGETHER_V] = DIRECTION(0, -1, 0, minjerk, 1),
+    [MOVE_APART_V] = DIRECTION(0, 1, 0, minjerk, 1),
+    [MOVE_ALTERNATE_UP_DOWN] = DIRECTION(0, 1, 0, sine, 1),
+    [MOVE_SELF] = DIRECTION(0, 0, -1, minjerk, 0),
+    [MOVE_AWAY] = DIRECTION(0, 0, 1, minjerk, 0),
+};
+
+static const struct kind paths[PATH_N] = {
+    [PATH_SEMICIRCLE_DOWN] = {semicircle, {0, -1, 0}, minjerk, 0, 0},
+    [PATH_SEMICIRCLE_UP] = {semicircle, {0, 1, 0}, minjerk, 0, 0},
+    [PATH_SEMICIRCLE_AWAY] = {semicircle, {0, 0, 1}, minjerk, 0, 0},
+    [PATH_SEMICIRCLE_SELF] = {semicircle, {0, 0, -1}, minjerk, 0, 0},
+    [PATH_CIRCLE_CW] = {circle, {1, 0, 0}, minjerk, 1, 0},
+    [PATH_CIRCLE_CCW] = {circle, {-1, 0, 0}, minjerk, 1, 0},
+    [PATH_RHOMBUS] = {rhombus, {0.5f, 0, 0}, linear, 1, 0},
+    [PATH_WAVE_SHALLOW] = {wave, {0.15f, 0, 0}, minjerk, 0, 0},
+    [PATH_WAVE_DEEP] = {wave, {0.35f, 0, 0}, minjerk, 0, 0},
+    [PATH_CURVE] = {curve, {DIAG, DIAG, 0}, minjerk, 0, 0},
+    [PATH_STEPPED] = {stepped, {DIAG, -DIAG, 0}, linear, 0, 0},
+};
+
+/* How each speed stretches the movement and into how many pieces it
+ * breaks each traversal (holds of HOLD_S between them). */
+static const struct {
+    float factor;
+    int pieces;
+} speeds[SPEED_N] = {
+    [SPEED_NORMAL] = {1.0f, 1},
+    [SPEED_FAST] = {0.6f, 1},
+    [SPEED_SLOW] = {1.6f, 1},
+    [SPEED_INTERMITTENT] = {1.0f, 3},
+};
+
+/* The kind of a valid movement, copied out; -EINVAL names no field, the
+ * notation's validator does that. */
+static int movement_kind(const struct desc_movement *m, struct kind *k)
+{
+    if (!m || !(m->size >= MOVE_SIZE_MIN && m->size <= MOVE_SIZE_MAX) || m->repeat < 1 ||
+        m->repeat > MOVE_REPEAT_MAX || m->speed < 0 || m->speed >= SPEED_N)
+        return -EINVAL;
+    if (m->direction >= 0 && m->direction < MOVE_N && m->path == -1)
+        *k = directions[m->direction];
+    else if (m->path >= 0 && m->path < PATH_N && m->direction == -1)
+        *k = paths[m->path];
+    else
+        return -EINVAL;
+    return 0;
+}
+
+/* The shapes take a mutable arg (cglm's functions do), so hand them a copy. */
+static void kind_point(const struct kind *k, float s, vec3 out)
+{
+    vec3 arg = {k->arg[0], k->arg[1], k->arg[2]};
+
+    k->shape(s, arg, out);
+}
+
+/* The length of one traversal at unit size. */
+static float unit_length(const struct kind *k)
+{
+    vec3 prev, p;
+    float len = 0.0f;
+
+    kind_point(k, 0.0f, prev);
+    for (int i = 1; i <= LENGTH_SAMPLES; i++) {
+        kind_point(k, (float)i / LENGTH_SAMPLES, p);
+        len += glm_vec3_distance(prev, p);
+        glm_vec3_copy(p, prev);
+    }
+    return len;
+}
+
+/* Open kinds go and come back (2n - 1 legs); closed ones make their n laps
+ * in a single leg, so a circle keeps circling instead of stopping each lap. */
+static int legs(const struct kind *k, const struct desc_movement *m)
+{
+    return k->closed ? 1 : 2 * m->repeat - 1;
+}
+
+/* Seconds in motion: the path at HAND_SPEED per repetition, at least
+ * MIN_STROKE_S, times the repetitions and the speed's factor. */
+static float motion_time(const struct kind *k, const struct desc_movement *m)
+{
+    float stroke = fmaxf(MIN_STROKE_S, unit_length(k) * m->size / HAND_SPEED);
+
+    return stroke * (float)m->repeat * speeds[m->speed].factor;
+}
+
+/* Seconds held: HOLD_S between consecutive pieces of every leg. */
+static float hold_time(const struct kind *k, const struct desc_movement *m)
+{
+    return (float)(legs(k, m) * (speeds[m->speed].pieces - 1)) * HOLD_S;
+}
+
+/* One hold as a fraction of a leg: 0 when the speed has none (which
+ * spares measuring the path on every sample). */
+static float leg_hold(const struct kind *k, const struct desc_movement *m)
+{
+    float holds = hold_time(k, m);
+
+    if (holds == 0.0f)
+        return 0.0f;
+    return HOLD_S * (float)legs(k, m) / (motion_time(k, m) + holds);
+}
+
+/* Progress along one traversal at time f (0..1) of its leg: the kind's own
+ * profile, or pieces that each start and stop (whatever that profile) with
+ * holds between them. */
+static float leg_progress(const struct kind *k, int pieces, float hold, float f)
+{
+    int piece;
+    float within;
+
+    if (pieces == 1)
+        return k->profile(f);
+    split(f, pieces, hold, &piece, &within);
+    return ((float)piece + minjerk(within)) / (float)pieces;
+}
+
+/* Progress along one traversal at time t of the whole movement: returns run
+ * it backwards; laps wrap. */
+static float traversal_progress(const struct kind *k, const struct desc_movement *m, float t)
+{
+    int n = legs(k, m);
+    float w = t * (float)n;
+    int leg = (int)w < n - 1 ? (int)w : n - 1;
+    float s = leg_progress(k, speeds[m->speed].pieces, leg_hold(k, m), w - (float)leg);
+
+    if (k->closed) {
+        s *= (float)m->repeat;
+        return s - floorf(s);
+    }
+    return leg % 2 ? 1.0f - s : s;
+}
+
+int movement_check(const struct desc_movement *m)
+{
+    struct kind k;
+
+    return movement_kind(m, &k);
+}
+
+/* 0 for a movement movement_check refuses. */
+float movement_duration(const struct desc_movement *m)
+{
+    struct kind k;
+
+    if (movement_kind(m, &k))
+        return 0.0f;
+    return motion_time(&k, m) + hold_time(&k, m);
+}
+
+/* On error `out` is left as it was. */
+int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
+{
+    struct kind k;
+    vec3 p;
+
+    if (movement_kind(m, &k) || !out || !(hand == 1.0f || hand == -1.0f) ||
+        !(t >= -T_SLACK && t <= 1.0f + T_SLACK))
+        return -EINVAL;
+    kind_point(&k, traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f)), p);
+    glm_vec3_scale(p, m->size, p);
+    vec3 mirror = {hand, k.y_hand ? hand : 1.0f, 1.0f};
+    glm_vec3_mul(p, mirror, out);
+    return 0;
+}
+
+/* 0 for a movement movement_check refuses. */
+int movement_closed(const struct desc_movement *m)
+{
+    struct kind k;
+
+    return movement_kind(m, &k) ? 0 : k.closed;
+}

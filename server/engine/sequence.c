@@ -1,0 +1,200 @@
+#include "engine/sequence.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/synth.h"
+
+/* The growing sentence at MOTION_FPS. */
+struct sentence {
+    int nchan, nmorphs;
+    int nframes, cap;
+    float *frames;
+    float *morphs;
+    json_t *segments;
+};
+
+static int grow(struct sentence *st, int more)
+{
+    int cap = st->cap ? st->cap : 256;
+    float *f, *w;
+
+    if (st->nframes + more <= st->cap)
+        return 0;
+    while (cap < st->nframes + more)
+        cap *= 2;
+    f = realloc(st->frames, sizeof(float) * (size_t)cap * (size_t)st->nchan);
+    if (!f)
+        return -ENOMEM;
+    st->frames = f;
+    w = realloc(st->morphs, sizeof(float) * (size_t)cap * (size_t)(st->nmorphs ? st->nmorphs : 1));
+    if (!w)
+        return -ENOMEM;
+    st->morphs = w;
+    st->cap = cap;
+    return 0;
+}
+
+/* Appends n frames of angles (and morph weights; NULL for zeros). */
+static int append(struct sentence *st, const float *frames, const float *morphs, int n)
+{
+    int rc = grow(st, n);
+
+    if (rc < 0)
+        return rc;
+    memcpy(&st->frames[(size_t)st->nframes * (size_t)st->nchan], frames,
+           sizeof(float) * (size_t)n * (size_t)st->nchan);
+    if (morphs)
+        memcpy(&st->morphs[(size_t)st->nframes * (size_t)st->nmorphs], morphs,
+               sizeof(float) * (size_t)n * (size_t)st->nmorphs);
+    else
+        memset(&st->morphs[(size_t)st->nframes * (size_t)st->nmorphs], 0,
+               sizeof(float) * (size_t)n * (size_t)st->nmorphs);
+    st->nframes += n;
+    return 0;
+}
+
+static int add_segment(struct sentence *st, const struct seq_part *p, int start, int via)
+{
+    json_t *seg = p ? json_pack("{s:s, s:I, s:s, s:i, s:i}", "kind", p->kind, "sign",
+                                (json_int_t)p->sign, "gloss", p->gloss, "start", start, "end",
+                                st->nframes - 1)
+                    : json_pack("{s:s, s:i, s:i, s:i}", "kind", "transition", "start", start,
+                                "end", st->nframes - 1, "via", via);
+
+    if (seg && p && p->word >= 0)
+        json_object_set_new(seg, "word", json_integer(p->word));
+    return seg && json_array_append_new(st->segments, seg) == 0 ? 0 : -ENOMEM;
+}
+
+/* The transition from the last frame to `to` (angles, morph weights). */
+static int add_transition(struct sentence *st, const struct collide_body *cb, const struct skel *s,
+                          const float *to, const float *to_morphs, const struct seq_opts *o)
+{
+    const float *from = &st->frames[(size_t)(st->nframes - 1) * (size_t)st->nchan];
+    const float *from_m = &st->morphs[(size_t)(st->nframes - 1) * (size_t)st->nmorphs];
+    float *frames = NULL, *weights = NULL, zero[MOTION_MAX_MORPHS] = {0};
+    int n = 0, via = 0, start = st->nframes;
+    int rc = transition_plan(cb, s, from, to, o->koef, o->mode, &frames, &n, &via);
+
+    if (rc == 0 && n > 0) {
+        /* The face follows the same timing as the arms over the whole span. */
+        weights = malloc(sizeof(float) * (size_t)n * (size_t)(st->nmorphs ? st->nmorphs : 1));
+        rc = weights ? 0 : -ENOMEM;
+        if (rc == 0)
+            transition_fill(st->nmorphs, from_m, to_morphs ? to_morphs : zero, n + 1, o->mode,
+                            weights);
+        if (rc == 0)
+            rc = append(st, frames, weights, n);
+    }
+    if (rc == 0 && n > 0)
+        rc = add_segment(st, NULL, start, via);
+    free(frames);
+    free(weights);
+    return rc;
+}
+
+static int add_part(struct sentence *st, const struct seq_part *p)
+{
+    int start = st->nframes;
+    int rc = append(st, p->m->frames, p->m->morphs, p->m->nframes);
+
+    return rc < 0 ? rc : add_segment(st, p, start, 0);
+}
+
+/* Resamples the sentence by `factor` output frames per input frame, angles
+ * the short way round, and scales the segments' frame numbers to match. */
+static int resample(struct sentence *st, float factor, struct motion *out)
+{
+    int n = (int)lroundf((float)(st->nframes - 1) * factor) + 1;
+    json_t *seg;
+    size_t i;
+
+    out->frames = malloc(sizeof(float) * (size_t)n * (size_t)st->nchan);
+    out->morphs = malloc(sizeof(float) * (size_t)n * (size_t)(st->nmorphs ? st->nmorphs : 1));
+    if (!out->frames || !out->morphs)
+        return -ENOMEM;
+    for (int f = 0; f < n; f++) {
+        float x = fminf((float)f / factor, (float)(st->nframes - 1));
+        int a = (int)floorf(x), b = a + 1 < st->nframes ? a + 1 : a;
+
+        motion_lerp(st->nchan, &st->frames[(size_t)a * (size_t)st->nchan],
+                    &st->frames[(size_t)b * (size_t)st->nchan], x - (float)a, 1,
+                    &out->frames[(size_t)f * (size_t)st->nchan]);
+        motion_lerp(st->nmorphs, &st->morphs[(size_t)a * (size_t)st->nmorphs],
+                    &st->morphs[(size_t)b * (size_t)st->nmorphs], x - (float)a, 0,
+                    &out->morphs[(size_t)f * (size_t)st->nmorphs]);
+    }
+    out->nframes = n;
+    json_array_foreach(st->segments, i, seg) {
+        for (const char *const *k = (const char *const[]){"start", "end", NULL}; *k; k++) {
+            json_int_t v = json_integer_value(json_object_get(seg, *k));
+
+            json_object_set_new(seg, *k, json_integer(lroundf((float)v * factor)));
+        }
+    }
+    return 0;
+}
+
+int sequence_build(const struct collide_body *cb, const struct skel *s,
+                   const struct seq_part *posture, const struct seq_part *parts, int nparts,
+                   const struct seq_opts *o, struct motion *out, json_t **segments)
+{
+    struct sentence st = {.nchan = s->n * 3, .nmorphs = posture->m->nmorphs};
+    const float *neutral = posture->m->frames;
+    int rc = -EINVAL;
+
+    memset(out, 0, sizeof(*out));
+    if (nparts < 0 || nparts > SEQUENCE_MAX_PARTS || o->fps < 10 || o->fps > 60 ||
+        !(o->speed >= 0.25f && o->speed <= 4.0f) || st.nmorphs > MOTION_MAX_MORPHS)
+        return -EINVAL;
+    st.segments = json_array();
+    if (!st.segments)
+        return -ENOMEM;
+    rc = append(&st, neutral, NULL, 1);
+    if (rc == 0)
+        rc = add_segment(&st, posture, 0, 0);
+    for (int i = 0; rc == 0 && i < nparts; i++) {
+        if (parts[i].m->nbones != s->n || parts[i].m->nmorphs != st.nmorphs) {
+            rc = -EINVAL;
+            break;
+        }
+        rc = add_transition(&st, cb, s, parts[i].m->frames, parts[i].m->morphs, o);
+        if (rc == 0)
+            rc = add_part(&st, &parts[i]);
+    }
+    if (rc == 0)
+        rc = add_transition(&st, cb, s, neutral, NULL, o);
+    if (rc == 0) {
+        int start = st.nframes;
+
+        rc = append(&st, neutral, NULL, 1);
+        if (rc == 0)
+            rc = add_segment(&st, posture, start, 0);
+    }
+    if (rc == 0)
+        rc = resample(&st, (float)o->fps / ((float)MOTION_FPS * o->speed), out);
+    if (rc == 0) {
+        out->fps = o->fps;
+        out->nbones = s->n;
+        out->nmorphs = st.nmorphs;
+        out->morph_names = calloc((size_t)(st.nmorphs ? st.nmorphs : 1), sizeof(*out->morph_names));
+        rc = out->morph_names ? 0 : -ENOMEM;
+    }
+    if (rc == 0) {
+        if (st.nmorphs)
+            memcpy(out->morph_names, posture->m->morph_names, sizeof(*out->morph_names) * (size_t)st.nmorphs);
+        if (o->left_handed)
+            synth_mirror(s, out);
+        *segments = st.segments;
+        st.segments = NULL;
+    } else {
+        motion_free(out);
+    }
+    json_decref(st.segments);
+    free(st.frames);
+    free(st.morphs);
+    return rc;
+}

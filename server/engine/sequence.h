@@ -1,0 +1,44 @@
+/* sequence: a sentence as one motion (paper §5): the neutral posture, each
+ * sign's motion with a transition before it (formula 4, collision-free, see
+ * transition.h), and a transition back to the neutral posture; then the
+ * whole resampled to the requested frame rate and speed. */
+#ifndef ZHEST_SEQUENCE_H
+#define ZHEST_SEQUENCE_H
+
+#include <stdint.h>
+
+#include <jansson.h>
+
+#include "engine/collide.h"
+#include "model/motion.h"
+#include "engine/transition.h"
+
+#define SEQUENCE_MAX_PARTS 200
+
+/* One sign of the sentence. */
+struct seq_part {
+    const struct motion *m; /* on the sentence's avatar */
+    int64_t sign;
+    const char *gloss;
+    const char *kind;       /* "sign", or "letter" when fingerspelled */
+    int word;               /* index of the word of the text it renders, or -1 */
+};
+
+struct seq_opts {
+    int mode;        /* enum transition_mode */
+    float koef;      /* frames per metre */
+    int fps;         /* of the answer, 10..60 */
+    float speed;     /* 0.25..4 */
+    int left_handed; /* mirror the whole sentence */
+};
+
+/* Builds the sentence. `posture` is the neutral posture's motion (its
+ * first frame is used) with its id and gloss. On success *out owns its
+ * arrays (motion_free) and *segments is a new JSON array (the caller's
+ * reference) listing every posture, sign and transition with its frames.
+ * Returns 0, -EINVAL or -ENOMEM. */
+int sequence_build(const struct collide_body *cb, const struct skel *s,
+                   const struct seq_part *posture, const struct seq_part *parts, int nparts,
+                   const struct seq_opts *o, struct motion *out, json_t **segments);
+
+#endif

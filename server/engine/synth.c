@@ -1,0 +1,1057 @@
+#include "engine/synth.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/body.h"
+#include "engine/hand.h"
+#include "engine/collide.h"
+#include "engine/ik.h"
+#include "engine/movement.h"
+#include "engine/rom.h"
+
+#define HAND_SPEED 0.7f       /* m/s of the hand between two phases */
+#define MIN_BETWEEN 5         /* frames between two phases, at least */
+#define STATIC_HOLD 0.5f      /* s a phase without movement or hold is shown */
+#define END_HOLD 0.2f         /* s held at the end of a movement, at least */
+#define FACE_DISTANCE 0.07f   /* m in front of the face without contact */
+#define TORSO_DISTANCE 0.25f  /* m in front of the torso without contact */
+#define APART 0.09f           /* m between two hands that do not touch */
+#define REACH_SLACK 0.02f     /* m a target may be missed before it is refused */
+#define PULL_TRIES 3          /* times a target beyond reach is pulled towards the shoulder */
+#define LEAN_STEPS 4          /* shares of the trunk's ranges a contact out of reach tries */
+#define MAX_SECONDS 30.0f
+#define WRIST_CYCLE 0.45f     /* s per cycle of a wrist movement */
+
+/* Which point of the hand makes the contact or is placed: the palm's skin,
+ * the back, the index or little finger side, the heel of the hand, the
+ * middle of the hand, the tip of the finger furthest out, or the tip of one
+ * finger (TOUCH_TIP + enum phon_finger). */
+enum touch {
+    TOUCH_NEAREST,
+    TOUCH_PALM,
+    TOUCH_BACK,
+    TOUCH_RADIAL,
+    TOUCH_ULNAR,
+    TOUCH_HEEL,
+    TOUCH_CENTRE,
+    TOUCH_TIPS,
+    TOUCH_TIP,
+    TOUCH_N = TOUCH_TIP + FINGER_N
+};
+
+#define PALM_SKIN 0.018f  /* m from the hand bone to the skin of palm and back */
+#define EDGE_SKIN 0.012f  /* m from a knuckle to the skin of the hand's side */
+#define TIP_SKIN 0.007f   /* m from a finger bone's end to the skin of its tip */
+
+/* One hand of one phase, ready for IK. */
+struct placed {
+    int side;           /* enum hand_side */
+    struct desc_hand h; /* after mirroring and relations */
+    vec3 palm, fingers; /* world unit vectors */
+    int touch;          /* enum touch */
+    vec3 target;        /* world target of point */
+    vec3 point;         /* in the hand bone's frame */
+    vec3 normal;        /* the body's outward normal at the site */
+    mat4 rot;
+};
+
+#define CLEAR_TRIES 6       /* push-outs of a contact whose hand sinks into the body */
+#define CLEARANCE 0.01f     /* m between the body and a hand that does not touch it */
+#define WRIST_ROOM 0.02f    /* m more for a hand that nods or wags its wrist */
+#define SINK_ALLOWED 0.002f /* m a contact may press in or stay short of the skin */
+
+/* The skin of one hand: the vertices its bones carry most. */
+struct hand_skin {
+    uint32_t *verts;
+    int n;
+};
+
+struct synth {
+    const struct desc *d;
+    const struct collide_body *cb;
+    const struct avatar *a;
+    const struct skel *s;
+    struct desc_error *err;
+    struct body_grid *grid;      /* made with the first key state */
+    unsigned char wraps[SKEL_MAX_BONES * 3]; /* 1: the angle has no range, go the short way */
+    struct hand_skin skin[2];    /* by enum hand_side */
+    struct collide_solids solids; /* the body as the pose being solved stands */
+    struct ik_body arm_body[2];   /* by enum hand_side: what each arm keeps out of, the solids */
+    vec3 rest[SKEL_MAX_BONES];
+    int nchan;
+    int nframes, cap;
+    float *frames; /* cap * nchan */
+    float *morphs; /* cap * nmorphs */
+    int nmorphs;
+};
+
+/* --- frames --- */
+
+static float *frame_add(struct synth *sy)
+{
+    if (sy->nframes == sy->cap) {
+        int cap = sy->cap ? 2 * sy->cap : 64;
+        float *f = realloc(sy->frames, sizeof(float) * (size_t)cap * (size_t)sy->nchan);
+        float *w;
+
+        if (!f)
+            return NULL;
+        sy->frames = f;
+        w = realloc(sy->morphs, sizeof(float) * (size_t)cap * (size_t)(sy->nmorphs ? sy->nmorphs : 1));
+        if (!w)
+            return NULL;
+        sy->morphs = w;
+        sy->cap = cap;
+    }
+    return &sy->frames[(size_t)sy->nframes++ * (size_t)sy->nchan];
+}
+
+static int push(struct synth *sy, const float *pose, const float *face)
+{
+    float *f = frame_add(sy);
+
+    if (!f)
+        return -ENOMEM;
+    memcpy(f, pose, sizeof(float) * (size_t)sy->nchan);
+    memcpy(&sy->morphs[(size_t)(sy->nframes - 1) * (size_t)sy->nmorphs], face,
+           sizeof(float) * (size_t)sy->nmorphs);
+    return 0;
+}
+
+static float ease(float t)
+{
+    return 0.5f - 0.5f * cosf(GLM_PIf * t);
+}
+
+/* Eases from the last frame to (pose, face) over k frames, the last of
+ * which is (pose, face). */
+static int push_between(struct synth *sy, const float *pose, const float *face, int k, float *tmp,
+                        float *tmpface)
+{
+    float last[SKEL_MAX_BONES * 3], flast[MOTION_MAX_MORPHS];
+
+    memcpy(last, &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan],
+           sizeof(float) * (size_t)sy->nchan);
+    memcpy(flast, &sy->morphs[(size_t)(sy->nframes - 1) * (size_t)sy->nmorphs],
+           sizeof(float) * (size_t)sy->nmorphs);
+    for (int i = 1; i <= k; i++) {
+        float t = ease((float)i / (float)k);
+        int rc;
+
+        /* A joint with a range goes straight between two angles inside it
+         * (so it stays inside); one without goes the short way round. */
+        for (int c = 0; c < sy->nchan; c++)
+            motion_lerp(1, &last[c], &pose[c], t, sy->wraps[c], &tmp[c]);
+        motion_lerp(sy->nmorphs, flast, face, t, 0, tmpface);
+        rc = push(sy, tmp, tmpface);
+        if (rc < 0)
+            return rc;
+    }
+    return 0;
+}
+
+/* --- placing the hands --- */
+
+static int mirror_side(int side)
+{
+    return side == SIDE_LEFT ? SIDE_RIGHT : side == SIDE_RIGHT ? SIDE_LEFT : side;
+}
+
+static int mirror_axis(int axis, int left, int right)
+{
+    return axis == left ? right : axis == right ? left : axis;
+}
+
+/* The other hand when the phase leaves it out: the dominant's mirror image. */
+static void mirror_hand(const struct desc_hand *in, struct desc_hand *out)
+{
+    *out = *in;
+    out->palm = mirror_axis(in->palm, PALM_LEFT, PALM_RIGHT);
+    out->fingers = mirror_axis(in->fingers, DIR_LEFT, DIR_RIGHT);
+    out->side = mirror_side(in->side);
+}
+
+/* A two-handed relation: both palms (or finger directions), whether the
+ * hands touch, where, and whether they stack vertically. */
+struct relation {
+    int dom, other; /* enum phon_palm or phon_direction */
+    int touching;
+    int touch;      /* enum touch */
+    int vertical;   /* 1: the dominant above the other; 0: side by side */
+};
+
+static const struct relation palm_relations[PREL_N] = {
+    [PREL_FACING_HORIZONTAL] = {PALM_LEFT, PALM_RIGHT, 0, TOUCH_PALM, 0},
+    [PREL_UP_DOWN_STACKED] = {PALM_DOWN, PALM_UP, 0, TOUCH_PALM, 1},
+    [PREL_FACING_VERTICAL_PADS] = {PALM_LEFT, PALM_RIGHT, 1, TOUCH_TIPS, 0},
+    [PREL_UP_BACKS_TOUCHING] = {PALM_UP, PALM_UP, 1, TOUCH_BACK, 1},
+    [PREL_BOTH_SELF_APART] = {PALM_SELF, PALM_SELF, 0, TOUCH_CENTRE, 0},
+    [PREL_FACING_TOUCHING] = {PALM_LEFT, PALM_RIGHT, 1, TOUCH_PALM, 0},
+    [PREL_UP_DOWN_TOUCHING] = {PALM_DOWN, PALM_UP, 1, TOUCH_PALM, 1},
+    [PREL_DOWN_INDEX_SIDES] = {PALM_DOWN, PALM_DOWN, 1, TOUCH_RADIAL, 0},
+    [PREL_AWAY_INDEX_SIDES] = {PALM_AWAY, PALM_AWAY, 1, TOUCH_RADIAL, 0},
+};
+
+static const struct relation finger_relations[DREL_N] = {
+    [DREL_TOWARDS_H_TOUCHING] = {DIR_LEFT, DIR_RIGHT, 1, TOUCH_TIPS, 0},
+    [DREL_TOWARDS_H_APART] = {DIR_LEFT, DIR_RIGHT, 0, TOUCH_TIPS, 0},
+    [DREL_TOWARDS_V_APART] = {DIR_DOWN, DIR_UP, 0, TOUCH_TIPS, 1},
+    [DREL_TOWARDS_V_TOUCHING] = {DIR_DOWN, DIR_UP, 1, TOUCH_TIPS, 1},
+    [DREL_OPPOSITE_H_TOUCHING] = {DIR_RIGHT, DIR_LEFT, 1, TOUCH_HEEL, 0},
+    [DREL_OPPOSITE_H_APART] = {DIR_RIGHT, DIR_LEFT, 0, TOUCH_HEEL, 0},
+};
+
+/* The names of the finger bones that end at each fingertip. */
+static const char *const tip_bone[FINGER_N] = {"ThumbDistal", "IndexDistal", "MiddleDistal",
+                                               "RingDistal", "LittleDistal"};
+
+/* The skin at the tip of finger f, in the hand bone's frame (inv). */
+static void fingertip(const struct skel *s, const mat4 *g, const mat4 inv, const char *pre, int f,
+                      vec3 out)
+{
+    char name[SKEL_NAME_MAX];
+    vec3 a, e, dir;
+    int b;
+
+    snprintf(name, sizeof(name), "%s%s", pre, tip_bone[f]);
+    b = skel_find(s, name);
+    skel_bone_start(g, b, a);
+    skel_bone_end(s, g, b, e);
+    glm_vec3_sub(e, a, dir);
+    glm_vec3_normalize(dir);
+    glm_vec3_muladds(dir, TIP_SKIN, e);
+    glm_mat4_mulv3((vec4 *)inv, e, 1.0f, out);
+}
+
+/* The start of bone `bone` of this hand, in the hand bone's frame. */
+static void knuckle(const struct skel *s, const mat4 *g, const mat4 inv, const char *pre,
+                    const char *bone, vec3 out)
+{
+    char name[SKEL_NAME_MAX];
+    vec3 q;
+
+    snprintf(name, sizeof(name), "%s%s", pre, bone);
+    skel_bone_start(g, skel_find(s, name), q);
+    glm_mat4_mulv3((vec4 *)inv, q, 1.0f, out);
+}
+
+/* The point `touch` of a posed hand, in the hand bone's frame. */
+static void touch_point(const struct skel *s, const mat4 *g, int side, int touch, vec3 out)
+{
+    const char *pre = side == HAND_LEFT ? "left" : "right";
+    float fx = side == HAND_LEFT ? 1.0f : -1.0f; /* the finger axis is +-X */
+    char name[SKEL_NAME_MAX];
+    mat4 inv;
+
+    snprintf(name, sizeof(name), "%sHand", pre);
+    glm_mat4_inv((vec4 *)g[skel_find(s, name)], inv);
+    if (touch >= TOUCH_TIP) {
+        fingertip(s, g, inv, pre, touch - TOUCH_TIP, out);
+    } else if (touch == TOUCH_TIPS) {
+        /* The fingertip furthest out along the hand's axis. */
+        float best = -INFINITY;
+
+        for (int f = FINGER_INDEX; f < FINGER_N; f++) {
+            vec3 p;
+
+            fingertip(s, g, inv, pre, f, p);
+            if (fx * p[0] > best) {
+                best = fx * p[0];
+                glm_vec3_copy(p, out);
+            }
+        }
+    } else if (touch == TOUCH_RADIAL || touch == TOUCH_ULNAR) {
+        knuckle(s, g, inv, pre, touch == TOUCH_RADIAL ? "IndexProximal" : "LittleProximal", out);
+        out[2] += touch == TOUCH_RADIAL ? EDGE_SKIN : -EDGE_SKIN;
+    } else {
+        /* Palm, back, heel and centre lie on the hand's axis. */
+        out[0] = fx * (touch == TOUCH_HEEL ? 0.015f : 0.05f);
+        out[1] = touch == TOUCH_PALM || touch == TOUCH_HEEL ? -PALM_SKIN
+                 : touch == TOUCH_BACK                       ? PALM_SKIN
+                                                             : 0.0f;
+        out[2] = 0.0f;
+    }
+}
+
+/* For contact with the body: of the hand's skin points, the one nearest
+ * the body (furthest against the outward normal), so that the rest of the
+ * hand stays out of it. */
+static int nearest_touch(const struct skel *s, const mat4 *g, const struct placed *p,
+                         const vec3 normal)
+{
+    float best = INFINITY;
+    int touch = TOUCH_PALM;
+
+    for (int t = TOUCH_PALM; t < TOUCH_N; t++) {
+        vec3 local, world;
+        float d;
+
+        if (t == TOUCH_CENTRE || t == TOUCH_TIPS)
+            continue;
+        touch_point(s, g, p->side, t, local);
+        glm_mat4_mulv3((vec4 *)p->rot, local, 0.0f, world);
+        d = glm_vec3_dot(world, (float *)normal);
+        if (d < best - 1e-4f) {
+            best = d;
+            touch = t;
+        }
+    }
+    return touch;
+}
+
+static int is_face_level(int level)
+{
+    return level >= LEVEL_ABOVE_HEAD && level <= LEVEL_UNDER_CHIN;
+}
+
+/* The hands of phase p: mirrored or given, with the relations applied. */
+static int hands_of(struct synth *sy, int pi, struct placed out[2], int *nhands)
+{
+    const struct desc_phase *ph = &sy->d->phase[pi];
+    char field[DESC_FIELD_MAX];
+
+    *nhands = sy->d->hands;
+    memset(out, 0, sizeof(struct placed) * 2);
+    out[0].side = HAND_RIGHT;
+    out[0].h = ph->hand[0];
+    out[1].side = HAND_LEFT;
+    if (ph->other_given)
+        out[1].h = ph->hand[1];
+    else
+        mirror_hand(&ph->hand[0], &out[1].h);
+    for (int i = 0; i < 2; i++)
+        out[i].touch = out[i].h.contact ? TOUCH_NEAREST : TOUCH_CENTRE;
+    if (ph->relation >= 0) {
+        const struct relation *r = &palm_relations[ph->relation];
+
+        out[0].h.palm = r->dom;
+        out[1].h.palm = r->other;
+    }
+    if (ph->finger_relation >= 0) {
+        const struct relation *r = &finger_relations[ph->finger_relation];
+
+        out[0].h.fingers = r->dom;
+        out[1].h.fingers = r->other;
+    }
+    for (int i = 0; i < *nhands; i++) {
+        phon_palm_axis(out[i].h.palm, out[i].palm);
+        phon_direction_axis(out[i].h.fingers, out[i].fingers);
+        if (hand_orientation(out[i].side, out[i].palm, out[i].fingers, out[i].rot) < 0) {
+            snprintf(field, sizeof(field), "phases[%d].%s", pi,
+                     ph->relation >= 0 ? "relation" : "finger_relation");
+            return desc_fail(sy->err, field, "the palm would face the way the fingers point");
+        }
+    }
+    return 0;
+}
+
+/* The way a hand in the air is held off its site: along the normal at the
+ * face (beside the cheek, in front of the mouth), level at the torso,
+ * whose skin faces up over the collarbones and chest: "30 cm in front of
+ * the neck" is at the neck's height, not the chin's. */
+static void away_from(const struct body_site *site, int face, vec3 out)
+{
+    glm_vec3_copy((float *)site->normal, out);
+    if (face)
+        return;
+    out[1] = 0.0f;
+    if (glm_vec3_norm2(out) < 1e-6f)
+        glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, out);
+    glm_vec3_normalize(out);
+}
+
+/* Where each hand goes: on or in front of its body site; two hands at one
+ * site sit side by side (or one above the other), touching where a
+ * relation says so. */
+static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands, const mat4 *g)
+{
+    const struct desc_phase *ph = &sy->d->phase[pi];
+    const struct relation *r = ph->relation >= 0 ? &palm_relations[ph->relation]
+                               : ph->finger_relation >= 0 ? &finger_relations[ph->finger_relation]
+                                                          : NULL;
+    struct body_site site[2];
+    int shared = nhands == 2 && hp[0].h.level == hp[1].h.level && hp[0].h.side == hp[1].h.side;
+
+    for (int i = 0; i < nhands; i++) {
+        struct placed *p = &hp[i];
+        float dist = p->h.distance > 0 ? p->h.distance
+                     : is_face_level(p->h.level) ? FACE_DISTANCE : TORSO_DISTANCE;
+
+        if (body_site(sy->a, p->h.level, p->h.side, &site[i]) < 0)
+            return -EINVAL;
+        if (r && shared)
+            p->touch = r->touch;
+        else if (p->touch == TOUCH_NEAREST)
+            p->touch = nearest_touch(sy->s, g, p, site[i].normal);
+        touch_point(sy->s, g, p->side, p->touch, p->point);
+        glm_vec3_copy(site[i].point, p->target);
+        glm_vec3_copy(site[i].normal, p->normal);
+        if (!p->h.contact) {
+            vec3 out;
+
+            away_from(&site[i], is_face_level(p->h.level), out);
+            glm_vec3_muladds(out, dist, p->target);
+        }
+    }
+    if (shared) {
+        /* Side by side across the midline, or stacked; touching points meet. */
+        float gap = r && r->touching ? 0.0f : APART;
+        int axis = r && r->vertical ? 1 : 0;
+        float sign = axis == 1 ? 1.0f : -1.0f; /* the dominant (right) hand goes to -X or up */
+
+        hp[0].target[axis] += sign * gap / 2;
+        hp[1].target[axis] -= sign * gap / 2;
+    }
+    return 0;
+}
+
+/* The world position of the start of hand side's upper arm in pose. */
+static void shoulder_of(const struct skel *s, int side, const float *pose, vec3 out)
+{
+    mat4 g[SKEL_MAX_BONES];
+
+    skel_fk(s, pose, g);
+    skel_bone_start(g, skel_find(s, side == HAND_LEFT ? "leftUpperArm" : "rightUpperArm"), out);
+}
+
+/* Brings hand p's point to t, the arm kept out of the solids. A hand in
+ * the air whose target lies beyond the arm's reach stops short, towards
+ * the shoulder, as a signer's stretched arm does. Returns ik_arm's code;
+ * *miss the distance left. */
+static int reach(struct synth *sy, const struct placed *p, const vec3 target, float *pose, float *miss)
+{
+    vec3 t, sh, in;
+    int rc;
+
+    glm_vec3_copy((float *)target, t);
+    rc = ik_arm(sy->s, p->side, t, p->rot, p->point, &sy->arm_body[p->side], pose, miss);
+    for (int k = 0; rc == -ERANGE && !p->h.contact && k < PULL_TRIES && *miss > REACH_SLACK; k++) {
+        shoulder_of(sy->s, p->side, pose, sh);
+        glm_vec3_sub(sh, t, in);
+        glm_vec3_scale_as(in, fminf(*miss + 0.01f, glm_vec3_norm(in) * 0.5f), in);
+        glm_vec3_add(t, in, t);
+        rc = ik_arm(sy->s, p->side, t, p->rot, p->point, &sy->arm_body[p->side], pose, miss);
+    }
+    return rc;
+}
+
+/* The trunk bones a lean turns, each by the same share of its range. */
+static const char *const trunk_bones[] = {"spine", "chest", "upperChest"};
+
+/* Sets the trunk of pose to share t of its ranges: bent forward and
+ * turned (twist > 0: towards +y's limit); not sideways, which would swing
+ * the other arm out. */
+static void set_lean(const struct skel *s, float t, int twist, float *pose)
+{
+    for (size_t i = 0; i < sizeof(trunk_bones) / sizeof(trunk_bones[0]); i++) {
+        int b = skel_find(s, trunk_bones[i]);
+        vec3 lo, hi;
+
+        if (b < 0)
+            continue;
+        rom_range(s, b, lo, hi);
+        pose[3 * b + 0] = t * hi[0];
+        pose[3 * b + 1] = t * (twist > 0 ? hi[1] : lo[1]);
+    }
+}
+
+/* A contact beyond the arm's reach as the trunk stands (the right hand on
+ * the left thigh) is reached as a signer does: leaning, in LEAN_STEPS
+ * growing shares of the trunk's ranges, each time turned the way that
+ * brings the shoulder nearer the target. Returns as reach;
+ * the pose keeps the lean that reached, or the deepest tried. */
+static int lean_to_reach(struct synth *sy, const struct placed *p, const vec3 target, float *pose,
+                         float *miss)
+{
+    mat4 g[SKEL_MAX_BONES];
+    int rc = -ERANGE;
+
+    for (int k = 1; k <= LEAN_STEPS && rc == -ERANGE; k++) {
+        float t = (float)k / LEAN_STEPS, far[2];
+
+        for (int w = 0; w < 2; w++) {
+            vec3 sh;
+
+            set_lean(sy->s, t, w ? 1 : -1, pose);
+            shoulder_of(sy->s, p->side, pose, sh);
+            far[w] = glm_vec3_distance(sh, (float *)target);
+        }
+        set_lean(sy->s, t, far[1] < far[0] ? 1 : -1, pose);
+        skel_fk(sy->s, pose, g);
+        collide_solids_pose(sy->cb, g, &sy->solids);
+        rc = reach(sy, p, target, pose, miss);
+        if (rc == -ERANGE && *miss <= REACH_SLACK) /* near enough: lean no further */
+            rc = 0;
+    }
+    return rc;
+}
+
+/* Brings each hand's point to its target (plus disp), the arms kept out
+ * of the body as it stands in pose; a contact must be reached, the first
+ * hand's leaning the trunk when it has to. */
+static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands,
+                       const vec3 disp[2], float *pose)
+{
+    mat4 g[SKEL_MAX_BONES];
+
+    skel_fk(sy->s, pose, g);
+    collide_solids_pose(sy->cb, g, &sy->solids);
+    for (int i = 0; i < nhands; i++) {
+        vec3 t;
+        float miss = 0;
+        int rc;
+
+        if (i > 0) {
+            /* the second arm keeps out of the first as it now stands */
+            skel_fk(sy->s, pose, g);
+            collide_solids_add_hand(sy->cb, g, hp[0].side, &sy->solids); /* HAND_LEFT is 0 */
+        }
+        glm_vec3_add(hp[i].target, (float *)disp[i], t);
+        rc = reach(sy, &hp[i], t, pose, &miss);
+        /* the second hand's lean would move the first one */
+        if (rc == -ERANGE && miss > REACH_SLACK && hp[i].h.contact && i == 0)
+            rc = lean_to_reach(sy, &hp[i], t, pose, &miss);
+        if ((rc < 0 && rc != -ERANGE) || miss > REACH_SLACK) {
+            char field[DESC_FIELD_MAX];
+
+            snprintf(field, sizeof(field), "phases[%d].%s.location", pi, i ? "other" : "dominant");
+            return desc_fail(sy->err, field, "out of this avatar's reach (%.0f mm short)",
+                             miss * 1000.0f);
+        }
+    }
+    return 0;
+}
+
+/* Whether bone b belongs to hand `side`: the hand or one of its fingers. */
+static int hand_bone(const struct skel *s, int b, int side)
+{
+    const char *n = s->bones[b].name, *pre = side == HAND_LEFT ? "left" : "right";
+    size_t l = strlen(pre);
+
+    return strncmp(n, pre, l) == 0 &&
+           (strcmp(n + l, "Hand") == 0 || strstr(n, "Thumb") || strstr(n, "Index") ||
+            strstr(n, "Middle") || strstr(n, "Ring") || strstr(n, "Little"));
+}
+
+/* The grid of the body's skin and the hands' vertices, made once. */
+static int contact_tools(struct synth *sy)
+{
+    const struct mesh *m = &sy->a->mesh;
+    int rc;
+
+    if (sy->grid)
+        return 0;
+    rc = body_grid_new(sy->a, &sy->grid);
+    skel_rest_positions(sy->s, sy->rest);
+    for (int side = 0; rc == 0 && side < 2; side++) {
+        struct hand_skin *hs = &sy->skin[side];
+
+        hs->verts = malloc(sizeof(uint32_t) * m->nverts);
+        if (!hs->verts)
+            return -ENOMEM;
+        for (uint32_t v = 0; v < m->nverts; v++)
+            if (m->weights[4 * v] >= 0.5f && hand_bone(sy->s, m->joints[4 * v], side))
+                hs->verts[hs->n++] = v;
+    }
+    return rc;
+}
+
+/* How deep (negative) the posed hand's skin sinks into the body: its
+ * vertices skinned (linear blend, as the page does) against the body's. */
+static float hand_sink(const struct synth *sy, const struct placed *p, const float *pose)
+{
+    const struct mesh *m = &sy->a->mesh;
+    const struct hand_skin *hs = &sy->skin[p->side];
+    mat4 g[SKEL_MAX_BONES];
+    float deepest = BODY_GRID_REACH;
+
+    skel_fk(sy->s, pose, g);
+    for (int i = 0; i < hs->n; i++) {
+        uint32_t v = hs->verts[i];
+        vec3 world = {0, 0, 0};
+
+        for (int j = 0; j < MESH_INFLUENCES; j++) {
+            int b = m->joints[4 * v + j];
+            vec3 local, t;
+
+            glm_vec3_sub(&m->pos[3 * v], (float *)sy->rest[b], local);
+            glm_mat4_mulv3(g[b], local, 1.0f, t);
+            glm_vec3_muladds(t, m->weights[4 * v + j], world);
+        }
+        deepest = fminf(deepest, body_grid_distance(sy->grid, world));
+    }
+    return deepest;
+}
+
+/* A contact made by one point of the hand can leave another inside a
+ * curved body (fingers up at the chin go into the face), or the skin short
+ * of it: move the hand along the body's normal until its skin just touches.
+ * A hand in the air is moved out until it is clear of the body, with room
+ * for a nod or wag of the wrist. The arm's IK may answer a small move with
+ * a larger one (another elbow), so a step that overshoots halves the next,
+ * and the best pose tried is kept. */
+static int clear_hands(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
+{
+    const vec3 zero[2] = {{0, 0, 0}, {0, 0, 0}};
+    float kept[SKEL_MAX_BONES * 3];
+    int rc = contact_tools(sy);
+
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        float want = hp[i].h.contact ? 0.0f
+                     : CLEARANCE + (sy->d->phase[pi].wrist >= 0 ? WRIST_ROOM : 0.0f);
+        float step = 1.0f, last = 0.0f, best = INFINITY;
+        vec3 best_target;
+
+        glm_vec3_copy(hp[i].target, best_target);
+        for (int k = 0; rc == 0 && k <= CLEAR_TRIES; k++) {
+            float err = want - hand_sink(sy, &hp[i], pose);
+            float off = hp[i].h.contact ? fabsf(err) - SINK_ALLOWED : err; /* > 0: not there */
+
+            if (off < best) {
+                best = off;
+                glm_vec3_copy(hp[i].target, best_target);
+                memcpy(kept, pose, sizeof(float) * (size_t)sy->nchan);
+            }
+            if (off <= 0.0f || k == CLEAR_TRIES)
+                break;
+            if (k > 0 && (err > 0.0f) != (last > 0.0f))
+                step *= 0.5f;
+            last = err;
+            glm_vec3_muladds(hp[i].normal, step * err, hp[i].target);
+            rc = solve_hands(sy, pi, hp, nhands, zero, pose);
+        }
+        glm_vec3_copy(best_target, hp[i].target);
+        memcpy(pose, kept, sizeof(float) * (size_t)sy->nchan);
+    }
+    return rc;
+}
+
+/* What keep_out knows of each hand from the frames before: how far it was
+ * moved back (the next frame starts there: the skin under a moving hand
+ * changes little from frame to frame), and where it was last measured. */
+struct kept_out {
+    float lift[2];
+    float clear[2]; /* the hand's skin this far from the body's... */
+    vec3 at[2];     /* ...at this displacement; clear < 0: not measured */
+};
+
+/* A movement may carry the hand into the body (fingertips moving towards
+ * the mouth, a hand sliding over a curved chest): the frame's displacement
+ * is moved back along the site's normal until the skin is not pierced
+ * (a contact may press SINK_ALLOWED in). The hand keeps its orientation,
+ * so its skin moves as far as its displacement: no closer to the body than
+ * it was by more than that, which spares measuring a hand well clear. */
+static int keep_out(struct synth *sy, int pi, struct placed hp[2], int nhands, vec3 disp[2],
+                    struct kept_out *ko, float *pose)
+{
+    int rc = 0;
+
+    for (int i = 0; i < nhands; i++)
+        glm_vec3_muladds(hp[i].normal, ko->lift[i], disp[i]);
+    if (ko->lift[0] > 0.0f || ko->lift[1] > 0.0f)
+        rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        float floor = hp[i].h.contact ? -SINK_ALLOWED : 0.0f;
+
+        if (ko->clear[i] >= 0.0f && ko->clear[i] - glm_vec3_distance(disp[i], ko->at[i]) > floor)
+            continue;
+        for (int k = 0; rc == 0 && k < CLEAR_TRIES; k++) {
+            float sink = hand_sink(sy, &hp[i], pose), push = floor + SINK_ALLOWED / 2 - sink;
+
+            ko->clear[i] = sink;
+            glm_vec3_copy(disp[i], ko->at[i]);
+            if (sink >= floor)
+                break;
+            ko->lift[i] += push;
+            glm_vec3_muladds(hp[i].normal, push, disp[i]);
+            rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
+        }
+    }
+    return rc;
+}
+
+/* The key state of phase pi: fingers, then orientation and place by IK. */
+static int key_pose(struct synth *sy, int pi, const float *neutral, struct placed hp[2],
+                    int *nhands, float *pose)
+{
+    mat4 g[SKEL_MAX_BONES];
+    const vec3 zero[2] = {{0, 0, 0}, {0, 0, 0}};
+    int rc = hands_of(sy, pi, hp, nhands);
+
+    memcpy(pose, neutral, sizeof(float) * (size_t)sy->nchan);
+    for (int i = 0; rc == 0 && i < *nhands; i++)
+        rc = hand_pose(sy->s, hp[i].side, &hp[i].h.shape, pose);
+    if (rc < 0)
+        return rc;
+    skel_fk(sy->s, pose, g);
+    rc = targets_of(sy, pi, hp, *nhands, g);
+    if (rc == 0)
+        rc = solve_hands(sy, pi, hp, *nhands, zero, pose);
+    if (rc == 0)
+        rc = clear_hands(sy, pi, hp, *nhands, pose);
+    return rc;
+}
+
+/* --- movement, wrist, head, face --- */
+
+static float speed_factor(int speed)
+{
+    return speed == SPEED_FAST ? 0.6f : speed == SPEED_SLOW ? 1.6f : 1.0f;
+}
+
+/* The other hand's displacement for the symmetry of the sign. */
+static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t, vec3 out)
+{
+    float lag = 0.5f / (float)mv->repeat;
+
+    switch (sy->d->symmetry) {
+    case SYM_PARALLEL:
+        return movement_at(mv, 1.0f, t, out);
+    case SYM_ALTERNATE:
+        return movement_at(mv, -1.0f, glm_clamp(t - lag, 0.0f, 1.0f), out);
+    default:
+        return movement_at(mv, -1.0f, t, out);
+    }
+}
+
+/* Adds bone `name` of hand side's angle `axis` by `deg`, clamped. */
+static void nudge(const struct skel *s, float *pose, int side, const char *bone, int axis, float deg)
+{
+    char name[SKEL_NAME_MAX];
+    int b;
+
+    snprintf(name, sizeof(name), "%s%s", side == HAND_LEFT ? "left" : "right", bone);
+    b = skel_find(s, name);
+    if (b < 0)
+        return;
+    pose[3 * b + axis] += glm_rad(deg);
+    rom_clamp(s, b, &pose[3 * b]);
+}
+
+static void wrist_at(const struct skel *s, int wrist, int side, float cycles, float t, float *pose)
+{
+    float w = sinf(2.0f * GLM_PIf * cycles * t);
+    float mirror = side == HAND_LEFT ? -1.0f : 1.0f;
+
+    if (wrist == WRIST_TWIST)
+        nudge(s, pose, side, "LowerArm", 0, 35.0f * w);
+    else if (wrist == WRIST_NOD)
+        nudge(s, pose, side, "Hand", 2, mirror * 25.0f * w);
+    else if (wrist == WRIST_WAG)
+        nudge(s, pose, side, "Hand", 1, mirror * 15.0f * w);
+}
+
+static void head_at(const struct skel *s, int head, float t, float *pose)
+{
+    int b = skel_find(s, "head");
+    float w = sinf(2.0f * GLM_PIf * 2.0f * t), hold = sinf(GLM_PIf * t);
+
+    if (b < 0 || head == HEAD_NONE)
+        return;
+    if (head == HEAD_NOD)
+        pose[3 * b + 0] += glm_rad(10.0f) * fmaxf(w, 0.0f);
+    else if (head == HEAD_SHAKE)
+        pose[3 * b + 1] += glm_rad(14.0f) * w;
+    else
+        pose[3 * b + 2] += glm_rad(head == HEAD_TILT_LEFT ? -12.0f : 12.0f) * hold;
+    rom_clamp(s, b, &pose[3 * b]);
+}
+
+/* One morph's weight in the face of a phase. */
+struct face_morph {
+    int set, member;
+    const char *morph;
+    float weight;
+};
+
+static const struct face_morph face_table[] = {
+    {PHON_BROWS, BROWS_RAISED, "browInnerUp", 0.7f},
+    {PHON_BROWS, BROWS_RAISED, "browOuterUpLeft", 0.6f},
+    {PHON_BROWS, BROWS_RAISED, "browOuterUpRight", 0.6f},
+    {PHON_BROWS, BROWS_FROWN, "browDownLeft", 0.7f},
+    {PHON_BROWS, BROWS_FROWN, "browDownRight", 0.7f},
+    {PHON_EYES, EYES_WIDE, "eyeWideLeft", 0.6f},
+    {PHON_EYES, EYES_WIDE, "eyeWideRight", 0.6f},
+    {PHON_EYES, EYES_SQUINT, "eyeSquintLeft", 0.6f},
+    {PHON_EYES, EYES_SQUINT, "eyeSquintRight", 0.6f},
+    {PHON_EYES, EYES_CLOSED, "eyeBlinkLeft", 1.0f},
+    {PHON_EYES, EYES_CLOSED, "eyeBlinkRight", 1.0f},
+    {PHON_MOUTH, MOUTH_SMILE, "mouthSmileLeft", 0.7f},
+    {PHON_MOUTH, MOUTH_SMILE, "mouthSmileRight", 0.7f},
+    {PHON_MOUTH, MOUTH_FROWN, "mouthFrownLeft", 0.6f},
+    {PHON_MOUTH, MOUTH_FROWN, "mouthFrownRight", 0.6f},
+    {PHON_MOUTH, MOUTH_OPEN, "jawOpen", 0.35f},
+    {PHON_MOUTH, MOUTH_ROUND, "mouthFunnel", 0.6f},
+    {PHON_MOUTH, MOUTH_ROUND, "jawOpen", 0.15f},
+    {PHON_MOUTH, MOUTH_PUCKER, "mouthPucker", 0.7f},
+    {PHON_MOUTH, MOUTH_PUFF, "cheekPuff", 0.8f},
+};
+
+static void face_of(const struct synth *sy, const struct desc_phase *ph, float *w)
+{
+    memset(w, 0, sizeof(float) * (size_t)sy->nmorphs);
+    for (size_t i = 0; i < sizeof(face_table) / sizeof(face_table[0]); i++) {
+        const struct face_morph *f = &face_table[i];
+        int want = f->set == PHON_BROWS ? ph->brows : f->set == PHON_EYES ? ph->eyes : ph->mouth;
+
+        if (want != f->member)
+            continue;
+        for (int m = 0; m < sy->nmorphs; m++)
+            if (strcmp(sy->a->mesh.morph_names[m], f->morph) == 0)
+                w[m] = f->weight;
+    }
+}
+
+/* The frames of phase pi after its key state: movement (or wrist
+ * movement), head movement, and the hold. */
+static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhands,
+                        const float *key, const float *face)
+{
+    const struct desc_phase *ph = &sy->d->phase[pi];
+    float pose[SKEL_MAX_BONES * 3];
+    struct kept_out ko = {.clear = {-1.0f, -1.0f}};
+    float seconds = 0.0f, cycles = 0.0f;
+    int n, rc = 0;
+
+    if (ph->has_movement)
+        seconds = movement_duration(&ph->movement);
+    else if (ph->wrist >= 0) {
+        cycles = (float)ph->movement.repeat;
+        seconds = WRIST_CYCLE * cycles * speed_factor(ph->movement.speed);
+    } else if (ph->head != HEAD_NONE)
+        seconds = 0.8f;
+    n = (int)lroundf(seconds * MOTION_FPS);
+    for (int f = 1; rc == 0 && f <= n; f++) {
+        float t = (float)f / (float)n;
+        vec3 disp[2] = {{0, 0, 0}, {0, 0, 0}};
+
+        memcpy(pose, key, sizeof(pose[0]) * (size_t)sy->nchan);
+        if (ph->has_movement) {
+            rc = movement_at(&ph->movement, 1.0f, t, disp[0]);
+            if (rc == 0 && nhands == 2)
+                rc = other_displacement(sy, &ph->movement, t, disp[1]);
+            if (rc == 0)
+                rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
+            if (rc == 0)
+                rc = keep_out(sy, pi, hp, nhands, disp, &ko, pose);
+        }
+        for (int i = 0; rc == 0 && ph->wrist >= 0 && i < nhands; i++)
+            wrist_at(sy->s, ph->wrist, hp[i].side, cycles, t, pose);
+        head_at(sy->s, ph->head, t, pose);
+        if (rc == 0)
+            rc = push(sy, pose, face);
+    }
+    n = (int)lroundf((n > 0 ? fmaxf(ph->hold, END_HOLD) : ph->hold > 0 ? ph->hold : STATIC_HOLD) *
+                     MOTION_FPS);
+    memcpy(pose, &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan],
+           sizeof(pose[0]) * (size_t)sy->nchan);
+    for (int f = 0; rc == 0 && f < n; f++)
+        rc = push(sy, pose, face);
+    return rc;
+}
+
+/* Frames between two key states: the time the hand needs to travel. */
+static int frames_between(const struct skel *s, const float *a, const float *b)
+{
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    float far = 0.0f;
+
+    skel_fk(s, a, ga);
+    skel_fk(s, b, gb);
+    for (int i = 0; i < s->n; i++) {
+        vec3 pa, pb;
+
+        skel_bone_end(s, ga, i, pa);
+        skel_bone_end(s, gb, i, pb);
+        far = fmaxf(far, glm_vec3_distance(pa, pb));
+    }
+    return (int)fmaxf((float)MIN_BETWEEN, ceilf(far / HAND_SPEED * MOTION_FPS));
+}
+
+/* --- the whole sign --- */
+
+/* Copies the key states into m, whose frames and morphs are already set. */
+static int store_keys(struct synth *sy, struct motion *m, const float *keys, const int *at)
+{
+    m->nkeys = sy->d->nphases;
+    m->key_frames = malloc(sizeof(int) * (size_t)m->nkeys);
+    m->key_states = malloc(sizeof(float) * (size_t)m->nkeys * (size_t)sy->nchan);
+    m->key_morphs = calloc((size_t)m->nkeys * (size_t)(sy->nmorphs ? sy->nmorphs : 1), sizeof(float));
+    if (!m->key_frames || !m->key_states || !m->key_morphs)
+        return -ENOMEM;
+    memcpy(m->key_frames, at, sizeof(int) * (size_t)m->nkeys);
+    memcpy(m->key_states, keys, sizeof(float) * (size_t)m->nkeys * (size_t)sy->nchan);
+    for (int k = 0; k < m->nkeys; k++)
+        memcpy(&m->key_morphs[(size_t)k * (size_t)sy->nmorphs],
+               &m->morphs[(size_t)at[k] * (size_t)sy->nmorphs], sizeof(float) * (size_t)sy->nmorphs);
+    return 0;
+}
+
+static int build(struct synth *sy, const float *neutral, float *keys, int *at)
+{
+    float face[MOTION_MAX_MORPHS], tmp[SKEL_MAX_BONES * 3], tmpface[MOTION_MAX_MORPHS];
+
+    for (int pi = 0; pi < sy->d->nphases; pi++) {
+        float *key = &keys[(size_t)pi * (size_t)sy->nchan];
+        struct placed hp[2];
+        int nhands, rc;
+
+        rc = key_pose(sy, pi, neutral, hp, &nhands, key);
+        if (rc < 0)
+            return rc;
+        face_of(sy, &sy->d->phase[pi], face);
+        if (pi == 0)
+            rc = push(sy, key, face);
+        else
+            rc = push_between(sy, key, face,
+                              frames_between(sy->s, &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan], key),
+                              tmp, tmpface);
+        at[pi] = sy->nframes - 1;
+        if (rc == 0)
+            rc = phase_frames(sy, pi, hp, nhands, key, face);
+        if (rc == 0 && sy->nframes > MAX_SECONDS * MOTION_FPS)
+            rc = desc_fail(sy->err, "phases", "the sign lasts longer than %.0f s", MAX_SECONDS);
+        if (rc < 0)
+            return rc;
+    }
+    return 0;
+}
+
+int synth_sign(const struct desc *d, const struct collide_body *body, const float *neutral,
+               const struct synth_opts *opts, struct motion *m, struct desc_error *err)
+{
+    const struct avatar *a = body->avatar;
+    struct synth sy = {.d = d, .cb = body, .a = a, .s = &a->skel, .err = err, .nchan = a->skel.n * 3,
+                       .nmorphs = a->mesh.nmorphs};
+    float *keys = malloc(sizeof(float) * (size_t)d->nphases * (size_t)sy.nchan);
+    int at[DESC_MAX_PHASES];
+    int rc = -ENOMEM;
+
+    memset(m, 0, sizeof(*m));
+    memset(err, 0, sizeof(*err));
+    if (!keys || sy.nmorphs > MOTION_MAX_MORPHS)
+        goto fail;
+    if (collide_arm_body(body, &sy.solids, HAND_LEFT, &sy.arm_body[HAND_LEFT]) < 0 ||
+        collide_arm_body(body, &sy.solids, HAND_RIGHT, &sy.arm_body[HAND_RIGHT]) < 0) {
+        rc = desc_fail(err, "avatar", "has no upper arm or forearm");
+        goto fail;
+    }
+    for (int b = 0; b < a->skel.n; b++) {
+        vec3 lo, hi;
+
+        rom_range(&a->skel, b, lo, hi);
+        for (int k = 0; k < 3; k++)
+            sy.wraps[3 * b + k] = hi[k] - lo[k] >= 2.0f * GLM_PIf - 1e-3f;
+    }
+    rc = build(&sy, neutral, keys, at);
+    if (rc < 0)
+        goto fail;
+    m->fps = MOTION_FPS;
+    m->nbones = a->skel.n;
+    m->nframes = sy.nframes;
+    m->frames = sy.frames;
+    m->morphs = sy.morphs;
+    sy.frames = sy.morphs = NULL;
+    m->nmorphs = sy.nmorphs;
+    m->morph_names = calloc((size_t)(sy.nmorphs ? sy.nmorphs : 1), sizeof(*m->morph_names));
+    rc = m->morph_names ? store_keys(&sy, m, keys, at) : -ENOMEM;
+    if (rc < 0)
+        goto fail;
+    memcpy(m->morph_names, a->mesh.morph_names, sizeof(*m->morph_names) * (size_t)sy.nmorphs);
+    if (opts && opts->left_handed)
+        synth_mirror(&a->skel, m);
+    rc = 0;
+    goto done;
+fail:
+    if (rc == -ENOMEM && !err->field[0])
+        desc_fail(err, "description", "out of memory");
+    free(sy.frames);
+    free(sy.morphs);
+    motion_free(m);
+done:
+    free(keys);
+    body_grid_free(sy.grid);
+    free(sy.skin[0].verts);
+    free(sy.skin[1].verts);
+    return rc;
+}
+
+/* --- mirroring --- */
+
+/* The name of a bone's left/right twin (itself for a bone of the midline). */
+static void twin_name(const char *name, char *out, size_t len)
+{
+    if (strncmp(name, "left", 4) == 0)
+        snprintf(out, len, "right%s", name + 4);
+    else if (strncmp(name, "right", 5) == 0)
+        snprintf(out, len, "left%s", name + 5);
+    else
+        snprintf(out, len, "%s", name);
+}
+
+/* The same for morph targets, whose side ends the name. */
+static void twin_morph(const char *name, char *out, size_t len)
+{
+    size_t n = strlen(name);
+
+    if (n > 4 && strcmp(name + n - 4, "Left") == 0)
+        snprintf(out, len, "%.*sRight", (int)(n - 4), name);
+    else if (n > 5 && strcmp(name + n - 5, "Right") == 0)
+        snprintf(out, len, "%.*sLeft", (int)(n - 5), name);
+    else
+        snprintf(out, len, "%s", name);
+}
+
+static void mirror_rows(const struct skel *s, float *rows, int nrows)
+{
+    float tmp[SKEL_MAX_BONES * 3];
+    int nchan = s->n * 3;
+
+    for (int r = 0; r < nrows; r++) {
+        float *row = &rows[(size_t)r * (size_t)nchan];
+
+        memcpy(tmp, row, sizeof(float) * (size_t)nchan);
+        for (int b = 0; b < s->n; b++) {
+            char twin[SKEL_NAME_MAX];
+            int t;
+
+            twin_name(s->bones[b].name, twin, sizeof(twin));
+            t = skel_find(s, twin);
+            t = t < 0 ? b : t;
+            row[3 * b + 0] = tmp[3 * t + 0];
+            row[3 * b + 1] = -tmp[3 * t + 1];
+            row[3 * b + 2] = -tmp[3 * t + 2];
+        }
+    }
+}
+
+static void mirror_morph_rows(const struct motion *m, float *rows, int nrows)
+{
+    float tmp[MOTION_MAX_MORPHS];
+
+    for (int r = 0; r < nrows && m->nmorphs <= MOTION_MAX_MORPHS; r++) {
+        float *row = &rows[(size_t)r * (size_t)m->nmorphs];
+
+        memcpy(tmp, row, sizeof(float) * (size_t)m->nmorphs);
+        for (int i = 0; i < m->nmorphs; i++) {
+            char twin[MESH_MORPH_NAME_MAX];
+
+            twin_morph(m->morph_names[i], twin, sizeof(twin));
+            for (int j = 0; j < m->nmorphs; j++)
+                if (strcmp(m->morph_names[j], twin) == 0)
+                    row[i] = tmp[j];
+        }
+    }
+}
+
+void synth_mirror(const struct skel *s, struct motion *m)
+{
+    mirror_rows(s, m->frames, m->nframes);
+    mirror_rows(s, m->key_states, m->nkeys);
+    mirror_morph_rows(m, m->morphs, m->nframes);
+    mirror_morph_rows(m, m->key_morphs, m->nkeys);
+}

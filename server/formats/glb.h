@@ -1,0 +1,36 @@
+/* glb: an avatar as a glTF 2.0 binary (GLB) that the web client and any
+ * glTF viewer can load.
+ *
+ * Layout (the web client relies on it):
+ * - nodes[i] for i < skel.n are the bones in skeleton order: name, the bone
+ *   offset as translation (omitted when zero), no rotation, children = the
+ *   bones whose parent is i, extras.capsuleRadius for bones with a capsule.
+ * - nodes[skel.n] is the mesh node "avatar" (mesh 0, skin 0, no transform);
+ *   scene 0 lists [0, skel.n].
+ * - skins[0]: joints 0..n-1, skeleton 0, inverse bind matrices = inverses of
+ *   the rest-pose global matrices.
+ * - meshes[0]: one triangle primitive with POSITION, NORMAL, TEXCOORD_0,
+ *   COLOR_0 (float VEC3), JOINTS_0 (unsigned byte VEC4), WEIGHTS_0 (float
+ *   VEC4), UNSIGNED_INT indices, one POSITION target per morph; weights are
+ *   zeros and extras.targetNames the morph names.
+ * - material 0: white, metallic 0, roughness 0.8; vertex colours carry the look.
+ * - asset.extras: {"id", "name"} of the avatar.
+ * The same avatar always gives the same bytes. */
+#ifndef ZHEST_GLB_H
+#define ZHEST_GLB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "model/avatar.h"
+
+/* Writes *a as GLB. On success *out is a malloc'd buffer owned by the caller
+ * (free with free()) and *len its size. Returns 0, -EINVAL for an avatar
+ * that cannot be written (no vertices or triangles, a missing array, an
+ * index or weighted joint out of range, weights that are negative or do not
+ * sum to 1, a non-finite number, an invalid skeleton, a name that is not
+ * UTF-8, more than 4 GiB), or -ENOMEM. Zero-weight joint slots are written
+ * as joint 0. */
+int glb_write(const struct avatar *a, uint8_t **out, size_t *len);
+
+#endif

@@ -1,0 +1,42 @@
+/* avatar: an avatar's skeleton, skinned mesh, face morph targets and
+ * per-bone collision capsules, and the procedural default avatar.
+ *
+ * The mesh is in the rest (bind) pose of its skeleton, in world space
+ * (metres, +Y up, facing +Z). Every array is owned by the avatar and freed by
+ * avatar_free. */
+#ifndef ZHEST_AVATAR_H
+#define ZHEST_AVATAR_H
+
+#include <stdint.h>
+
+#include "model/mesh.h"
+#include "model/skeleton.h"
+
+#define AVATAR_ID_MAX 32
+#define AVATAR_NAME_MAX 64
+
+
+struct avatar {
+    char id[AVATAR_ID_MAX];
+    char name[AVATAR_NAME_MAX];
+    int revision; /* bumped by the store when the avatar changes */
+    struct skel skel;
+    struct mesh mesh;
+    /* Radius of each bone's collision capsule (from its start to its end),
+     * derived from the mesh; 0 for bones with no capsule. */
+    float capsule_radius[SKEL_MAX_BONES];
+};
+
+/* Generates the default avatar, deterministically: the same bytes on every
+ * run. On success *a owns its arrays (free with avatar_free). Returns 0 or
+ * -ENOMEM. */
+int avatar_generate(struct avatar *a);
+
+/* Frees the arrays of *a and zeroes it. Safe on a zeroed avatar. */
+void avatar_free(struct avatar *a);
+
+/* The morph segment of an ARKit name: "brows", "eyes", "mouth", "cheeks",
+ * or NULL for a name outside those groups. */
+const char *avatar_morph_segment(const char *name);
+
+#endif

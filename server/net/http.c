@@ -1,0 +1,936 @@
+/* http: the libmicrohttpd glue (see http.h).
+ *
+ * Every answer, whether it comes from the api handler, a static file or an
+ * error raised here, is turned into a blob and sent by one function,
+ * send_reply(), so that ETag / 304, gzip, Cache-Control, CORS and the access
+ * log are decided in a single place. Dynamic bodies become one-off blobs;
+ * static files become cached blobs keyed by path and checked against the
+ * file's identity on every request. */
+#include "net/http.h"
+
+#include <arpa/inet.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <microhttpd.h>
+
+#define JSON_TYPE "application/json; charset=utf-8"
+#define STATIC_ALLOW "GET, HEAD, OPTIONS"
+/* Revalidate every time: a 304 costs little and a deploy is seen at once
+ * (modules of two versions never mix in one page). */
+#define STATIC_CACHE_CONTROL "no-cache"
+/* Dynamic bodies below this are sent as they are: gzip would not pay. */
+#define GZIP_MIN 1024
+/* Bytes read and thrown away past max_body so the client still gets its
+ * 413; a body longer than this gets the connection cut instead. */
+#define DRAIN_MAX (16u << 20)
+/* Static files above this are refused rather than read into memory. */
+#define STATIC_MAX (64 << 20)
+#define STATIC_BUCKETS 64
+
+/* What identifies one version of a static file. */
+struct file_id {
+    dev_t dev;
+    ino_t ino;
+    off_t size;
+    struct timespec mtime, ctime;
+};
+
+struct static_entry {
+    struct static_entry *next;
+    struct file_id id;
+    struct blob *blob; /* one reference held by the cache */
+    char path[];
+};
+
+struct static_cache {
+    pthread_mutex_t lock;
+    struct static_entry *buckets[STATIC_BUCKETS];
+};
+
+struct http_server {
+    struct MHD_Daemon *daemon;
+    http_handler handler;
+    void *ctx;
+    size_t max_body;
+    int root_fd; /* O_PATH descriptor of the web root */
+    uint16_t port;
+    struct static_cache cache;
+    struct MHD_Response *oom;       /* 500 for when building an answer fails */
+    struct MHD_Response *preflight; /* 204 for every OPTIONS */
+};
+
+/* One request, from the URI log callback (which sees the raw target) to
+ * MHD's completion callback. */
+struct http_request {
+    struct http_server *srv;
+    struct MHD_Connection *conn;
+    char *raw_uri;       /* the request target as sent */
+    const char *verb;    /* the method as sent, for the log */
+    const char *method;  /* what handlers see: "GET" for HEAD */
+    const char *path;    /* decoded by MHD, no query */
+    int started;         /* the access handler has seen the headers */
+    int too_large;       /* the body passed max_body */
+    char *body;
+    size_t len, cap;
+    size_t dropped;      /* body bytes thrown away after too_large */
+    struct timespec t0;
+};
+
+static const char empty_body[] = "";
+static const char oom_json[] =
+    "{\"error\":{\"code\":\"internal\",\"message\":\"the server could not build its answer\"}}";
+
+/* MHD's free callback for a blob response: drops the response's reference. */
+static void blob_release(void *cls)
+{
+    blob_unref(cls);
+}
+
+/* ---- replies ---------------------------------------------------------- */
+
+/* Empties rep of any body or blob it held. */
+static void reply_clear(struct http_reply *rep)
+{
+    free(rep->body);
+    rep->body = NULL;
+    rep->len = 0;
+    blob_unref(rep->blob);
+    rep->blob = NULL;
+}
+
+int http_reply_json(struct http_reply *rep, int status, json_t *json)
+{
+    char *text = json ? json_dumps(json, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
+
+    json_decref(json);
+    if (!text)
+        return -ENOMEM;
+    reply_clear(rep);
+    rep->status = status;
+    rep->content_type = JSON_TYPE;
+    rep->body = text;
+    rep->len = strlen(text);
+    return 0;
+}
+
+int http_reply_error(struct http_reply *rep, int status, const char *code, const char *message,
+                     const char *field)
+{
+    json_t *err = json_pack("{s:s, s:s}", "code", code, "message", message ? message : code);
+
+    if (err && field && json_object_set_new(err, "field", json_string(field)) < 0) {
+        json_decref(err);
+        err = NULL;
+    }
+    return http_reply_json(rep, status, err ? json_pack("{s:o}", "error", err) : NULL);
+}
+
+/* ---- request accessors ------------------------------------------------ */
+
+const char *http_method(const struct http_request *req)
+{
+    return req->method;
+}
+
+const char *http_path(const struct http_request *req)
+{
+    return req->path;
+}
+
+const char *http_query(const struct http_request *req, const char *key)
+{
+    return MHD_lookup_connection_value(req->conn, MHD_GET_ARGUMENT_KIND, key);
+}
+
+const char *http_header(const struct http_request *req, const char *name)
+{
+    return MHD_lookup_connection_value(req->conn, MHD_HEADER_KIND, name);
+}
+
+const char *http_body(const struct http_request *req, size_t *len)
+{
+    *len = req->len;
+    return req->body ? req->body : empty_body;
+}
+
+/* ---- header parsing --------------------------------------------------- */
+
+/* Whether the parameters in [p, end) of one Accept-Encoding item say q=0. */
+static int quality_zero(const char *p, const char *end)
+{
+    for (; p < end; p++) {
+        if ((*p == 'q' || *p == 'Q') && p + 1 < end && p[1] == '=')
+            return strtod(p + 2, NULL) <= 0.0;
+    }
+    return 0;
+}
+
+/* Whether an Accept-Encoding value allows gzip ("gzip" or "*", q > 0). */
+static int accepts_gzip(const char *ae)
+{
+    while (ae && *ae) {
+        ae += strspn(ae, " \t,");
+        size_t n = strcspn(ae, " \t;,");
+        const char *end = ae + strcspn(ae, ",");
+        int named = (n == 4 && strncasecmp(ae, "gzip", 4) == 0) || (n == 1 && *ae == '*');
+
+        if (named)
+            return !quality_zero(ae + n, end);
+        ae = end;
+    }
+    return 0;
+}
+
+/* Whether an If-None-Match value is "*" or lists etag; W/ is ignored, as
+ * the weak comparison that RFC 9110 prescribes for this header asks. */
+static int etag_listed(const char *inm, const char *etag)
+{
+    size_t elen = strlen(etag);
+
+    while (inm && *inm) {
+        inm += strspn(inm, " \t,");
+        if (*inm == '*')
+            return 1;
+        if (strncmp(inm, "W/", 2) == 0)
+            inm += 2;
+        size_t n = strcspn(inm, ",");
+        while (n > 0 && (inm[n - 1] == ' ' || inm[n - 1] == '\t'))
+            n--;
+        if (n == elen && memcmp(inm, etag, n) == 0)
+            return 1;
+        inm += strcspn(inm, ",");
+    }
+    return 0;
+}
+
+/* Whether the declared Content-Length is above max (a malformed one is
+ * refused by MHD before we see it). */
+static int declared_too_large(struct MHD_Connection *conn, size_t max)
+{
+    const char *cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND,
+                                                 MHD_HTTP_HEADER_CONTENT_LENGTH);
+    return cl && strtoull(cl, NULL, 10) > max;
+}
+
+/* Whether a content type is worth gzip: text, JSON, SVG, glTF, wasm. */
+static int compressible(const char *type)
+{
+    static const char *const kinds[] = {"text/", "application/json", "image/svg+xml",
+                                        "model/gltf", "application/wasm"};
+
+    for (size_t i = 0; i < sizeof kinds / sizeof *kinds; i++)
+        if (strncmp(type, kinds[i], strlen(kinds[i])) == 0)
+            return 1;
+    return 0;
+}
+
+/* ---- sending ---------------------------------------------------------- */
+
+/* Copies s into out (cap bytes), escaping what could forge a log line. */
+static void log_escape(const char *s, char *out, size_t cap)
+{
+    size_t o = 0;
+
+    for (; s && *s && o + 5 < cap; s++) {
+        unsigned char c = (unsigned char)*s;
+
+        if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\')
+            o += (size_t)snprintf(out + o, cap - o, "\\x%02x", c);
+        else
+            out[o++] = (char)c;
+    }
+    out[o] = '\0';
+}
+
+/* Writes the access-log line: client, request line, status, body bytes
+ * sent, time since the request line arrived. */
+static void log_request(const struct http_request *req, int status, size_t sent)
+{
+    const union MHD_ConnectionInfo *ci =
+        MHD_get_connection_info(req->conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+    char ip[INET6_ADDRSTRLEN] = "-";
+    char verb[32], uri[512];
+    struct timespec now;
+
+    if (ci && ci->client_addr && ci->client_addr->sa_family == AF_INET)
+        inet_ntop(AF_INET, &((const struct sockaddr_in *)ci->client_addr)->sin_addr, ip, sizeof ip);
+    log_escape(req->verb, verb, sizeof verb);
+    log_escape(req->raw_uri, uri, sizeof uri);
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    double ms = (double)(now.tv_sec - req->t0.tv_sec) * 1e3 +
+                (double)(now.tv_nsec - req->t0.tv_nsec) / 1e6;
+    fprintf(stderr, "%s \"%s %s\" %d %zu %.1fms\n", ip, verb, uri, status, sent, ms);
+}
+
+/* Whether a finished reply can be sent as it is: a real status, and a body
+ * unless the status is one that never has one. */
+static int reply_valid(const struct http_reply *rep)
+{
+    if (rep->status < 200 || rep->status > 599)
+        return 0;
+    return rep->status == MHD_HTTP_NO_CONTENT || rep->blob || rep->body;
+}
+
+/* Turns rep's body into a blob (gzip kept when the client may use it), or
+ * takes rep's blob. On success *out holds one reference and rep owns
+ * nothing. Returns 0 or -ENOMEM. */
+static int reply_blob(const struct http_request *req, struct http_reply *rep,
+                      struct blob **out)
+{
+    const char *type = rep->content_type ? rep->content_type : JSON_TYPE;
+    char *body;
+    int gz;
+
+    if (rep->blob) {
+        *out = rep->blob;
+        rep->blob = NULL;
+        reply_clear(rep);
+        return 0;
+    }
+    body = rep->body ? rep->body : strdup(""); /* a 204 */
+    rep->body = NULL;
+    if (!body)
+        return -ENOMEM;
+    gz = rep->len >= GZIP_MIN && compressible(type) &&
+         accepts_gzip(http_header(req, MHD_HTTP_HEADER_ACCEPT_ENCODING));
+    return blob_new(type, body, rep->len, gz ? BLOB_GZIP_QUICK : 0, out);
+}
+
+/* Adds every header the answer carries; cache validators are sent on
+ * 304 too. Returns 0 or -ENOMEM if MHD refused one (e.g. CR/LF in it). */
+static int add_headers(struct MHD_Response *r, const struct http_request *req,
+                       const struct http_reply *rep, const struct blob *b, int gz)
+{
+    int ok = 1;
+    int safe = strcmp(req->method, "GET") == 0;
+
+    ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, blob_type(b)) == MHD_YES;
+    ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_ETAG, blob_etag(b, gz)) == MHD_YES;
+    ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL,
+                                  rep->cache_control ? rep->cache_control : "no-cache") == MHD_YES;
+    ok &= MHD_add_response_header(r, "X-Content-Type-Options", "nosniff") == MHD_YES;
+    if (compressible(blob_type(b)))
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_VARY, "Accept-Encoding") == MHD_YES;
+    if (gz)
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_ENCODING, "gzip") == MHD_YES;
+    if (rep->cors && safe) /* writes carry no CORS grant */
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_ACCESS_CONTROL_ALLOW_ORIGIN, "*") == MHD_YES;
+    if (rep->location[0])
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_LOCATION, rep->location) == MHD_YES;
+    if (rep->allow)
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_ALLOW, rep->allow) == MHD_YES;
+    return ok ? 0 : -ENOMEM;
+}
+
+/* Builds the MHD response for blob b: its gzip form when gz, no body when
+ * not_modified. On success *out is owned by the caller and holds its own
+ * reference to b. Returns 0 or -ENOMEM. */
+static int build_response(const struct http_request *req, const struct http_reply *rep,
+                          struct blob *b, int gz, int not_modified,
+                          struct MHD_Response **out)
+{
+    struct MHD_Response *r;
+
+    if (not_modified) {
+        r = MHD_create_response_from_buffer(0, (void *)empty_body, MHD_RESPMEM_PERSISTENT);
+    } else {
+        size_t len;
+        const void *data = blob_bytes(b, gz, &len);
+
+        blob_ref(b);
+        r = MHD_create_response_from_buffer_with_free_callback_cls(len, (void *)data,
+                                                                    blob_release, b);
+        if (!r)
+            blob_unref(b);
+    }
+    if (!r)
+        return -ENOMEM;
+    if (add_headers(r, req, rep, b, gz) < 0) {
+        MHD_destroy_response(r);
+        return -ENOMEM;
+    }
+    *out = r;
+    return 0;
+}
+
+/* Queues the prebuilt 500 for when an answer could not be built. */
+static enum MHD_Result send_oom(struct http_request *req)
+{
+    log_request(req, MHD_HTTP_INTERNAL_SERVER_ERROR, sizeof oom_json - 1);
+    return MHD_queue_response(req->conn, MHD_HTTP_INTERNAL_SERVER_ERROR, req->srv->oom);
+}
+
+/* Sends rep, consuming it: the one place where ETag/304, gzip, caching,
+ * CORS and logging are decided. A reply without a valid status or body is
+ * replaced by a 500. */
+static enum MHD_Result send_reply(struct http_request *req, struct http_reply *rep)
+{
+    struct blob *b = NULL;
+    struct MHD_Response *r = NULL;
+    enum MHD_Result ret;
+    int safe = strcmp(req->method, "GET") == 0;
+    int gz, not_modified;
+
+    if (!reply_valid(rep)) {
+        reply_clear(rep);
+        if (http_reply_error(rep, MHD_HTTP_INTERNAL_SERVER_ERROR, "internal",
+                             "the handler gave no answer", NULL) < 0)
+            return send_oom(req);
+    }
+    if (reply_blob(req, rep, &b) < 0)
+        return send_oom(req);
+    gz = blob_gzip_size(b) && accepts_gzip(http_header(req, MHD_HTTP_HEADER_ACCEPT_ENCODING));
+    const char *inm = http_header(req, MHD_HTTP_HEADER_IF_NONE_MATCH);
+    not_modified = safe && rep->status == MHD_HTTP_OK &&
+                   (etag_listed(inm, blob_etag(b, 0)) || etag_listed(inm, blob_etag(b, 1)));
+    if (build_response(req, rep, b, gz, not_modified, &r) < 0) {
+        blob_unref(b);
+        return send_oom(req);
+    }
+    int status = not_modified ? MHD_HTTP_NOT_MODIFIED : rep->status;
+    int head = strcmp(req->verb, "HEAD") == 0;
+    log_request(req, status, not_modified || head ? 0 : gz ? blob_gzip_size(b) : blob_size(b));
+    ret = MHD_queue_response(req->conn, (unsigned)status, r);
+    MHD_destroy_response(r);
+    blob_unref(b);
+    return ret;
+}
+
+/* Sends an error raised by http itself. */
+static enum MHD_Result send_error(struct http_request *req, int status, const char *code,
+                                  const char *message, const char *allow)
+{
+    struct http_reply rep = {.allow = allow, .cors = 1};
+
+    http_reply_error(&rep, status, code, message, NULL);
+    return send_reply(req, &rep);
+}
+
+/* ---- static files ----------------------------------------------------- */
+
+/* The content type for a file name, from its extension. */
+static const char *type_of(const char *name)
+{
+    static const struct {
+        const char *ext, *type;
+    } types[] = {
+        {".html", "text/html; charset=utf-8"},  {".js", "text/javascript; charset=utf-8"},
+        {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
+        {".json", JSON_TYPE},                   {".png", "image/png"},
+        {".svg", "image/svg+xml"},              {".glb", "model/gltf-binary"},
+        {".wasm", "application/wasm"},          {".ico", "image/x-icon"},
+        {".txt", "text/plain; charset=utf-8"},
+    };
+    const char *dot = strrchr(name, '.');
+
+    for (size_t i = 0; dot && i < sizeof types / sizeof *types; i++)
+        if (strcasecmp(dot, types[i].ext) == 0)
+            return types[i].type;
+    return "application/octet-stream";
+}
+
+/* Turns a decoded request path into a path relative to the web root in rel
+ * ("/" and "dir/" name their index.html). Returns 0; -EINVAL for anything
+ * that could name a place outside the root (".", "..", empty segments,
+ * backslashes, control bytes); -ENOENT for hidden files; -ENAMETOOLONG. */
+static int static_relpath(const char *path, char *rel, size_t cap)
+{
+    const char *seg = path + 1;
+    size_t n = strlen(seg);
+
+    if (path[0] != '/' || n + sizeof "index.html" > cap)
+        return path[0] != '/' ? -EINVAL : -ENAMETOOLONG;
+    for (const char *p = seg; *p; p++)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f || *p == '\\')
+            return -EINVAL;
+    while (*seg) {
+        size_t len = strcspn(seg, "/");
+
+        if (len == 0 || (len == 1 && seg[0] == '.') || (len == 2 && seg[0] == '.' && seg[1] == '.'))
+            return -EINVAL;
+        if (seg[0] == '.')
+            return -ENOENT;
+        seg += len + (seg[len] == '/');
+    }
+    memcpy(rel, path + 1, n + 1);
+    if (n == 0 || rel[n - 1] == '/')
+        strcpy(rel + n, "index.html");
+    return 0;
+}
+
+/* Opens rel beneath root_fd, one component at a time and never through a
+ * symbolic link, so no name can lead outside the root. On success *fd
+ * (owned by the caller) is the file opened for reading. Returns 0 or a
+ * negative errno. */
+static int open_beneath(int root_fd, char *rel, int *fd)
+{
+    int dir = root_fd;
+    int rc = 0;
+    char *seg = rel;
+    char *slash;
+
+    while ((slash = strchr(seg, '/')) != NULL) {
+        *slash = '\0';
+        int next = openat(dir, seg, O_PATH | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+        *slash = '/';
+        if (next < 0) {
+            rc = -errno;
+            goto out;
+        }
+        if (dir != root_fd)
+            close(dir);
+        dir = next;
+        seg = slash + 1;
+    }
+    *fd = openat(dir, seg, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    rc = *fd < 0 ? -errno : 0;
+out:
+    if (dir != root_fd)
+        close(dir);
+    return rc;
+}
+
+/* Reads the len bytes of fd. On success *out (malloc'd, owned by the
+ * caller) holds them. Returns 0 or a negative errno (-EIO if the file
+ * shrank meanwhile). */
+static int read_all(int fd, size_t len, void **out)
+{
+    char *buf = malloc(len ? len : 1);
+    size_t got = 0;
+
+    if (!buf)
+        return -ENOMEM;
+    while (got < len) {
+        ssize_t n = pread(fd, buf + got, len - got, (off_t)got);
+
+        if (n <= 0 && !(n < 0 && errno == EINTR)) {
+            int rc = n < 0 ? -errno : -EIO;
+            free(buf);
+            return rc;
+        }
+        got += n > 0 ? (size_t)n : 0;
+    }
+    *out = buf;
+    return 0;
+}
+
+static void file_id_of(const struct stat *st, struct file_id *id)
+{
+    *id = (struct file_id){.dev = st->st_dev, .ino = st->st_ino, .size = st->st_size,
+                           .mtime = st->st_mtim, .ctime = st->st_ctim};
+}
+
+static int file_id_equal(const struct file_id *a, const struct file_id *b)
+{
+    return a->dev == b->dev && a->ino == b->ino && a->size == b->size &&
+           a->mtime.tv_sec == b->mtime.tv_sec && a->mtime.tv_nsec == b->mtime.tv_nsec &&
+           a->ctime.tv_sec == b->ctime.tv_sec && a->ctime.tv_nsec == b->ctime.tv_nsec;
+}
+
+static struct static_entry **cache_bucket(struct static_cache *c, const char *path)
+{
+    uint32_t h = 2166136261u; /* FNV-1a */
+
+    for (; *path; path++)
+        h = (h ^ (unsigned char)*path) * 16777619u;
+    return &c->buckets[h % STATIC_BUCKETS];
+}
+
+/* Looks path up in the cache. When its entry matches id, *out gets a new
+ * reference to the blob (the caller's) and 0 is returned; else -ENOENT. */
+static int cache_get(struct static_cache *c, const char *path, const struct file_id *id,
+                     struct blob **out)
+{
+    int rc = -ENOENT;
+
+    pthread_mutex_lock(&c->lock);
+    for (struct static_entry *e = *cache_bucket(c, path); e; e = e->next) {
+        if (strcmp(e->path, path) == 0 && file_id_equal(&e->id, id)) {
+            blob_ref(e->blob);
+            *out = e->blob;
+            rc = 0;
+            break;
+        }
+    }
+    pthread_mutex_unlock(&c->lock);
+    return rc;
+}
+
+/* Stores a reference to blob for path, replacing an older version. Failing
+ * to cache (out of memory) only costs a later re-read. */
+static void cache_put(struct static_cache *c, const char *path, const struct file_id *id,
+                      struct blob *blob)
+{
+    size_t plen = strlen(path) + 1;
+    struct static_entry *fresh = malloc(sizeof *fresh + plen);
+
+    if (!fresh)
+        return;
+    memcpy(fresh->path, path, plen);
+    fresh->id = *id;
+    fresh->blob = blob;
+    blob_ref(blob);
+    pthread_mutex_lock(&c->lock);
+    struct static_entry **link = cache_bucket(c, path);
+    for (struct static_entry **p = link; *p; p = &(*p)->next) {
+        if (strcmp((*p)->path, path) == 0) {
+            struct static_entry *old = *p;
+            *p = old->next;
+            blob_unref(old->blob);
+            free(old);
+            break;
+        }
+    }
+    fresh->next = *link;
+    *link = fresh;
+    pthread_mutex_unlock(&c->lock);
+}
+
+static void cache_free(struct static_cache *c)
+{
+    for (size_t i = 0; i < STATIC_BUCKETS; i++) {
+        while (c->buckets[i]) {
+            struct static_entry *e = c->buckets[i];
+            c->buckets[i] = e->next;
+            blob_unref(e->blob);
+            free(e);
+        }
+    }
+    pthread_mutex_destroy(&c->lock);
+}
+
+/* Finds the blob for the regular file rel beneath the web root, reading it
+ * when the cache has no current copy. On success *out holds a reference
+ * (the caller's). Returns 0 or a negative errno. */
+static int static_blob(struct http_server *s, char *rel, struct blob **out)
+{
+    struct stat st;
+    struct file_id id;
+    void *data = NULL;
+    int fd = -1;
+    int rc = open_beneath(s->root_fd, rel, &fd);
+
+    if (rc < 0)
+        return rc;
+    rc = fstat(fd, &st) < 0 ? -errno : 0;
+    if (rc == 0 && !S_ISREG(st.st_mode))
+        rc = -ENOENT;
+    if (rc == 0 && st.st_size > STATIC_MAX)
+        rc = -EFBIG;
+    if (rc < 0)
+        goto out;
+    file_id_of(&st, &id);
+    if (cache_get(&s->cache, rel, &id, out) == 0)
+        goto out;
+    rc = read_all(fd, (size_t)st.st_size, &data);
+    if (rc < 0)
+        goto out;
+    const char *type = type_of(rel);
+    rc = blob_new(type, data, (size_t)st.st_size, compressible(type) ? BLOB_GZIP_BEST : 0, out);
+    if (rc == 0)
+        cache_put(&s->cache, rel, &id, *out);
+out:
+    close(fd);
+    return rc;
+}
+
+/* Answers a request outside /api/ from the web root. */
+static enum MHD_Result serve_static(struct http_request *req)
+{
+    struct http_reply rep = {.status = MHD_HTTP_OK, .cache_control = STATIC_CACHE_CONTROL,
+                             .cors = 1};
+    char rel[PATH_MAX];
+    int rc;
+
+    if (strcmp(req->method, "GET") != 0)
+        return send_error(req, MHD_HTTP_METHOD_NOT_ALLOWED, "method_not_allowed",
+                          "static files answer GET and HEAD only", STATIC_ALLOW);
+    rc = static_relpath(req->path, rel, sizeof rel);
+    if (rc == -EINVAL)
+        return send_error(req, MHD_HTTP_BAD_REQUEST, "bad_path", "the path is not allowed", NULL);
+    if (rc == 0)
+        rc = static_blob(req->srv, rel, &rep.blob);
+    if (rc == -ENOMEM || rc == -EFBIG || rc == -EIO || rc == -EMFILE || rc == -ENFILE)
+        return send_error(req, MHD_HTTP_INTERNAL_SERVER_ERROR, "internal",
+                          "the file could not be read", NULL);
+    if (rc < 0)
+        return send_error(req, MHD_HTTP_NOT_FOUND, "not_found", "no such file", NULL);
+    return send_reply(req, &rep);
+}
+
+/* ---- the request cycle ------------------------------------------------ */
+
+/* Whether the raw target's path hides what decoding would turn into a
+ * separator or a terminator (%2f, %00), which the decoded path can no
+ * longer show. The query may have them. */
+static int raw_path_suspicious(const char *raw)
+{
+    size_t n = strcspn(raw, "?");
+
+    for (size_t i = 0; i + 2 < n; i++) {
+        if (raw[i] == '%' && ((raw[i + 1] == '2' && (raw[i + 2] | 0x20) == 'f') ||
+                              (raw[i + 1] == '0' && raw[i + 2] == '0')))
+            return 1;
+    }
+    return 0;
+}
+
+/* MHD's URI log callback, called once per request before the headers are
+ * parsed: creates the request (freed in on_completed) and keeps the raw
+ * target. NULL when out of memory; on_request then drops the connection. */
+static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
+{
+    struct http_request *req = calloc(1, sizeof *req);
+
+    if (!req)
+        return NULL;
+    req->srv = cls;
+    req->conn = conn;
+    req->raw_uri = strdup(uri);
+    clock_gettime(CLOCK_MONOTONIC, &req->t0);
+    if (!req->raw_uri) {
+        free(req);
+        return NULL;
+    }
+    return req;
+}
+
+static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
+                         enum MHD_RequestTerminationCode toe)
+{
+    struct http_request *req = *con_cls;
+
+    (void)cls;
+    (void)conn;
+    (void)toe;
+    if (!req)
+        return;
+    free(req->body);
+    free(req->raw_uri);
+    free(req);
+    *con_cls = NULL;
+}
+
+/* Appends upload data to the body, or counts it as dropped once the body
+ * has passed max_body (nothing of it reaches the handler then). Returns 0,
+ * or -EFBIG when so much was dropped that the connection should be cut. */
+static int take_body(struct http_request *req, const char *data, size_t n)
+{
+    size_t max = req->srv->max_body;
+
+    if (!req->too_large && n > max - req->len) {
+        req->too_large = 1;
+        free(req->body);
+        req->body = NULL;
+        req->len = req->cap = 0;
+    }
+    if (req->too_large) {
+        req->dropped += n;
+        return req->dropped > DRAIN_MAX ? -EFBIG : 0;
+    }
+    if (req->len + n + 1 > req->cap) {
+        size_t cap = req->cap ? req->cap : 4096;
+        while (cap < req->len + n + 1)
+            cap *= 2;
+        cap = cap > max + 1 ? max + 1 : cap;
+        char *grown = realloc(req->body, cap);
+        if (!grown)
+            return -ENOMEM;
+        req->body = grown;
+        req->cap = cap;
+    }
+    memcpy(req->body + req->len, data, n);
+    req->len += n;
+    req->body[req->len] = '\0';
+    return 0;
+}
+
+static enum MHD_Result send_too_large(struct http_request *req)
+{
+    return send_error(req, MHD_HTTP_CONTENT_TOO_LARGE, "body_too_large",
+                      "the request body is too large", NULL);
+}
+
+/* Runs the api handler on the complete request and sends its reply. */
+static enum MHD_Result serve_api(struct http_request *req)
+{
+    struct http_reply rep = {0};
+
+    req->srv->handler(req->srv->ctx, req, &rep);
+    return send_reply(req, &rep);
+}
+
+/* Answers a complete request. Answering only now, and not as soon as the
+ * headers are in, keeps the connection alive for the next request. */
+static enum MHD_Result route(struct http_request *req)
+{
+    if (req->too_large)
+        return send_too_large(req);
+    if (req->path[0] != '/' || raw_path_suspicious(req->raw_uri))
+        return send_error(req, MHD_HTTP_BAD_REQUEST, "bad_path", "the path is not allowed", NULL);
+    if (strcmp(req->verb, "OPTIONS") == 0) {
+        log_request(req, MHD_HTTP_NO_CONTENT, 0);
+        return MHD_queue_response(req->conn, MHD_HTTP_NO_CONTENT, req->srv->preflight);
+    }
+    if (strncmp(req->path, "/api/", 5) == 0)
+        return serve_api(req);
+    return serve_static(req);
+}
+
+/* MHD's access handler: called once with the headers, once per piece of
+ * body, and once more when the request is complete. */
+static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
+                                  const char *method, const char *version,
+                                  const char *upload, size_t *upload_size, void **con_cls)
+{
+    struct http_request *req = *con_cls;
+
+    (void)cls;
+    (void)version;
+    if (!req)
+        return MHD_NO; /* on_uri ran out of memory */
+    if (!req->started) {
+        req->started = 1;
+        req->verb = method;
+        req->method = strcmp(method, "HEAD") == 0 ? "GET" : method;
+        req->path = url;
+        /* Refused before a byte of the body is read; MHD then closes. */
+        if (declared_too_large(conn, req->srv->max_body))
+            return send_too_large(req);
+        return MHD_YES;
+    }
+    if (*upload_size) {
+        int rc = take_body(req, upload, *upload_size);
+        *upload_size = 0;
+        return rc < 0 ? MHD_NO : MHD_YES;
+    }
+    return route(req);
+}
+
+/* ---- the daemon ------------------------------------------------------- */
+
+static void on_mhd_log(void *cls, const char *fmt, va_list ap)
+{
+    (void)cls;
+    fputs("zhestd: http: ", stderr);
+    vfprintf(stderr, fmt, ap);
+}
+
+/* Builds the responses that never change. Returns 0 or -ENOMEM. */
+static int canned_responses(struct http_server *s)
+{
+    int ok;
+
+    s->oom = MHD_create_response_from_buffer(sizeof oom_json - 1, (void *)oom_json,
+                                             MHD_RESPMEM_PERSISTENT);
+    s->preflight = MHD_create_response_from_buffer(0, (void *)empty_body, MHD_RESPMEM_PERSISTENT);
+    if (!s->oom || !s->preflight)
+        return -ENOMEM;
+    ok = MHD_add_response_header(s->oom, MHD_HTTP_HEADER_CONTENT_TYPE, JSON_TYPE) == MHD_YES;
+    ok &= MHD_add_response_header(s->oom, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store") == MHD_YES;
+    ok &= MHD_add_response_header(s->oom, "X-Content-Type-Options", "nosniff") == MHD_YES;
+    /* Cross-origin pages may read (GET/HEAD) but never write. */
+    ok &= MHD_add_response_header(s->preflight, MHD_HTTP_HEADER_ALLOW, STATIC_ALLOW) == MHD_YES;
+    ok &= MHD_add_response_header(s->preflight, MHD_HTTP_HEADER_ACCESS_CONTROL_ALLOW_ORIGIN,
+                                  "*") == MHD_YES;
+    ok &= MHD_add_response_header(s->preflight, "Access-Control-Allow-Methods", "GET, HEAD") ==
+          MHD_YES;
+    ok &= MHD_add_response_header(s->preflight, "Access-Control-Allow-Headers",
+                                  "If-None-Match") == MHD_YES;
+    ok &= MHD_add_response_header(s->preflight, "Access-Control-Max-Age", "86400") == MHD_YES;
+    return ok ? 0 : -ENOMEM;
+}
+
+/* Starts MHD on cfg's address. Returns 0 or a negative errno. */
+static int start_daemon(struct http_server *s, const struct http_config *cfg)
+{
+    struct sockaddr_in addr = {.sin_family = AF_INET, .sin_port = htons(cfg->port)};
+    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG;
+    const union MHD_DaemonInfo *info;
+
+    if (inet_pton(AF_INET, cfg->bind, &addr.sin_addr) != 1)
+        return -EINVAL;
+    errno = 0;
+    s->daemon = MHD_start_daemon(
+        flags, cfg->port, NULL, NULL, on_request, s,
+        MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, NULL,
+        MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr,
+        MHD_OPTION_THREAD_POOL_SIZE, cfg->threads > 1 ? cfg->threads : 0u,
+        MHD_OPTION_CONNECTION_TIMEOUT, cfg->timeout_s,
+        MHD_OPTION_CONNECTION_LIMIT, cfg->conn_limit,
+        MHD_OPTION_PER_IP_CONNECTION_LIMIT, cfg->per_ip_limit,
+        MHD_OPTION_LISTENING_ADDRESS_REUSE, 1u,
+        MHD_OPTION_URI_LOG_CALLBACK, on_uri, s,
+        MHD_OPTION_NOTIFY_COMPLETED, on_completed, s,
+        MHD_OPTION_END);
+    if (!s->daemon)
+        return errno ? -errno : -EIO;
+    info = MHD_get_daemon_info(s->daemon, MHD_DAEMON_INFO_BIND_PORT);
+    s->port = info ? info->port : cfg->port;
+    return 0;
+}
+
+int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
+               struct http_server **out)
+{
+    struct http_server *s = calloc(1, sizeof *s);
+    int rc = -ENOMEM;
+
+    if (!s)
+        return rc;
+    s->handler = handler;
+    s->ctx = ctx;
+    s->max_body = cfg->max_body;
+    s->root_fd = -1;
+    pthread_mutex_init(&s->cache.lock, NULL);
+    s->root_fd = open(cfg->web_root, O_PATH | O_DIRECTORY | O_CLOEXEC);
+    if (s->root_fd < 0) {
+        rc = -errno;
+        goto fail;
+    }
+    rc = canned_responses(s);
+    if (rc == 0)
+        rc = start_daemon(s, cfg);
+    if (rc < 0)
+        goto fail;
+    *out = s;
+    return 0;
+fail:
+    http_stop(s);
+    return rc;
+}
+
+uint16_t http_port(const struct http_server *s)
+{
+    return s->port;
+}
+
+void http_stop(struct http_server *s)
+{
+    if (!s)
+        return;
+    if (s->daemon)
+        MHD_stop_daemon(s->daemon);
+    if (s->oom)
+        MHD_destroy_response(s->oom);
+    if (s->preflight)
+        MHD_destroy_response(s->preflight);
+    cache_free(&s->cache);
+    if (s->root_fd >= 0)
+        close(s->root_fd);
+    free(s);
+}

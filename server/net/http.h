@@ -1,0 +1,70 @@
+/* http: the libmicrohttpd glue. A thread pool, connection limits and
+ * timeouts, request bodies gathered by hand under a cap, static files from
+ * beneath the web root only, and for every answer: ETag / 304,
+ * Cache-Control, gzip when accepted, CORS for public GETs, one access-log
+ * line on stderr. Requests under /api/ go to one handler (api_handle); the
+ * rest are static files. */
+#ifndef ZHEST_HTTP_H
+#define ZHEST_HTTP_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <jansson.h>
+
+#include "net/blob.h"
+
+struct http_config {
+    const char *bind;      /* IPv4 address to listen on, "127.0.0.1" */
+    uint16_t port;         /* 0: let the kernel choose (see http_port) */
+    const char *web_root;  /* folder of static files, "web" */
+    unsigned threads;      /* worker threads in the pool */
+    size_t max_body;       /* request bodies above this get 413 */
+    unsigned timeout_s;    /* idle connection timeout */
+    unsigned conn_limit;   /* total connections */
+    unsigned per_ip_limit; /* connections from one address */
+};
+
+struct http_request;  /* opaque, valid during the handler call only */
+struct http_server;
+
+/* What a handler answers. Set either body (malloc'd, http frees it) or blob
+ * (http takes over the reference the handler puts there). */
+struct http_reply {
+    int status;
+    const char *content_type;  /* static string; default application/json */
+    char *body;
+    size_t len;
+    struct blob *blob;
+    const char *cache_control; /* static string; NULL: "no-cache" */
+    char location[256];        /* Location header when not empty */
+    const char *allow;         /* Allow header for 405 */
+    int cors;                  /* 1: Access-Control-Allow-Origin: * */
+};
+
+typedef void (*http_handler)(void *ctx, const struct http_request *req, struct http_reply *rep);
+
+/* Accessors; strings are owned by the request. */
+const char *http_method(const struct http_request *req); /* "GET" for HEAD too: http drops the body */
+const char *http_path(const struct http_request *req);   /* decoded path, no query */
+const char *http_query(const struct http_request *req, const char *key); /* NULL if absent */
+const char *http_header(const struct http_request *req, const char *name);
+const char *http_body(const struct http_request *req, size_t *len); /* NUL-terminated */
+
+/* Fills rep with `json` dumped compactly (JSON_REAL_PRECISION(7)) and status.
+ * Steals the reference to json. Returns 0 or -ENOMEM. */
+int http_reply_json(struct http_reply *rep, int status, json_t *json);
+
+/* Fills rep with {"error":{"code","message","field"}}; field may be NULL. */
+int http_reply_error(struct http_reply *rep, int status, const char *code, const char *message,
+                     const char *field);
+
+/* Starts listening. On success *out is the running server (stop with
+ * http_stop). Returns 0 or a negative errno. */
+int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
+               struct http_server **out);
+uint16_t http_port(const struct http_server *s);
+/* Stops accepting, finishes in-flight requests and frees the server. */
+void http_stop(struct http_server *s);
+
+#endif

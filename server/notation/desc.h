@@ -1,0 +1,74 @@
+/* desc: the formal description of a sign (schema/NOTATION.md) parsed from
+ * JSON and validated against the inventory, with errors that name the
+ * offending field's path, e.g. "phases[1].dominant.location.level". */
+#ifndef ZHEST_DESC_H
+#define ZHEST_DESC_H
+
+#include <stddef.h>
+
+#include <jansson.h>
+
+#include "notation/handshape.h"
+#include "notation/inv.h"
+#include "notation/phon.h"
+
+#define DESC_MAX_PHASES 8
+#define DESC_FIELD_MAX 128
+#define DESC_MESSAGE_MAX 256
+
+/* A movement: a direction or a path (engine/movement.h makes it a
+ * trajectory). */
+struct desc_movement {
+    int direction; /* enum phon_move, or -1 */
+    int path;      /* enum phon_path, or -1 */
+    float size;    /* metres: the distance of a direction, the diameter of a circle, ... */
+    int repeat;    /* 1..6 */
+    int speed;     /* enum phon_speed */
+};
+
+struct desc_hand {
+    struct handshape shape;
+    int palm;     /* enum phon_palm */
+    int fingers;  /* enum phon_direction */
+    int level;    /* enum phon_level */
+    int side;     /* enum phon_side, the signer's own */
+    int contact;
+    float distance; /* metres in front of the body without contact; 0: default */
+};
+
+struct desc_phase {
+    struct desc_hand hand[2]; /* [0] the dominant hand, [1] the other */
+    int other_given;          /* 0: hand[1] is the mirror image of hand[0] */
+    int relation;             /* enum phon_palm_relation, or -1 */
+    int finger_relation;      /* enum phon_direction_relation, or -1 */
+    int has_movement;
+    struct desc_movement movement; /* direction or path */
+    int wrist;                /* enum phon_wrist instead of a movement, or -1 */
+    int brows, eyes, mouth;   /* face segments (enum phon_brows, ...), or -1 */
+    int head;                 /* enum phon_head */
+    float hold;               /* seconds */
+};
+
+struct desc {
+    int hands;    /* 1 or 2 */
+    int symmetry; /* enum phon_symmetry */
+    int nphases;
+    struct desc_phase phase[DESC_MAX_PHASES];
+};
+
+struct desc_error {
+    char field[DESC_FIELD_MAX];
+    char message[DESC_MESSAGE_MAX];
+};
+
+/* Parses and checks description j. On failure err names the field and
+ * says what is wrong. Returns 0 or -EINVAL. */
+int desc_parse(const json_t *j, const struct inventory *inv, struct desc *d,
+               struct desc_error *err);
+
+/* Fills err (printf-style message). Returns -EINVAL, for `return
+ * desc_fail(...)`. */
+int desc_fail(struct desc_error *err, const char *field, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+#endif

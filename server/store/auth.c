@@ -1,0 +1,88 @@
+#include "store/auth.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <openssl/rand.h>
+
+#include "notation/text.h"
+
+#define TOKEN_PREFIX "zt_"
+#define TOKEN_BYTES 32
+#define NAME_MAX_LEN 64
+
+static int hash_token(const char *token, uint8_t hash[AUTH_HASH_LEN])
+{
+    unsigned int len = 0;
+
+    return EVP_Digest(token, strlen(token), hash, &len, EVP_sha256(), NULL) == 1 &&
+                   len == AUTH_HASH_LEN
+               ? 0
+               : -EIO;
+}
+
+int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MAX])
+{
+    static const char hex[] = "0123456789abcdef";
+    uint8_t raw[TOKEN_BYTES], hash[AUTH_HASH_LEN];
+    char *p = out + strlen(TOKEN_PREFIX);
+    int rc;
+
+    if (!name || !*name || strlen(name) > NAME_MAX_LEN || !text_valid(name))
+        return -EINVAL;
+    if (RAND_bytes(raw, sizeof(raw)) != 1)
+        return -EIO;
+    memcpy(out, TOKEN_PREFIX, strlen(TOKEN_PREFIX));
+    for (size_t i = 0; i < sizeof(raw); i++) {
+        *p++ = hex[raw[i] >> 4];
+        *p++ = hex[raw[i] & 15];
+    }
+    *p = '\0';
+    OPENSSL_cleanse(raw, sizeof(raw));
+    rc = hash_token(out, hash);
+    if (rc == 0)
+        rc = store_token_put(st, name, hash);
+    if (rc < 0)
+        OPENSSL_cleanse(out, AUTH_TOKEN_MAX);
+    return rc;
+}
+
+/* Folds every stored hash into *found without stopping at a match, so the
+ * time taken does not tell how far a guess got. */
+struct match {
+    uint8_t hash[AUTH_HASH_LEN];
+    int found;
+};
+
+static int compare(void *ctx, const uint8_t *hash)
+{
+    struct match *m = ctx;
+
+    m->found |= CRYPTO_memcmp(m->hash, hash, AUTH_HASH_LEN) == 0;
+    return 0;
+}
+
+int auth_check(struct store *st, const char *authorization)
+{
+    struct match m = {.found = 0};
+    const char *token;
+    int rc;
+
+    if (!authorization || strncasecmp(authorization, "Bearer ", 7) != 0)
+        return -EACCES;
+    token = authorization + 7;
+    while (*token == ' ')
+        token++;
+    if (!*token)
+        return -EACCES;
+    rc = hash_token(token, m.hash);
+    if (rc == 0)
+        rc = store_token_each(st, compare, &m);
+    if (rc < 0)
+        return rc;
+    return m.found ? 0 : -EPERM;
+}

@@ -1,0 +1,25 @@
+/* auth: API tokens for authoring. A token is made from 32 random bytes,
+ * shown once, and only its SHA-256 is stored; a presented token is hashed
+ * and compared with every stored hash in constant time. */
+#ifndef ZHEST_AUTH_H
+#define ZHEST_AUTH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "store/store.h"
+
+#define AUTH_TOKEN_MAX 80 /* "zt_" + 64 hex digits + NUL, with room */
+#define AUTH_HASH_LEN 32
+
+/* Makes a new token called name (1..64 bytes of UTF-8) and stores its
+ * hash. The token is written to out (NUL-terminated) and is not kept.
+ * Returns 0, -EINVAL for a bad name, or another negative error code. */
+int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MAX]);
+
+/* Checks an Authorization header value ("Bearer <token>"). Returns 0 for a
+ * stored token, -EACCES when there is no bearer token at all (answer 401)
+ * and -EPERM for a token that is not known (answer 403), or -EIO. */
+int auth_check(struct store *st, const char *authorization);
+
+#endif

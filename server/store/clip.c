@@ -1,0 +1,108 @@
+#include "store/clip.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engine/transition.h"
+
+#define CLIP_MAX_FRAMES 3600 /* two minutes at 30 fps */
+
+/* Reads the clip's frames into m (avatar order, radians). */
+static int read_frames(const struct avatar *a, const json_t *bones, const json_t *frames,
+                       struct motion *m, char *err, size_t errlen)
+{
+    int map[SKEL_MAX_BONES * 2];
+    size_t nb = json_array_size(bones), f;
+    const json_t *row;
+
+    if (nb == 0 || nb > SKEL_MAX_BONES * 2) {
+        snprintf(err, errlen, "bones: an array of bone names");
+        return -EINVAL;
+    }
+    for (size_t b = 0; b < nb; b++) {
+        const char *name = json_string_value(json_array_get(bones, b));
+
+        map[b] = name ? skel_find(&a->skel, name) : -1;
+    }
+    m->frames = calloc(sizeof(float) * 3 * (size_t)a->skel.n, (size_t)m->nframes);
+    if (!m->frames)
+        return -ENOMEM;
+    json_array_foreach(frames, f, row) {
+        if (json_array_size(row) != 3 * nb) {
+            snprintf(err, errlen, "frames[%zu]: 3 angles per bone of \"bones\"", f);
+            return -EINVAL;
+        }
+        for (size_t c = 0; c < 3 * nb; c++) {
+            const json_t *v = json_array_get(row, c);
+
+            if (!json_is_number(v) || !isfinite(json_number_value(v))) {
+                snprintf(err, errlen, "frames[%zu][%zu]: a number of degrees", f, c);
+                return -EINVAL;
+            }
+            if (map[c / 3] >= 0)
+                m->frames[f * 3 * (size_t)a->skel.n + 3 * (size_t)map[c / 3] + c % 3] =
+                    glm_rad((float)json_number_value(v));
+        }
+    }
+    return 0;
+}
+
+int clip_import(struct store *st, const struct avatar *a, const char *name, const json_t *motion,
+                char *err, size_t errlen)
+{
+    const json_t *fps = json_object_get(motion, "fps"), *frames = json_object_get(motion, "frames");
+    struct motion m = {.nbones = a->skel.n};
+    int rc;
+
+    if (!json_is_integer(fps) || json_integer_value(fps) < 1 || json_integer_value(fps) > 1000) {
+        snprintf(err, errlen, "fps: frames per second, 1 to 1000");
+        return -EINVAL;
+    }
+    if (!json_is_array(frames) || json_array_size(frames) < 2 ||
+        json_array_size(frames) > CLIP_MAX_FRAMES) {
+        snprintf(err, errlen, "frames: 2 to %d frames", CLIP_MAX_FRAMES);
+        return -EINVAL;
+    }
+    m.fps = (int)json_integer_value(fps);
+    m.nframes = (int)json_array_size(frames);
+    rc = read_frames(a, json_object_get(motion, "bones"), frames, &m, err, errlen);
+    if (rc == 0)
+        rc = store_clip_put(st, name, a->id, &m);
+    if (rc < 0 && rc != -EINVAL)
+        snprintf(err, errlen, "cannot store the clip");
+    free(m.frames);
+    return rc;
+}
+
+int clip_koef(struct store *st, const struct avatar *a, float *koef, int *nclips)
+{
+    struct motion *clips = NULL;
+    char buf[32];
+    char *end;
+    int n = 0, rc = store_clips_get(st, a->id, &clips, &n);
+
+    if (rc < 0)
+        return rc;
+    *nclips = n;
+    rc = n ? transition_estimate_koef(&a->skel, clips, n, koef) : -ENOENT;
+    for (int i = 0; i < n; i++)
+        motion_free(&clips[i]);
+    free(clips);
+    if (rc == 0) {
+        snprintf(buf, sizeof(buf), "%.4g", (double)*koef);
+        return store_setting_put(st, "koef", buf);
+    }
+    *nclips = 0;
+    rc = store_setting_get(st, "koef", buf, sizeof(buf));
+    if (rc == -ENOENT) {
+        snprintf(buf, sizeof(buf), "%g", (double)TRANSITION_KOEF_DEFAULT);
+        rc = store_setting_put(st, "koef", buf);
+    }
+    if (rc < 0)
+        return rc;
+    *koef = strtof(buf, &end);
+    return *end || !(*koef > 0.0f && *koef < 1000.0f) ? -EINVAL : 0;
+}
