@@ -731,10 +731,9 @@ static json_t *motion_answer(struct api *api, struct store *st, const struct sto
         *status = rc == -ENOENT ? 404 : 503;
         return NULL;
     }
-    seg = json_pack("[{s:s, s:I, s:s, s:i, s:i}]", "kind",
-                    strcmp(s->kind, "posture") == 0 ? "posture" : "sign", "sign", (json_int_t)s->id,
-                    "gloss", s->gloss, "start", 0, "end", m.nframes - 1);
-    if (motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
+    seg = json_pack("[o]", motion_segment(&m, strcmp(s->kind, "posture") == 0 ? "posture" : "sign",
+                                          s->id, s->gloss, 0));
+    if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
         o = NULL;
     motion_free(&m);
     *status = o ? 200 : 500;
@@ -820,8 +819,8 @@ static void post_synthesize(struct route_args *r)
         }
     }
     if (rc == 0) {
-        seg = json_pack("[{s:s, s:i, s:i}]", "kind", "sign", "start", 0, "end", m.nframes - 1);
-        if (motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
+        seg = json_pack("[o]", motion_segment(&m, "sign", -1, NULL, 0));
+        if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
             o = NULL;
         motion_free(&m);
         http_reply_json(r->rep, 200, o);

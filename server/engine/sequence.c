@@ -56,14 +56,24 @@ static int append(struct sentence *st, const float *frames, const float *morphs,
     return 0;
 }
 
+/* Appends the segment of part p (NULL: a transition) that starts at
+ * frame `start` and ends at the last frame so far. A part's segment
+ * carries its key frames; the neutral posture's only frame is its key. */
 static int add_segment(struct sentence *st, const struct seq_part *p, int start, int via)
 {
-    json_t *seg = p ? json_pack("{s:s, s:I, s:s, s:i, s:i}", "kind", p->kind, "sign",
-                                (json_int_t)p->sign, "gloss", p->gloss, "start", start, "end",
-                                st->nframes - 1)
+    json_t *seg = p ? motion_segment(p->m, p->kind, p->sign, p->gloss, start)
                     : json_pack("{s:s, s:i, s:i, s:i}", "kind", "transition", "start", start,
                                 "end", st->nframes - 1, "via", via);
 
+    if (seg && p) {
+        /* The neutral posture stands for one frame of its motion. */
+        json_t *keys = json_object_get(seg, "keys");
+
+        while (json_array_size(keys) > 1 &&
+               json_integer_value(json_array_get(keys, json_array_size(keys) - 1)) >= st->nframes)
+            json_array_remove(keys, json_array_size(keys) - 1);
+        json_object_set_new(seg, "end", json_integer(st->nframes - 1));
+    }
     if (seg && p && p->word >= 0)
         json_object_set_new(seg, "word", json_integer(p->word));
     return seg && json_array_append_new(st->segments, seg) == 0 ? 0 : -ENOMEM;
@@ -129,11 +139,16 @@ static int resample(struct sentence *st, float factor, struct motion *out)
     }
     out->nframes = n;
     json_array_foreach(st->segments, i, seg) {
-        for (const char *const *k = (const char *const[]){"start", "end", NULL}; *k; k++) {
-            json_int_t v = json_integer_value(json_object_get(seg, *k));
+        json_t *keys = json_object_get(seg, "keys"), *k;
+        size_t j;
 
-            json_object_set_new(seg, *k, json_integer(lroundf((float)v * factor)));
+        for (const char *const *f = (const char *const[]){"start", "end", NULL}; *f; f++) {
+            json_int_t v = json_integer_value(json_object_get(seg, *f));
+
+            json_object_set_new(seg, *f, json_integer(lroundf((float)v * factor)));
         }
+        json_array_foreach(keys, j, k)
+            json_array_set_new(keys, j, json_integer(lroundf((float)json_integer_value(k) * factor)));
     }
     return 0;
 }

@@ -258,6 +258,31 @@ int motion_to_json(const struct motion *m, const struct skel *s, const char *ava
     return 0;
 }
 
+json_t *motion_segment(const struct motion *m, const char *kind, long long sign,
+                       const char *gloss, int start)
+{
+    json_t *keys = json_array();
+    json_t *seg = json_pack("{s:s, s:i, s:i}", "kind", kind, "start", start, "end",
+                            start + m->nframes - 1);
+    int ok = keys && seg;
+
+    for (int k = 0; ok && k < m->nkeys; k++)
+        ok = json_array_append_new(keys, json_integer(start + m->key_frames[k])) == 0;
+    if (ok && sign >= 0)
+        ok = json_object_set_new(seg, "sign", json_integer(sign)) == 0;
+    if (ok && gloss)
+        ok = json_object_set_new(seg, "gloss", json_string(gloss)) == 0;
+    if (ok)
+        ok = json_object_set_new(seg, "keys", keys) == 0;
+    else
+        json_decref(keys);
+    if (!ok) {
+        json_decref(seg);
+        return NULL;
+    }
+    return seg;
+}
+
 void motion_free(struct motion *m)
 {
     free(m->frames);

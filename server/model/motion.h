@@ -50,6 +50,14 @@ int motion_from_keys(const json_t *keys, const struct skel *s, const float *base
 int motion_to_json(const struct motion *m, const struct skel *s, const char *avatar_id,
                    json_t *segments, json_t **out);
 
+/* A sign's segment of Motion JSON: {"kind", "sign", "gloss", "start",
+ * "end", "keys"}, where keys are the frames (offset by `start`) at which
+ * each key state of m is reached, so a client or a check can find where
+ * each phase is held. `sign` < 0 and gloss NULL leave those out. Returns
+ * a new reference owned by the caller, or NULL without memory. */
+json_t *motion_segment(const struct motion *m, const char *kind, long long sign,
+                       const char *gloss, int start);
+
 void motion_free(struct motion *m);
 
 #endif

@@ -151,3 +151,27 @@ test('bad input: unknown signs name their position; limits are 413 or 400', asyn
   p = await post({ signs: 'ДЯКУЮ' });
   assert.equal(p.body.error.field, 'signs');
 });
+
+// Where each phase is held: one key per phase of the description, inside
+// the sign's segment, increasing, the first at the segment's start; the
+// single sign's motion has the same keys.
+test('sign segments carry the frames of their phases\' key states', async () => {
+  const gloss = ['ГЛУХИЙ', 'ДЯКУЮ', 'ДІМ'];
+  for (const speed of [1, 0.5]) {
+    const m = (await getJson(`/api/v1/sequence?signs=${q(gloss.join(','))}&speed=${speed}`)).body;
+    const segs = m.segments.filter((s) => s.kind === 'sign');
+    assert.equal(segs.length, gloss.length);
+    for (const seg of segs) {
+      const desc = (await getJson(`/api/v1/signs/${seg.sign}`)).body.description;
+      assert.equal(seg.keys.length, desc.phases.length, `${seg.gloss}: one key per phase`);
+      assert.equal(seg.keys[0], seg.start, `${seg.gloss}: the first key opens the segment`);
+      for (let i = 0; i < seg.keys.length; i++) {
+        assert.ok(seg.keys[i] >= seg.start && seg.keys[i] <= seg.end, `${seg.gloss}: key ${i} in the segment`);
+        if (i) assert.ok(seg.keys[i] > seg.keys[i - 1], `${seg.gloss}: keys increase`);
+      }
+    }
+    const single = (await getJson(`/api/v1/signs/${segs[0].sign}/motion`)).body.segments[0];
+    assert.equal(single.keys.length, segs[0].keys.length);
+    assert.equal(single.keys[0], 0);
+  }
+});
