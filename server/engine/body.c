@@ -122,13 +122,15 @@ static void level_place(const struct marks *k, int level, bool centre, float *y,
     case LEVEL_FOREHEAD: *y = glm_lerp(k->eye_y, k->crown, 0.5f), *lateral = 1.25f * k->eye_x; break;
     case LEVEL_BROWS: *y = glm_lerp(k->eye_y, k->crown, 0.22f), *lateral = k->eye_x; break;
     case LEVEL_EYES_EARS: *y = k->eye_y, *lateral = 0; break;
-    case LEVEL_CHEEKS: *y = glm_lerp(k->eye_y, mouth, 0.37f), *lateral = 1.4f * k->eye_x; break;
+    case LEVEL_CHEEKS: *y = glm_lerp(k->eye_y, mouth, 0.6f), *lateral = 1.4f * k->eye_x; break;
     case LEVEL_MOUTH: *y = mouth, *lateral = 0.7f * k->eye_x; break;
     case LEVEL_CHIN: *y = chin, *lateral = 0.25f * k->eye_x; break;
     /* the ray's start: below the jaw, in front of the throat */
     case LEVEL_UNDER_CHIN: *y = glm_lerp(k->shoulder_y, k->chin[1], 0.75f), *lateral = 0.25f * k->eye_x; break;
-    case LEVEL_NECK_SHOULDERS: *y = k->shoulder_y, *lateral = 0.72f * k->shoulder_x; break;
-    case LEVEL_CHEST: *y = glm_lerp(k->upper_chest, k->neck, 0.3f), *lateral = 0.55f * k->shoulder_x; break;
+    /* the shoulders' line is their top, halfway up to the chin from the joints */
+    case LEVEL_NECK_SHOULDERS: *y = glm_lerp(k->shoulder_y, k->chin[1], 0.5f), *lateral = 0.85f * k->shoulder_x; break;
+    /* the middle of the chest: 44% of the way from the shoulders to the waist */
+    case LEVEL_CHEST: *y = glm_lerp(k->shoulder_y, glm_lerp(k->spine, k->chest, 0.25f), 0.44f), *lateral = 0.55f * k->shoulder_x; break;
     case LEVEL_WAIST: *y = glm_lerp(k->spine, k->chest, 0.25f), *lateral = 0.6f * k->shoulder_x; break;
     /* the sides are the thighs; between them, the lower belly */
     default: *y = centre ? glm_lerp(k->thigh_y, k->hips, 0.6f) : k->thigh_y, *lateral = k->thigh_x; break;

@@ -44,6 +44,9 @@
 #define IK_SWIVEL_SAMPLES 24          /* the whole circle, every 15 degrees */
 #define IK_SWIVEL_WEIGHT 0.1f         /* per squared radian away from the natural elbow */
 #define IK_LIFT_WEIGHT 8.0f           /* per squared upper arm the elbow rises above shoulder and wrist */
+#define IK_WRIST_EASY 0.6f            /* of the wrist's half-range from its middle: free */
+#define IK_WRIST_WEIGHT 0.05f         /* per squared half-range the wrist bends past that */
+#define IK_KEEP_WEIGHT 0.1f           /* per squared upper arm the elbow moves from where it was */
 #define IK_BODY_WEIGHT 1000.0f        /* per squared metre the arm goes into the body beyond: */
 #define IK_BODY_SLACK 0.01f           /* metres: the capsules are rounder than the skin */
 #define IK_ARMPIT 0.4f                /* of the upper arm from the shoulder: meets the chest's side */
@@ -59,6 +62,7 @@ struct arm {
     mat4 parent;      /* world matrix of the clavicle */
     mat4 torso;       /* world rotation of the clavicle's parent: the body's frame */
     vec3 joint;       /* the shoulder joint (upperArm start), world */
+    vec3 elbow0;      /* the elbow in the pose solved from, from the joint */
     vec3 lo[NARM], hi[NARM]; /* rom_range of each bone, looked up once */
 };
 
@@ -127,6 +131,13 @@ static int arm_setup(const struct skel *s, int side, const float *angles, struct
     glm_mat4_mulv3(arm->parent, (float *)s->bones[arm->bone[UPPER]].offset, 1.0f, arm->joint);
     for (int i = 0; i < NARM; i++)
         rom_range(s, arm->bone[i], arm->lo[i], arm->hi[i]);
+    {
+        mat4 upper;
+
+        bone_world(s, angles, arm->bone[UPPER], upper);
+        glm_mat4_mulv3(upper, (float *)s->bones[arm->bone[FORE]].offset, 1.0f, arm->elbow0);
+        glm_vec3_sub(arm->elbow0, arm->joint, arm->elbow0);
+    }
     return 0;
 }
 
@@ -319,6 +330,24 @@ static float range_excess(const struct arm *arm, const float *angles)
     return sum;
 }
 
+/* How far (squared shares of the range) the wrist's two angles go past
+ * IK_WRIST_EASY of their range from its middle: a signer turns the forearm
+ * and moves the elbow before bending the wrist to its limit. */
+static float wrist_strain(const struct arm *arm, const float *angles)
+{
+    float sum = 0;
+
+    for (int k = 1; k < 3; k++) {
+        float lo = arm->lo[HAND][k], hi = arm->hi[HAND][k], v = angles[3 * arm->bone[HAND] + k];
+        float half = 0.5f * (hi - lo), mid = 0.5f * (hi + lo);
+        float past = half > 0 ? fabsf(v - mid) / half - IK_WRIST_EASY : 0;
+
+        if (past > 0)
+            sum += past * past;
+    }
+    return sum;
+}
+
 /* Where swivel φ puts the elbow, from the shoulder. */
 static void elbow_from_shoulder(const struct reach_geom *g, float phi, vec3 out)
 {
@@ -364,10 +393,14 @@ static float body_depth(const struct arm *arm, const struct ik_body *body, const
 static float swivel_cost(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float phi,
                          float *angles)
 {
-    float lift = elbow_lift(arm, g, phi), cost;
+    float lift = elbow_lift(arm, g, phi), cost, moved;
+    vec3 elbow;
 
+    elbow_from_shoulder(g, phi, elbow);
+    moved = glm_vec3_distance(elbow, (float *)arm->elbow0) / arm->upper;
     pose_at_swivel(arm, goal, g, phi, angles);
-    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
+    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift +
+           IK_WRIST_WEIGHT * wrist_strain(arm, angles) + IK_KEEP_WEIGHT * moved * moved;
     if (goal->body) {
         float depth = fmaxf(body_depth(arm, goal->body, g, phi) - IK_BODY_SLACK, 0.0f);
 
@@ -565,6 +598,10 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
     /* beyond the straight arm the analytic pose is the nearest; a wrist too
      * near the shoulder for this orientation may still let the point be
      * reached with another one, so that is refined all the same */
+    if (body && body->wrist_share > 0) {
+        glm_vec3_scale(arm.lo[HAND], body->wrist_share, arm.lo[HAND]);
+        glm_vec3_scale(arm.hi[HAND], body->wrist_share, arm.hi[HAND]);
+    }
     if (solve_analytic(&arm, &goal, angles)) {
         *miss = reach_position(&arm, &goal, angles, refine(&arm, &goal, angles));
     } else {

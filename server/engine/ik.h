@@ -20,6 +20,10 @@ struct ik_body {
     float (*depth)(const void *ctx, const vec3 a, const vec3 b, float radius);
     const void *ctx;
     float upper_radius, fore_radius;
+    /* 0..1: the share of each wrist limit the solve may use (a signer turns
+     * the forearm and moves the elbow before bending the wrist to its end);
+     * 0 for the whole range */
+    float wrist_share;
 };
 
 /* Solves the arm of side (enum hand_side) of skeleton s. `angles` (s->n

@@ -106,12 +106,81 @@ static int add_transition(struct sentence *st, const struct collide_body *cb, co
     return rc;
 }
 
-static int add_part(struct sentence *st, const struct seq_part *p)
+/* How part i is played inside the sentence: how long (frames at
+ * MOTION_FPS) it may hold a pose, and how much faster its movements go
+ * than in citation form (signs are stored as a dictionary shows them
+ * alone). A letter inside a fingerspelled word is quicker than a sign, its
+ * word's first and last letters held a little longer. */
+static void pace_of(const struct seq_part *parts, int nparts, int i, int *hold, float *tempo)
 {
-    int start = st->nframes;
-    int rc = append(st, p->m->frames, p->m->morphs, p->m->nframes);
+    const struct seq_part *p = &parts[i];
+    int first, last;
 
-    return rc < 0 ? rc : add_segment(st, p, start, 0);
+    *hold = SEQUENCE_SIGN_HOLD;
+    *tempo = SEQUENCE_SIGN_TEMPO;
+    if (strcmp(p->kind, "letter") != 0)
+        return;
+    first = i == 0 || strcmp(parts[i - 1].kind, "letter") != 0 || parts[i - 1].word != p->word;
+    last = i == nparts - 1 || strcmp(parts[i + 1].kind, "letter") != 0 || parts[i + 1].word != p->word;
+    *hold = SEQUENCE_LETTER_HOLD + (first || last ? SEQUENCE_EDGE_HOLD : 0);
+    *tempo = SEQUENCE_LETTER_TEMPO;
+}
+
+/* 1 when frames a and b (n values) are the same pose. */
+static int same_pose(const float *a, const float *b, int n)
+{
+    for (int k = 0; k < n; k++)
+        if (fabsf(a[k] - b[k]) > 1e-6f)
+            return 0;
+    return 1;
+}
+
+/* Appends part p with every run of a held pose cut to `hold` frames and
+ * its moving frames thinned to `tempo` times the speed, and its segment,
+ * whose keys follow the frames that were kept. */
+static int add_part(struct sentence *st, const struct seq_part *p, int hold, float tempo)
+{
+    const struct motion *m = p->m;
+    struct motion view = *m;
+    int *keep = malloc(sizeof(int) * (size_t)m->nframes);
+    int *keys = malloc(sizeof(int) * (size_t)(m->nkeys ? m->nkeys : 1));
+    int n = 0, run = 0, start = st->nframes, rc = keep && keys ? 0 : -ENOMEM;
+    float due = 0.0f;
+
+    for (int f = 0; rc == 0 && f < m->nframes; f++) {
+        const float *row = &m->frames[(size_t)f * (size_t)st->nchan];
+        int moving = f > 0 && !same_pose(row - st->nchan, row, st->nchan);
+
+        run = f > 0 && !moving ? run + 1 : 0;
+        if (moving)
+            due += 1.0f / tempo;
+        if (f == 0 || f == m->nframes - 1 || (moving && due >= 1.0f) || (!moving && run < hold)) {
+            keep[n++] = f;
+            if (moving)
+                due -= 1.0f;
+        }
+    }
+    for (int k = 0; rc == 0 && k < m->nkeys; k++) {
+        int j = 0;
+
+        while (j < n - 1 && keep[j] < m->key_frames[k])
+            j++;
+        keys[k] = j;
+    }
+    for (int j = 0; rc == 0 && j < n; j++)
+        rc = append(st, &m->frames[(size_t)keep[j] * (size_t)st->nchan],
+                    &m->morphs[(size_t)keep[j] * (size_t)st->nmorphs], 1);
+    if (rc == 0) {
+        struct seq_part shown = *p;
+
+        view.nframes = n;
+        view.key_frames = keys;
+        shown.m = &view;
+        rc = add_segment(st, &shown, start, 0);
+    }
+    free(keep);
+    free(keys);
+    return rc;
 }
 
 /* Resamples the sentence by `factor` output frames per input frame, angles
@@ -176,9 +245,13 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
             rc = -EINVAL;
             break;
         }
+        int hold;
+        float tempo;
+
+        pace_of(parts, nparts, i, &hold, &tempo);
         rc = add_transition(&st, cb, s, parts[i].m->frames, parts[i].m->morphs, o);
         if (rc == 0)
-            rc = add_part(&st, &parts[i]);
+            rc = add_part(&st, &parts[i], hold, tempo);
     }
     if (rc == 0)
         rc = add_transition(&st, cb, s, neutral, NULL, o);

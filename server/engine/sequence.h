@@ -15,6 +15,19 @@
 
 #define SEQUENCE_MAX_PARTS 200
 
+/* The pace inside a sentence. A held pose lasts at most (frames at 30 fps):
+ * a sign's key state or end 0.1 s; a letter of a fingerspelled word 0.1 s,
+ * its word's first and last 0.07 s more. Movements run faster than in
+ * citation form: a sign's by SEQUENCE_SIGN_TEMPO, a letter's (Д, З, Й, К,
+ * Ц, Щ ...) by SEQUENCE_LETTER_TEMPO. So a word runs at 3 or more letters a
+ * second and a sentence at 1.2 or more signs a second. A sign alone keeps
+ * its citation form (synth.c). */
+#define SEQUENCE_SIGN_HOLD 3
+#define SEQUENCE_LETTER_HOLD 3
+#define SEQUENCE_EDGE_HOLD 2
+#define SEQUENCE_SIGN_TEMPO 1.35f
+#define SEQUENCE_LETTER_TEMPO 2.0f
+
 /* One sign of the sentence. */
 struct seq_part {
     const struct motion *m; /* on the sentence's avatar */

@@ -17,6 +17,8 @@
 #define MIN_BETWEEN 5         /* frames between two phases, at least */
 #define STATIC_HOLD 0.5f      /* s a phase without movement or hold is shown */
 #define END_HOLD 0.2f         /* s held at the end of a movement, at least */
+#define CITATION_MIN 0.8f     /* s a sign alone lasts at least */
+#define WRIST_SHARE 0.78f     /* of each wrist limit the arms' IK may use */
 #define FACE_DISTANCE 0.07f   /* m in front of the face without contact */
 #define TORSO_DISTANCE 0.25f  /* m in front of the torso without contact */
 #define APART 0.09f           /* m between two hands that do not touch */
@@ -63,6 +65,12 @@ struct placed {
 #define CLEARANCE 0.01f     /* m between the body and a hand that does not touch it */
 #define WRIST_ROOM 0.02f    /* m more for a hand that nods or wags its wrist */
 #define SINK_ALLOWED 0.002f /* m a contact may press in or stay short of the skin */
+#define ORIENT_OK 8.0f      /* degrees off the asked orientation a hand in the air may be */
+#define MOVE_COST 40.0f     /* degrees of orientation worth a metre's move of its target */
+#define SIDE_MARGIN 0.03f   /* m from the midline a hand on one side stays at least */
+#define CENTRE_BAND 0.08f   /* m from the midline a hand at the centre stays at most */
+#define TILT_SINK 0.006f    /* m a contact's skin may sink before a tilt is sought */
+#define SINK_COST 2000.0f   /* degrees of tilt worth a metre's sink past that */
 
 /* The skin of one hand: the vertices its bones carry most. */
 struct hand_skin {
@@ -281,10 +289,22 @@ static void touch_point(const struct skel *s, const mat4 *g, int side, int touch
  * the body (furthest against the outward normal), so that the rest of the
  * hand stays out of it. */
 static int nearest_touch(const struct skel *s, const mat4 *g, const struct placed *p,
-                         const vec3 normal)
+                         const vec3 normal, int face)
 {
     float best = INFINITY;
     int touch = TOUCH_PALM;
+    vec3 n;
+
+    /* The face is met from in front: the skin's slope under the lips and
+     * the chin would make a fingertip pointing up the nearest point, and
+     * the hand would hang below the face with the wrist in the chest. */
+    glm_vec3_copy((float *)normal, n);
+    if (face) {
+        n[1] = 0.0f;
+        if (glm_vec3_norm2(n) < 1e-6f)
+            glm_vec3_copy((vec3){0, 0, 1}, n);
+        glm_vec3_normalize(n);
+    }
 
     for (int t = TOUCH_PALM; t < TOUCH_N; t++) {
         vec3 local, world;
@@ -294,7 +314,7 @@ static int nearest_touch(const struct skel *s, const mat4 *g, const struct place
             continue;
         touch_point(s, g, p->side, t, local);
         glm_mat4_mulv3((vec4 *)p->rot, local, 0.0f, world);
-        d = glm_vec3_dot(world, (float *)normal);
+        d = glm_vec3_dot(world, n);
         if (d < best - 1e-4f) {
             best = d;
             touch = t;
@@ -349,14 +369,16 @@ static int hands_of(struct synth *sy, int pi, struct placed out[2], int *nhands)
     return 0;
 }
 
-/* The way a hand in the air is held off its site: along the normal at the
- * face (beside the cheek, in front of the mouth), level at the torso,
- * whose skin faces up over the collarbones and chest: "30 cm in front of
- * the neck" is at the neck's height, not the chin's. */
-static void away_from(const struct body_site *site, int face, vec3 out)
+/* The way a hand in the air is held off its site: level, along the skin's
+ * normal with its slope taken out: the skin faces down under the lips and
+ * the chin and up over the collarbones and chest, but "in front of the
+ * mouth" is at the mouth's height and "30 cm in front of the neck" at the
+ * neck's. Above the head and under the chin the normal is kept (up,
+ * down). */
+static void away_from(const struct body_site *site, int level, vec3 out)
 {
     glm_vec3_copy((float *)site->normal, out);
-    if (face)
+    if (level == LEVEL_ABOVE_HEAD || level == LEVEL_UNDER_CHIN)
         return;
     out[1] = 0.0f;
     if (glm_vec3_norm2(out) < 1e-6f)
@@ -381,19 +403,23 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
         float dist = p->h.distance > 0 ? p->h.distance
                      : is_face_level(p->h.level) ? FACE_DISTANCE : TORSO_DISTANCE;
 
-        if (body_site(sy->a, p->h.level, p->h.side, &site[i]) < 0)
-            return -EINVAL;
+        if (body_site(sy->a, p->h.level, p->h.side, &site[i]) < 0) {
+            char field[DESC_FIELD_MAX];
+
+            snprintf(field, sizeof(field), "phases[%d].%s.location", pi, i ? "other" : "dominant");
+            return desc_fail(sy->err, field, "this avatar has no body surface there");
+        }
         if (r && shared)
             p->touch = r->touch;
         else if (p->touch == TOUCH_NEAREST)
-            p->touch = nearest_touch(sy->s, g, p, site[i].normal);
+            p->touch = nearest_touch(sy->s, g, p, site[i].normal, is_face_level(p->h.level));
         touch_point(sy->s, g, p->side, p->touch, p->point);
         glm_vec3_copy(site[i].point, p->target);
         glm_vec3_copy(site[i].normal, p->normal);
         if (!p->h.contact) {
             vec3 out;
 
-            away_from(&site[i], is_face_level(p->h.level), out);
+            away_from(&site[i], p->h.level, out);
             glm_vec3_muladds(out, dist, p->target);
         }
     }
@@ -490,17 +516,18 @@ static int lean_to_reach(struct synth *sy, const struct placed *p, const vec3 ta
     return rc;
 }
 
-/* Brings each hand's point to its target (plus disp), the arms kept out
- * of the body as it stands in pose; a contact must be reached, the first
- * hand's leaning the trunk when it has to. */
-static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands,
-                       const vec3 disp[2], float *pose)
+/* Brings each hand from `first` on to its target (plus disp), the arms
+ * kept out of the body as it stands in pose (and the second out of the
+ * first); a contact must be reached, the first hand's leaning the trunk
+ * when it has to. */
+static int solve_from(struct synth *sy, int pi, struct placed hp[2], int nhands, int first,
+                      const vec3 disp[2], float *pose)
 {
     mat4 g[SKEL_MAX_BONES];
 
     skel_fk(sy->s, pose, g);
     collide_solids_pose(sy->cb, g, &sy->solids);
-    for (int i = 0; i < nhands; i++) {
+    for (int i = first; i < nhands; i++) {
         vec3 t;
         float miss = 0;
         int rc;
@@ -524,6 +551,12 @@ static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands
         }
     }
     return 0;
+}
+
+static int solve_hands(struct synth *sy, int pi, struct placed hp[2], int nhands,
+                       const vec3 disp[2], float *pose)
+{
+    return solve_from(sy, pi, hp, nhands, 0, disp, pose);
 }
 
 /* Whether bone b belongs to hand `side`: the hand or one of its fingers. */
@@ -674,6 +707,194 @@ static int keep_out(struct synth *sy, int pi, struct placed hp[2], int nhands, v
     return rc;
 }
 
+/* How far (degrees) hand p's orientation in pose is from the one asked:
+ * the larger of the palm normal's and the hand axis' angles. */
+static float orient_error(const struct synth *sy, const struct placed *p, const float *pose)
+{
+    mat4 g[SKEL_MAX_BONES];
+    int b = skel_find(sy->s, p->side == HAND_LEFT ? "leftHand" : "rightHand");
+    vec3 palm, axis;
+
+    skel_fk(sy->s, pose, g);
+    glm_mat4_mulv3(g[b], (vec3){0, -1, 0}, 0.0f, palm);
+    glm_mat4_mulv3(g[b], (vec3){p->side == HAND_LEFT ? 1.0f : -1.0f, 0, 0}, 0.0f, axis);
+    return glm_deg(fmaxf(glm_vec3_angle(palm, (float *)p->palm), glm_vec3_angle(axis, (float *)p->fingers)));
+}
+
+/* Whether x (world) is on the signer's side `side` of the body. */
+static int on_side(float x, int side)
+{
+    return side == SIDE_RIGHT ? x <= -SIDE_MARGIN : side == SIDE_LEFT ? x >= SIDE_MARGIN
+                                                                     : fabsf(x) <= CENTRE_BAND;
+}
+
+static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t,
+                              vec3 out);
+
+/* Hand i's orientation error, in degrees, with the hands solved from pose
+ * into trial at the phase's key state and, when the phase moves, halfway
+ * and at the end of the movement (a target that the movement carries into
+ * the body or past the arm's ranges is no better); the mean of the three.
+ * INFINITY when a solve fails. */
+static float trial_error(struct synth *sy, int pi, struct placed hp[2], int nhands, int i,
+                         const float *pose, float *trial)
+{
+    static const float at[] = {0.0f, 0.5f, 1.0f};
+    const struct desc_phase *ph = &sy->d->phase[pi];
+    int n = ph->has_movement ? 3 : 1;
+    float sum = 0.0f;
+
+    for (int k = n - 1; k >= 0; k--) {
+        vec3 disp[2] = {{0, 0, 0}, {0, 0, 0}};
+
+        memcpy(trial, pose, sizeof(float) * (size_t)sy->nchan);
+        if (k > 0 && (movement_at(&ph->movement, 1.0f, at[k], disp[0]) < 0 ||
+                      (nhands == 2 && other_displacement(sy, &ph->movement, at[k], disp[1]) < 0)))
+            return INFINITY;
+        if (solve_from(sy, pi, hp, nhands, i, (const vec3 *)disp, trial) < 0) {
+            memset(sy->err, 0, sizeof(*sy->err));
+            return INFINITY;
+        }
+        sum += orient_error(sy, &hp[i], trial);
+    }
+    return sum / (float)n;
+}
+
+/* Tries hand i's target at base + off (on its side of the body only): kept
+ * in best_target when its error and the move's cost beat *best. */
+static void try_target(struct synth *sy, int pi, struct placed hp[2], int nhands, int i,
+                       const float *start, float *trial, const vec3 base, const vec3 off,
+                       float *best, vec3 best_target)
+{
+    float cost;
+
+    if (!on_side(base[0] + off[0], hp[i].h.side))
+        return;
+    glm_vec3_add((float *)base, (float *)off, hp[i].target);
+    cost = trial_error(sy, pi, hp, nhands, i, start, trial) + MOVE_COST * glm_vec3_norm((float *)off);
+    if (cost < *best) {
+        *best = cost;
+        glm_vec3_copy(hp[i].target, best_target);
+    }
+    glm_vec3_copy(best_target, hp[i].target);
+}
+
+/* A hand in the air is placed by where it is (a level, a side, roughly a
+ * distance), not on a point: when the arm cannot give it the asked
+ * orientation there (the wrist and forearm at their limits: a finger
+ * pointing to the side, down or back at oneself), the target moves within
+ * that region, sideways and nearer or further, to where it can; a move
+ * costs as much as a few degrees of orientation. The hands are solved
+ * again with the best target. */
+static int place_freely(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
+{
+    static const float dx[] = {0, -0.06f, 0.06f, -0.12f, 0.12f, -0.18f, 0.18f};
+    static const float dz[] = {0, -0.06f, 0.06f, -0.12f, 0.12f};
+    static const float dy[] = {-0.02f, 0.02f};
+    float trial[SKEL_MAX_BONES * 3], start[SKEL_MAX_BONES * 3];
+
+    memcpy(start, pose, sizeof(float) * (size_t)sy->nchan);
+    for (int i = 0; i < nhands; i++) {
+        struct placed *p = &hp[i];
+        float best;
+        vec3 base, best_target, found;
+
+        if (p->h.contact || orient_error(sy, p, pose) <= ORIENT_OK)
+            continue;
+        glm_vec3_copy(p->target, base);
+        glm_vec3_copy(base, best_target);
+        best = trial_error(sy, pi, hp, nhands, i, start, trial);
+        /* across and along first, then up and down around the best */
+        for (size_t a = 0; a < sizeof(dx) / sizeof(dx[0]); a++)
+            for (size_t b = 0; b < sizeof(dz) / sizeof(dz[0]); b++)
+                if (a | b)
+                    try_target(sy, pi, hp, nhands, i, start, trial, base, (vec3){dx[a], 0, dz[b]},
+                               &best, best_target);
+        glm_vec3_sub(best_target, base, found);
+        for (size_t c = 0; c < sizeof(dy) / sizeof(dy[0]); c++)
+            try_target(sy, pi, hp, nhands, i, start, trial, base, (vec3){found[0], dy[c], found[2]},
+                       &best, best_target);
+        glm_vec3_copy(best_target, p->target);
+    }
+    memcpy(pose, start, sizeof(float) * (size_t)sy->nchan);
+    return solve_hands(sy, pi, hp, nhands, (const vec3[2]){{0, 0, 0}, {0, 0, 0}}, pose);
+}
+
+/* A contact is placed on its site, but its orientation has the slack of
+ * its description (a palm "towards self", fingers "up"): where the asked
+ * orientation cannot be had at the site, the arm at its limits or the hand
+ * inside the body there (fingertips up at the chin put the wrist in the
+ * chest), the hand is tilted about the body's axes, a little at a time,
+ * to the nearest orientation that fits. A tilt costs its angle; a hand
+ * sunk deeper than a contact may be costs as much as a large tilt. */
+/* Hand i turned from `wanted` by `fwd` degrees about the signer's
+ * left-right axis, then `side` degrees about the forward axis, and the
+ * hands solved from pose into trial: the orientation error, plus the cost
+ * of sinking deeper than a contact may. p->rot keeps the turned rotation. */
+static float tilt_cost(struct synth *sy, int pi, struct placed hp[2], int nhands, int i,
+                       const mat4 wanted, float fwd, float side, const float *pose, float *trial)
+{
+    mat4 turn;
+    float sink;
+
+    glm_rotate_make(turn, glm_rad(fwd), (vec3){1, 0, 0});
+    glm_rotate(turn, glm_rad(side), (vec3){0, 0, 1});
+    glm_mat4_mul(turn, (vec4 *)wanted, hp[i].rot);
+    memcpy(trial, pose, sizeof(float) * (size_t)sy->nchan);
+    if (solve_from(sy, pi, hp, nhands, i, (const vec3[2]){{0, 0, 0}, {0, 0, 0}}, trial) < 0) {
+        memset(sy->err, 0, sizeof(*sy->err));
+        return INFINITY;
+    }
+    sink = hand_sink(sy, &hp[i], trial);
+    return orient_error(sy, &hp[i], trial) +
+           (sink < -TILT_SINK ? SINK_COST * (-TILT_SINK - sink) : 0.0f);
+}
+
+static int tilt_contacts(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
+{
+    static const float tilt[] = {12, -12, 24, -24};
+    float trial[SKEL_MAX_BONES * 3];
+    int rc = contact_tools(sy);
+
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        struct placed *p = &hp[i];
+        float best, axis_best[2] = {INFINITY, INFINITY}, pick[2] = {0, 0};
+        mat4 wanted;
+
+        if (!p->h.contact)
+            continue;
+        glm_mat4_copy(p->rot, wanted);
+        best = tilt_cost(sy, pi, hp, nhands, i, wanted, 0, 0, pose, trial);
+        if (best <= ORIENT_OK)
+            continue;
+        /* each axis alone, then the best of both together */
+        for (int ax = 0; ax < 2; ax++) {
+            for (size_t k = 0; k < sizeof(tilt) / sizeof(tilt[0]); k++) {
+                float c = tilt_cost(sy, pi, hp, nhands, i, wanted, ax ? 0 : tilt[k], ax ? tilt[k] : 0,
+                                    pose, trial);
+
+                if (c < axis_best[ax]) {
+                    axis_best[ax] = c;
+                    pick[ax] = tilt[k];
+                }
+            }
+        }
+        if (axis_best[0] < best && axis_best[1] < best &&
+            tilt_cost(sy, pi, hp, nhands, i, wanted, pick[0], pick[1], pose, trial) <
+                fminf(axis_best[0], axis_best[1])) {
+            /* both: p->rot holds it */
+        } else if (fminf(axis_best[0], axis_best[1]) < best) {
+            int ax = axis_best[1] < axis_best[0];
+
+            tilt_cost(sy, pi, hp, nhands, i, wanted, ax ? 0 : pick[0], ax ? pick[1] : 0, pose, trial);
+        } else {
+            glm_mat4_copy(wanted, p->rot);
+        }
+        rc = solve_from(sy, pi, hp, nhands, i, (const vec3[2]){{0, 0, 0}, {0, 0, 0}}, pose);
+    }
+    return rc;
+}
+
 /* The key state of phase pi: fingers, then orientation and place by IK. */
 static int key_pose(struct synth *sy, int pi, const float *neutral, struct placed hp[2],
                     int *nhands, float *pose)
@@ -692,6 +913,10 @@ static int key_pose(struct synth *sy, int pi, const float *neutral, struct place
     if (rc == 0)
         rc = solve_hands(sy, pi, hp, *nhands, zero, pose);
     if (rc == 0)
+        rc = place_freely(sy, pi, hp, *nhands, pose);
+    if (rc == 0)
+        rc = tilt_contacts(sy, pi, hp, *nhands, pose);
+    if (rc == 0)
         rc = clear_hands(sy, pi, hp, *nhands, pose);
     return rc;
 }
@@ -704,7 +929,8 @@ static float speed_factor(int speed)
 }
 
 /* The other hand's displacement for the symmetry of the sign. */
-static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t, vec3 out)
+static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t,
+                              vec3 out)
 {
     float lag = 0.5f / (float)mv->repeat;
 
@@ -806,6 +1032,27 @@ static void face_of(const struct synth *sy, const struct desc_phase *ph, float *
     }
 }
 
+/* Copies each moving hand's arm (upper arm, forearm, hand) from the last
+ * frame into pose: the arm's IK then keeps its elbow near where it was, so
+ * a movement never flips it to another branch from one frame to the next. */
+static void carry_arms(const struct synth *sy, const struct placed hp[2], int nhands, float *pose)
+{
+    static const char *const arm[] = {"UpperArm", "LowerArm", "Hand"};
+    const float *last = &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan];
+    char name[SKEL_NAME_MAX];
+
+    for (int i = 0; i < nhands; i++) {
+        for (int k = 0; k < 3; k++) {
+            int b;
+
+            snprintf(name, sizeof(name), "%s%s", hp[i].side == HAND_LEFT ? "left" : "right", arm[k]);
+            b = skel_find(sy->s, name);
+            if (b >= 0)
+                memcpy(&pose[3 * b], &last[3 * b], sizeof(float) * 3);
+        }
+    }
+}
+
 /* The frames of phase pi after its key state: movement (or wrist
  * movement), head movement, and the hold. */
 static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhands,
@@ -831,6 +1078,7 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
 
         memcpy(pose, key, sizeof(pose[0]) * (size_t)sy->nchan);
         if (ph->has_movement) {
+            carry_arms(sy, hp, nhands, pose);
             rc = movement_at(&ph->movement, 1.0f, t, disp[0]);
             if (rc == 0 && nhands == 2)
                 rc = other_displacement(sy, &ph->movement, t, disp[1]);
@@ -921,6 +1169,20 @@ static int build(struct synth *sy, const float *neutral, float *keys, int *at)
     return 0;
 }
 
+/* A sign alone (looked up in the dictionary) lasts at least CITATION_MIN:
+ * its last pose is held until then, long enough to be seen. */
+static int hold_citation(struct synth *sy)
+{
+    float pose[SKEL_MAX_BONES * 3], face[MOTION_MAX_MORPHS];
+    int rc = 0;
+
+    memcpy(pose, &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan], sizeof(float) * (size_t)sy->nchan);
+    memcpy(face, &sy->morphs[(size_t)(sy->nframes - 1) * (size_t)sy->nmorphs], sizeof(float) * (size_t)sy->nmorphs);
+    while (rc == 0 && sy->nframes < (int)lroundf(CITATION_MIN * MOTION_FPS))
+        rc = push(sy, pose, face);
+    return rc;
+}
+
 int synth_sign(const struct desc *d, const struct collide_body *body, const float *neutral,
                const struct synth_opts *opts, struct motion *m, struct desc_error *err)
 {
@@ -940,6 +1202,7 @@ int synth_sign(const struct desc *d, const struct collide_body *body, const floa
         rc = desc_fail(err, "avatar", "has no upper arm or forearm");
         goto fail;
     }
+    sy.arm_body[HAND_LEFT].wrist_share = sy.arm_body[HAND_RIGHT].wrist_share = WRIST_SHARE;
     for (int b = 0; b < a->skel.n; b++) {
         vec3 lo, hi;
 
@@ -948,6 +1211,8 @@ int synth_sign(const struct desc *d, const struct collide_body *body, const floa
             sy.wraps[3 * b + k] = hi[k] - lo[k] >= 2.0f * GLM_PIf - 1e-3f;
     }
     rc = build(&sy, neutral, keys, at);
+    if (rc == 0)
+        rc = hold_citation(&sy);
     if (rc < 0)
         goto fail;
     m->fps = MOTION_FPS;

@@ -30,7 +30,7 @@ enum transition_mode {
  * koef = fps / v = 30 / 1.0 = 30 frames per metre: 0.5 m of travel takes
  * 15 frames (0.5 s). Replaced by transition_estimate_koef when recorded
  * transitions exist. */
-#define TRANSITION_KOEF_DEFAULT 30.0f
+#define TRANSITION_KOEF_DEFAULT 8.0f
 
 /* At most this many intermediate states in one transition. */
 #define TRANSITION_MAX_VIA 5

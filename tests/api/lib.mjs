@@ -13,7 +13,7 @@ export const repoRoot = path.resolve(path.dirname(fileURLToPath(import.meta.url)
 // ZHESTD points the tests at another build (a sanitizer one, say).
 export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd');
 
-const START_TIMEOUT_MS = 20000;
+const START_TIMEOUT_MS = 90000; // the first start synthesises the whole lexicon
 const STOP_TIMEOUT_MS = 10000;
 
 // Starts zhestd on a free port with a fresh database in a temporary
