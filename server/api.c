@@ -13,7 +13,9 @@
 #include "engine/collide.h"
 #include "formats/glb.h"
 #include "notation/inv.h"
+#include "notation/morph.h"
 #include "store/seed.h"
+#include "store/sentence.h"
 #include "engine/sequence.h"
 #include "store/sign.h"
 #include "store/store.h"
@@ -44,6 +46,7 @@ struct api {
     float koef;                  /* transition frames per metre (setting "koef") */
     int nclips;                  /* the recorded clips koef was estimated from */
     struct cache *cache;
+    struct morph *morph;         /* NULL: no dictionary, no stemming */
 };
 
 static void close_conn(void *st)
@@ -166,8 +169,18 @@ static int load_avatars(struct api *a, struct store *st)
     return rc;
 }
 
-int api_open(const char *db_path, const char *schema_dir, struct api **out, char *err,
-             size_t errlen)
+/* Loads the dictionary of inflected forms; without it zhestd still runs. */
+static void load_morph(struct api *a, const char *dict)
+{
+    int rc = morph_open(dict, &a->morph);
+
+    if (rc < 0)
+        fprintf(stderr, "zhestd: %s.aff, .dic: %s; inflected words are not looked up by their lemma\n",
+                dict, rc == -ENOTSUP ? "not a UTF-8 dictionary" : strerror(-rc));
+}
+
+int api_open(const char *db_path, const char *schema_dir, const char *dict, struct api **out,
+             char *err, size_t errlen)
 {
     struct api *a = calloc(1, sizeof(*a));
     struct store *st = NULL;
@@ -197,6 +210,7 @@ int api_open(const char *db_path, const char *schema_dir, struct api **out, char
     store_close(st);
     if (rc < 0)
         goto fail;
+    load_morph(a, dict);
     *out = a;
     return 0;
 fail:
@@ -226,6 +240,7 @@ void api_free(struct api *a)
     store_close(st);
     pthread_key_delete(a->conn_key);
     cache_free(a->cache);
+    morph_free(a->morph);
     inv_free(&a->inv);
     if (a->inventory)
         blob_unref(a->inventory);
@@ -270,10 +285,11 @@ static void get_health(struct route_args *r)
         http_reply_error(r->rep, 503, "unavailable", "the database cannot be read", NULL);
         return;
     }
-    http_reply_json(r->rep, 200, json_pack("{s:s, s:s, s:i, s:i, s:f, s:i}", "status", "ok",
+    http_reply_json(r->rep, 200, json_pack("{s:s, s:s, s:i, s:i, s:f, s:i, s:b}", "status", "ok",
                                            "version", ZHEST_VERSION, "signs", n, "avatars",
                                            r->api->navatars, "koef", (double)r->api->koef,
-                                           "clips", r->api->nclips));
+                                           "clips", r->api->nclips, "stemming",
+                                           r->api->morph != NULL));
 }
 
 static void get_avatars(struct route_args *r)
@@ -352,10 +368,11 @@ static void get_signs(struct route_args *r)
     const char *q = http_query(r->req, "q"), *ls = http_query(r->req, "limit"),
                *os = http_query(r->req, "offset");
     long long limit = 50, offset = 0;
-    char folded[512];
+    char folded[512], lemmas[MORPH_LEMMAS_MAX][MORPH_WORD_MAX];
+    const char *exact[MORPH_LEMMAS_MAX];
     struct store *st = conn(r->api);
     json_t *list;
-    int total = 0;
+    int total = 0, nlemmas = 0;
 
     if (ls && parse_int(ls, 1, SEARCH_LIMIT_MAX, &limit) < 0) {
         http_reply_error(r->rep, 400, "invalid", "limit must be an integer from 1 to 200", "limit");
@@ -370,9 +387,14 @@ static void get_signs(struct route_args *r)
                          "q");
         return;
     }
+    /* An inflected form (маму) finds its lemma's sign (МАМА) too. */
+    morph_lemmas(r->api->morph, q ? q : "", lemmas, &nlemmas);
+    for (int i = 0; i < nlemmas; i++)
+        exact[i] = lemmas[i];
     list = json_array();
     if (!st || !list ||
-        store_sign_search(st, folded, (int)limit, (int)offset, &total, add_summary, list) < 0) {
+        store_sign_search(st, folded, exact, nlemmas, (int)limit, (int)offset, &total, add_summary,
+                          list) < 0) {
         json_decref(list);
         http_reply_error(r->rep, 503, "unavailable", "the dictionary cannot be read", NULL);
         return;
@@ -832,33 +854,28 @@ static void post_synthesize(struct route_args *r)
 
 #define SEQ_MAX_SIGNS 100
 #define SEQ_MAX_TEXT 2000
-#define SEQ_MAX_WORDS 100
-#define SEQ_PHRASE 3 /* words tried together as one dictionary entry */
 
-/* A sentence being resolved: its signs, their motions and the words. */
+/* A sentence being answered: its signs (resolved by sentence.h), their
+ * parts and motions. */
 struct seq_req {
     struct api *api;
     struct store *st;
     const struct api_avatar *aa;
     struct seq_opts opts;
-    int nparts;
+    struct sentence sen;
     struct seq_part parts[SEQUENCE_MAX_PARTS];
-    struct store_sign signs[SEQUENCE_MAX_PARTS];
     struct motion motions[SEQUENCE_MAX_PARTS];
     int motion_of[SEQUENCE_MAX_PARTS]; /* index into motions of each part */
     int nmotions;
-    json_t *words;                     /* the text's words, or NULL */
     char key[4096];                    /* the cache key: what the answer depends on */
     size_t keylen;
 };
 
 static void seq_free(struct seq_req *q)
 {
-    for (int i = 0; i < q->nparts; i++)
-        store_sign_clear(&q->signs[i]);
+    sentence_clear(&q->sen);
     for (int i = 0; i < q->nmotions; i++)
         motion_free(&q->motions[i]);
-    json_decref(q->words);
 }
 
 static void key_add(struct seq_req *q, const char *fmt, long long a, int b)
@@ -869,141 +886,51 @@ static void key_add(struct seq_req *q, const char *fmt, long long a, int b)
         q->keylen += (size_t)n;
 }
 
-/* Adds sign id as the next part. Its motion is loaded later, and only when
- * the answer is not in the cache (see seq_motions). */
-static int seq_add(struct route_args *r, struct seq_req *q, int64_t id, int word, int letter,
-                   const char *field)
+/* Answers the error the sentence was refused with; returns rc. */
+static int seq_refused(struct route_args *r, struct seq_req *q, int rc)
 {
-    struct store_sign *s = &q->signs[q->nparts];
-    int rc, m;
+    if (rc < 0)
+        http_reply_error(r->rep, q->sen.err.status, q->sen.err.code, q->sen.err.message,
+                         q->sen.err.field);
+    return rc;
+}
 
-    if (q->nparts == SEQUENCE_MAX_PARTS) {
-        http_reply_error(r->rep, 413, "too_large", "the sentence has too many signs and letters",
-                         field);
-        return -E2BIG;
+/* The resolved signs as parts, each sign's motion shared by its repeats.
+ * The motions are loaded later, and only when the answer is not in the
+ * cache (see seq_motions). */
+static void seq_parts(struct seq_req *q)
+{
+    for (int i = 0; i < q->sen.nsigns; i++) {
+        const struct store_sign *s = &q->sen.signs[i];
+        int m;
+
+        for (m = 0; m < i && q->sen.signs[m].id != s->id; m++)
+            ;
+        q->motion_of[i] = m < i ? q->motion_of[m] : q->nmotions++;
+        q->parts[i] = (struct seq_part){.sign = s->id, .gloss = s->gloss, .word = q->sen.word[i],
+                                        .kind = q->sen.letter[i] ? "letter" : s->kind};
+        key_add(q, "%lld:%d,", (long long)s->id, s->revision);
     }
-    rc = store_sign_get(q->st, id, s);
-    if (rc < 0) {
-        http_reply_error(r->rep, rc == -ENOENT ? 400 : 503, "unknown_sign", "no sign has this id",
-                         field);
-        return rc;
-    }
-    for (m = 0; m < q->nparts && q->signs[m].id != id; m++)
-        ;
-    q->motion_of[q->nparts] = m < q->nparts ? q->motion_of[m] : q->nmotions++;
-    q->parts[q->nparts] = (struct seq_part){.sign = id, .gloss = s->gloss, .word = word,
-                                            .kind = letter ? "letter" : s->kind};
-    key_add(q, "%lld:%d,", (long long)id, s->revision);
-    q->nparts++;
-    return 0;
 }
 
 /* Loads (or makes) the motion of every distinct sign of the sentence. */
 static int seq_motions(struct route_args *r, struct seq_req *q)
 {
-    for (int i = 0, next = 0; i < q->nparts; i++) {
+    for (int i = 0, next = 0; i < q->sen.nsigns; i++) {
         struct motion *mo = &q->motions[q->motion_of[i]];
         int rc;
 
         if (q->motion_of[i] < next)
             continue; /* a sign met before */
         next++;
-        rc = store_motion_get(q->st, q->signs[i].id, q->aa->avatar.id, mo);
+        rc = store_motion_get(q->st, q->sen.signs[i].id, q->aa->avatar.id, mo);
         if (rc == -ENOENT)
-            rc = make_motion(q->api, q->st, &q->signs[i], q->aa, mo);
+            rc = make_motion(q->api, q->st, &q->sen.signs[i], q->aa, mo);
         if (rc < 0) {
             http_reply_error(r->rep, 503, "no_motion", "a sign of the sentence has no motion now",
                              NULL);
             return rc;
         }
-    }
-    return 0;
-}
-
-/* A sign of the signs list: an id, or a word or gloss of the dictionary. */
-static int seq_sign_item(struct route_args *r, struct seq_req *q, const json_t *v, size_t i)
-{
-    char field[32], folded[512];
-    int64_t id = 0;
-
-    snprintf(field, sizeof(field), "signs[%zu]", i);
-    if (json_is_integer(v))
-        id = json_integer_value(v);
-    else if (json_is_string(v) && text_fold(json_string_value(v), folded, sizeof(folded)) >= 0 &&
-             store_word_sign(q->st, folded, 0, &id) < 0)
-        id = 0;
-    if (id <= 0) {
-        http_reply_error(r->rep, 400, "unknown_sign", "not a sign id, word or gloss of the dictionary",
-                         field);
-        return -EINVAL;
-    }
-    return seq_add(r, q, id, -1, 0, field);
-}
-
-/* Fingerspells a word with no sign: one letter sign per character. */
-static int seq_spell(struct route_args *r, struct seq_req *q, const char *word, int w)
-{
-    char ch[8], folded[16], field[32];
-    int64_t id;
-    int n, rc;
-
-    snprintf(field, sizeof(field), "text");
-    for (const char *p = word; (n = text_char(p, ch, sizeof(ch))) > 0; p += n) {
-        if (text_fold(ch, folded, sizeof(folded)) < 0 || strcmp(folded, "'") == 0)
-            continue;
-        if (store_word_sign(q->st, folded, 1, &id) < 0) {
-            char msg[128];
-
-            snprintf(msg, sizeof(msg), "word %d (\"%s\") has no sign, and \"%s\" no letter to spell it", w + 1,
-                     word, ch);
-            http_reply_error(r->rep, 400, "unknown_word", msg, field);
-            return -EINVAL;
-        }
-        rc = seq_add(r, q, id, w, 1, field);
-        if (rc < 0)
-            return rc;
-    }
-    return 0;
-}
-
-/* Splits text into words, matches the longest phrases of up to SEQ_PHRASE
- * words to dictionary entries, and fingerspells the rest. */
-static int seq_text(struct route_args *r, struct seq_req *q, const char *text)
-{
-    char words[SEQ_MAX_WORDS][128], phrase[512], folded[512];
-    const char *p = text;
-    int nwords = 0, n;
-
-    while ((n = text_next_word(&p, words[nwords], sizeof(words[0]))) > 0)
-        if (++nwords == SEQ_MAX_WORDS && text_next_word(&p, phrase, sizeof(phrase)) != 0) {
-            http_reply_error(r->rep, 413, "too_large", "the text has more than 100 words", "text");
-            return -E2BIG;
-        }
-    if (n < 0 || nwords == 0) {
-        http_reply_error(r->rep, 400, "invalid", n < 0 ? "the text is not UTF-8 or has a word longer than 40 letters" : "the text has no words", "text");
-        return -EINVAL;
-    }
-    q->words = json_array();
-    for (int w = 0; w < nwords;) {
-        int64_t id = 0;
-        int len = nwords - w < SEQ_PHRASE ? nwords - w : SEQ_PHRASE, rc;
-
-        for (; len > 0; len--) {
-            phrase[0] = '\0';
-            for (int k = 0; k < len; k++)
-                snprintf(phrase + strlen(phrase), sizeof(phrase) - strlen(phrase), "%s%s",
-                         k ? " " : "", words[w + k]);
-            if (text_fold(phrase, folded, sizeof(folded)) >= 0 &&
-                store_word_sign(q->st, folded, 0, &id) == 0)
-                break;
-        }
-        json_array_append_new(q->words, json_pack("{s:s, s:b}", "text", len ? phrase : words[w],
-                                                  "fingerspelled", len == 0));
-        rc = len ? seq_add(r, q, id, (int)json_array_size(q->words) - 1, 0, "text")
-                 : seq_spell(r, q, words[w], (int)json_array_size(q->words) - 1);
-        if (rc < 0)
-            return rc;
-        w += len ? len : 1;
     }
     return 0;
 }
@@ -1047,8 +974,9 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
     int64_t pid;
     int rc;
 
-    if (q->words) {
-        char *w = json_dumps(q->words, JSON_COMPACT);
+    seq_parts(q);
+    if (q->sen.words) {
+        char *w = json_dumps(q->sen.words, JSON_COMPACT);
 
         snprintf(q->key + q->keylen, sizeof(q->key) - q->keylen, "%s", w ? w : "");
         free(w);
@@ -1071,18 +999,18 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
     rc = store_motion_get(q->st, pid, q->aa->avatar.id, &pm);
     if (rc == -ENOENT)
         rc = make_motion(r->api, q->st, &posture, q->aa, &pm);
-    for (int i = 0; i < q->nparts; i++)
+    for (int i = 0; i < q->sen.nsigns; i++)
         q->parts[i].m = &q->motions[q->motion_of[i]];
     pp = (struct seq_part){.m = &pm, .sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
     if (rc == 0)
-        rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->nparts, &q->opts,
+        rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
                             &out, &segments);
     if (rc == 0) {
         rc = motion_to_json(&out, &q->aa->avatar.skel, q->aa->avatar.id, segments, &o);
         motion_free(&out);
     }
-    if (rc == 0 && q->words)
-        json_object_set(o, "words", q->words);
+    if (rc == 0 && q->sen.words)
+        json_object_set(o, "words", q->sen.words);
     if (pm.frames)
         motion_free(&pm);
     store_sign_clear(&posture);
@@ -1107,6 +1035,7 @@ static struct seq_req *seq_new(struct route_args *r)
         http_reply_error(r->rep, 503, "unavailable", "the dictionary cannot be read", NULL);
         return NULL;
     }
+    sentence_init(&q->sen, q->st, r->api->morph);
     return q;
 }
 
@@ -1131,7 +1060,7 @@ static void get_sequence(struct route_args *r)
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
     } else if (rc == 0 && text) {
-        rc = seq_text(r, q, text);
+        rc = seq_refused(r, q, sentence_text(&q->sen, text));
         list = NULL;
     } else if (rc == 0 && !*list) {
         rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses");
@@ -1153,7 +1082,7 @@ static void get_sequence(struct route_args *r)
             break;
         }
         v = parse_int(t, 1, INT64_MAX, &id) == 0 ? json_integer(id) : json_string(t);
-        rc = v ? seq_sign_item(r, q, v, i) : bad_input(r, "signs", "not UTF-8");
+        rc = v ? seq_refused(r, q, sentence_sign(&q->sen, v, i)) : bad_input(r, "signs", "not UTF-8");
         json_decref(v);
     }
     if (rc == 0)
@@ -1227,10 +1156,10 @@ static void post_sequence(struct route_args *r)
     json_array_foreach(signs, i, v) {
         if (rc < 0 || !q)
             break;
-        rc = seq_sign_item(r, q, v, i);
+        rc = seq_refused(r, q, sentence_sign(&q->sen, v, i));
     }
     if (rc == 0 && q && !signs)
-        rc = seq_text(r, q, text);
+        rc = seq_refused(r, q, sentence_text(&q->sen, text));
     if (rc == 0 && q)
         seq_answer(r, q);
     if (q) {

@@ -14,6 +14,7 @@
 #include "store/auth.h"
 #include "store/clip.h"
 #include "net/http.h"
+#include "notation/morph.h"
 #include "store/store.h"
 
 #define EXIT_USAGE 2
@@ -22,6 +23,7 @@ struct serve_options {
     struct http_config http;
     const char *db;
     const char *schema;
+    const char *dict;
 };
 
 struct command {
@@ -37,6 +39,8 @@ static const char serve_usage[] =
     "  --db PATH           SQLite database, created if missing (var/zhest.db)\n"
     "  --web DIR           static files (web)\n"
     "  --schema DIR        SQL schema and seed data (schema)\n"
+    "  --dict PATH         hunspell dictionary, PATH.aff and PATH.dic, for inflected\n"
+    "                      words (" MORPH_DICT_DEFAULT ")\n"
     "  --threads N         worker threads (the number of CPUs, at least 4)\n"
     "  --max-body BYTES    largest request body, K or M suffix allowed (1M)\n"
     "  --timeout SECONDS   idle connection timeout (15)\n"
@@ -98,7 +102,7 @@ static unsigned default_threads(void)
  * was answered, or -EINVAL after printing what was wrong. */
 static int parse_serve_options(int argc, char **argv, struct serve_options *o)
 {
-    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_THREADS, O_MAX_BODY, O_TIMEOUT,
+    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_THREADS, O_MAX_BODY, O_TIMEOUT,
            O_MAX_CONNS, O_MAX_CONNS_IP, O_HELP, O_VERSION };
     static const struct option longopts[] = {
         {"port", required_argument, NULL, O_PORT},
@@ -106,6 +110,7 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         {"db", required_argument, NULL, O_DB},
         {"web", required_argument, NULL, O_WEB},
         {"schema", required_argument, NULL, O_SCHEMA},
+        {"dict", required_argument, NULL, O_DICT},
         {"threads", required_argument, NULL, O_THREADS},
         {"max-body", required_argument, NULL, O_MAX_BODY},
         {"timeout", required_argument, NULL, O_TIMEOUT},
@@ -124,6 +129,7 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
                  .conn_limit = 512, .per_ip_limit = 128},
         .db = "var/zhest.db",
         .schema = "schema",
+        .dict = MORPH_DICT_DEFAULT,
     };
     optind = 1;
     opterr = 0;
@@ -144,6 +150,9 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
             break;
         case O_SCHEMA:
             o->schema = optarg;
+            break;
+        case O_DICT:
+            o->dict = optarg;
             break;
         case O_THREADS:
             rc = option_number("threads", optarg, 1, 256, 0, &v);
@@ -234,7 +243,7 @@ static int cmd_serve(int argc, char **argv)
         fprintf(stderr, "zhestd: %s: cannot create its folder: %s\n", o.db, strerror(-rc));
         return EXIT_FAILURE;
     }
-    rc = api_open(o.db, o.schema, &api, err, sizeof err);
+    rc = api_open(o.db, o.schema, o.dict, &api, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "zhestd: %s: %s\n", o.db, err[0] ? err : strerror(-rc));
         return EXIT_FAILURE;

@@ -125,6 +125,11 @@ static int is_apostrophe(uint32_t cp)
     return cp == '\'' || cp == 0x2019 || cp == 0x02BC;
 }
 
+static int is_digit(uint32_t cp)
+{
+    return cp >= '0' && cp <= '9';
+}
+
 /* Letters and digits of the scripts a Ukrainian text is written in. */
 static int is_word_char(uint32_t cp)
 {
@@ -138,7 +143,7 @@ int text_next_word(const char **p, char *word, size_t len)
     const unsigned char *s = (const unsigned char *)*p;
     size_t n = 0;
     uint32_t cp;
-    int l = 0;
+    int l = 0, digits = 0;
 
     /* Skip to the first letter. */
     while (*s && (l = decode(s, &cp)) > 0 && !is_word_char(cp))
@@ -152,11 +157,15 @@ int text_next_word(const char **p, char *word, size_t len)
         l = decode(s, &cp);
         if (l == 0)
             return -EINVAL;
-        /* An apostrophe belongs to the word only between two letters. */
+        /* An apostrophe belongs to the word only between two letters; a
+         * number ends where letters start (2024-му, 5G). */
         next = s + l;
-        if (!is_word_char(cp) && !(is_apostrophe(cp) && n > 0 && *next && decode(next, &after) > 0 &&
-                                   is_word_char(after)))
+        if (is_word_char(cp) ? n > 0 && is_digit(cp) != digits
+                             : !(is_apostrophe(cp) && n > 0 && !digits && *next &&
+                                 decode(next, &after) > 0 && is_word_char(after) && !is_digit(after)))
             break;
+        if (n == 0)
+            digits = is_digit(cp);
         if (n + (size_t)l + 1 > len)
             return -ENOSPC;
         memcpy(word + n, s, (size_t)l);

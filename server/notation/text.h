@@ -17,8 +17,9 @@ int text_valid(const char *s);
 /* The number of characters (code points) of valid UTF-8 s, or -EINVAL. */
 int text_chars(const char *s);
 
-/* Finds the next word at *p: a run of letters and digits, with the
- * apostrophes ' ’ ʼ inside it. Punctuation and spaces separate words.
+/* Finds the next word at *p: a run of letters, with the apostrophes ' ’ ʼ
+ * between two of them, or a run of digits (a number). Punctuation and
+ * spaces separate words, and a number ends where letters start.
  * Copies it (not folded) to word, advances *p past it and returns its
  * length; returns 0 at the end of the text, -ENOSPC for a word longer
  * than len, or -EINVAL for bad UTF-8. */

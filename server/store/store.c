@@ -70,11 +70,14 @@ static const char *const sql[Q_COUNT] = {
     [Q_SIGN_GET] = "SELECT id, gloss, kind, description, keys, provenance, verified, demo, revision"
                    " FROM signs WHERE id = ?1",
     [Q_WORDS_GET] = "SELECT word FROM sign_words WHERE sign_id = ?1 AND pos >= 0 ORDER BY pos",
-    /* Prefix match by range, so the index on folded serves it. */
+    /* Prefix match by range, so the index on folded serves it; or one of
+     * the words of the JSON array ?4 exactly (the lemmas of the query). */
     [Q_SEARCH_COUNT] = "SELECT count(DISTINCT sign_id) FROM sign_words"
-                       " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'",
+                       " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'"
+                       " OR folded IN (SELECT value FROM json_each(?4))",
     [Q_SEARCH] = "SELECT s.id FROM signs s WHERE s.id IN (SELECT sign_id FROM sign_words"
-                 " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF')"
+                 " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'"
+                 " OR folded IN (SELECT value FROM json_each(?4)))"
                  " ORDER BY s.kind = 'posture' DESC, s.kind, s.gloss COLLATE uk, s.id LIMIT ?2 OFFSET ?3",
     [Q_MOTION_PUT] = "INSERT OR REPLACE INTO motions (sign_id, avatar_id, sign_revision,"
                      " avatar_revision, fps, nbones, nkeys, key_frames, key_states, nframes, frames,"
@@ -787,34 +790,57 @@ void store_sign_clear(struct store_sign *sign)
     memset(sign, 0, sizeof(*sign));
 }
 
-int store_sign_search(struct store *st, const char *prefix, int limit, int offset, int *total,
-                      store_sign_fn fn, void *ctx)
+/* words[0..n) as the text of a JSON array; NULL when out of memory. The
+ * caller frees it. */
+static char *words_json(const char *const *words, int n)
+{
+    json_t *a = json_array();
+    char *text;
+
+    for (int i = 0; a && i < n; i++)
+        json_array_append_new(a, json_string(words[i]));
+    text = a ? json_dumps(a, JSON_COMPACT) : NULL;
+    json_decref(a);
+    return text;
+}
+
+int store_sign_search(struct store *st, const char *prefix, const char *const *exact, int nexact,
+                      int limit, int offset, int *total, store_sign_fn fn, void *ctx)
 {
     sqlite3_stmt *s = stmt(st, Q_SEARCH_COUNT);
+    char *also = words_json(exact, nexact);
     int64_t ids[256];
-    int n = 0, rc;
+    int n = 0, rc = -EIO;
 
+    if (!also)
+        return -ENOMEM;
     if (!s)
-        return -EIO;
+        goto out;
     sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 4, also, -1, SQLITE_STATIC);
     rc = sqlite3_step(s);
     *total = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
     sqlite3_reset(s);
-    if (rc != SQLITE_ROW)
-        return -EIO;
+    sqlite3_clear_bindings(s);
+    rc = rc == SQLITE_ROW ? 0 : -EIO;
     /* Collect the page's ids first: fn loads each sign with other
      * statements of this connection. */
-    s = stmt(st, Q_SEARCH);
+    s = rc == 0 ? stmt(st, Q_SEARCH) : NULL;
     if (!s)
-        return -EIO;
+        goto out;
     sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
     sqlite3_bind_int(s, 2, limit < 256 ? limit : 256);
     sqlite3_bind_int(s, 3, offset);
+    sqlite3_bind_text(s, 4, also, -1, SQLITE_STATIC);
     while ((rc = sqlite3_step(s)) == SQLITE_ROW)
         ids[n++] = sqlite3_column_int64(s, 0);
     sqlite3_reset(s);
-    if (rc != SQLITE_DONE)
-        return -EIO;
+    sqlite3_clear_bindings(s);
+    rc = rc == SQLITE_DONE ? 0 : -EIO;
+out:
+    free(also);
+    if (rc < 0)
+        return rc;
     for (int i = 0; i < n; i++) {
         struct store_sign sign;
 

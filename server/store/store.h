@@ -83,12 +83,13 @@ int store_posture_id(struct store *st, int64_t *id);
 int store_word_sign(struct store *st, const char *folded, int letter, int64_t *id);
 
 /* Dictionary search: the signs one of whose words or whose gloss starts
- * with the already case-folded `prefix` ("" for all), in gloss order. Calls
+ * with the already case-folded `prefix` ("" for all) or is one of the
+ * case-folded exact[0..nexact) (the query's lemmas), in gloss order. Calls
  * fn for each of at most `limit` results after `offset`; *total gets the
  * number of matches. fn's sign is valid during the call only. */
 typedef int (*store_sign_fn)(void *ctx, const struct store_sign *sign);
-int store_sign_search(struct store *st, const char *prefix, int limit, int offset, int *total,
-                      store_sign_fn fn, void *ctx);
+int store_sign_search(struct store *st, const char *prefix, const char *const *exact, int nexact,
+                      int limit, int offset, int *total, store_sign_fn fn, void *ctx);
 
 /* Stores the motion (key states and frames) of a sign on an avatar, at the
  * revisions it was made from. */

@@ -166,18 +166,18 @@ static void test_signs_and_search(void **state)
     assert_int_equal(store_sign_get(f->st, 9999, &s), -ENOENT);
 
     assert_true(text_fold("ПРИ", folded, sizeof(folded)) > 0);
-    assert_int_equal(store_sign_search(f->st, folded, 10, 0, &total, collect, got), 0);
+    assert_int_equal(store_sign_search(f->st, folded, NULL, 0, 10, 0, &total, collect, got), 0);
     assert_int_equal(total, 2);
     assert_string_equal(got, "ПРИВІТ;ПРИЙТИ;");
     got[0] = '\0';
-    assert_int_equal(store_sign_search(f->st, folded, 1, 1, &total, collect, got), 0);
+    assert_int_equal(store_sign_search(f->st, folded, NULL, 0, 1, 1, &total, collect, got), 0);
     assert_string_equal(got, "ПРИЙТИ;");
     got[0] = '\0';
-    assert_int_equal(store_sign_search(f->st, "", 10, 0, &total, collect, got), 0);
+    assert_int_equal(store_sign_search(f->st, "", NULL, 0, 10, 0, &total, collect, got), 0);
     assert_int_equal(total, 3);
     assert_string_equal(got, "А;ПРИВІТ;ПРИЙТИ;"); /* letters first, then by gloss */
     got[0] = '\0';
-    assert_int_equal(store_sign_search(f->st, "zz", 10, 0, &total, collect, got), 0);
+    assert_int_equal(store_sign_search(f->st, "zz", NULL, 0, 10, 0, &total, collect, got), 0);
     assert_int_equal(total, 0);
     assert_string_equal(got, "");
 }
