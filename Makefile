@@ -77,6 +77,11 @@ build/san/%.o: server/%.c $(HDRS)
 build/zhestd: server/main.c $(OBJS)
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
 
+# The daemon under ASan+UBSan for the API tests that look for memory errors:
+# make build/zhestd-san && ZHESTD=build/zhestd-san node --test tests/api/sentence.test.mjs
+build/zhestd-san: server/main.c $(SAN_OBJS)
+	$(CC) $(CFLAGS) -O1 $(SAN) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
+
 build/test_%: tests/unit/test_%.c $(SAN_OBJS)
 	$(CC) $(CFLAGS) -O1 $(SAN) $(PKG_CFLAGS) -Itests/unit $^ -o $@ $(PKG_LIBS) -lcmocka
 

@@ -429,6 +429,9 @@ static json_t *sign_detail(const struct store_sign *s)
 
     if (o) {
         json_object_set_new(o, "provenance", json_string(s->provenance));
+        json_object_set_new(o, "provenance_uk", s->provenance_uk && s->provenance_uk[0]
+                                                    ? json_string(s->provenance_uk)
+                                                    : json_null());
         json_object_set_new(o, "description",
                             s->description ? json_loads(s->description, 0, NULL) : json_null());
         json_object_set_new(o, "hand_keyed", json_boolean(s->keys != NULL));
@@ -513,7 +516,8 @@ static int parse_words(struct route_args *r, const json_t *words, struct store_s
 static int parse_sign_input(struct route_args *r, const json_t *body, struct sign_input *in)
 {
     static const char *const known[] = {"gloss", "words", "kind", "description", "provenance",
-                                        "verified"};
+                                        "provenance_uk", "verified"};
+    const json_t *prov_uk = json_object_get(body, "provenance_uk");
     const json_t *kind = json_object_get(body, "kind"), *verified = json_object_get(body, "verified");
     const char *key;
     json_t *v;
@@ -544,6 +548,9 @@ static int parse_sign_input(struct route_args *r, const json_t *body, struct sig
     if (!text_field(json_object_get(body, "provenance"), PROVENANCE_BYTES, PROVENANCE_BYTES + 1))
         return bad_input(r, "provenance", "who made this entry and from what sources (1 to 2000 bytes)");
     in->sign.provenance = (char *)json_string_value(json_object_get(body, "provenance"));
+    if (prov_uk && !text_field(prov_uk, PROVENANCE_BYTES, PROVENANCE_BYTES + 1))
+        return bad_input(r, "provenance_uk", "the provenance in Ukrainian (1 to 2000 bytes)");
+    in->sign.provenance_uk = (char *)json_string_value(prov_uk);
     if (verified && !json_is_boolean(verified))
         return bad_input(r, "verified", "true or false");
     in->sign.verified = json_is_true(verified);

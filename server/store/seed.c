@@ -18,14 +18,15 @@
 static int parse_entry(json_t *entry, const char *file, size_t i, struct store_sign *sign,
                        char *err, size_t errlen)
 {
-    const char *gloss = NULL, *kind = NULL, *prov = NULL;
+    const char *gloss = NULL, *kind = NULL, *prov = NULL, *prov_uk = NULL;
     json_t *words = NULL, *w, *desc, *keys;
     size_t k;
     int verified = 0, demo = 0;
 
     memset(sign, 0, sizeof(*sign));
-    if (json_unpack(entry, "{s:s, s:s, s:o, s:s, s?b, s?b}", "gloss", &gloss, "kind", &kind, "words",
-                    &words, "provenance", &prov, "verified", &verified, "demo", &demo) < 0 ||
+    if (json_unpack(entry, "{s:s, s:s, s:o, s:s, s?s, s?b, s?b}", "gloss", &gloss, "kind", &kind,
+                    "words", &words, "provenance", &prov, "provenance_uk", &prov_uk, "verified",
+                    &verified, "demo", &demo) < 0 ||
         !json_is_array(words) || json_array_size(words) > STORE_MAX_WORDS ||
         strlen(gloss) >= STORE_GLOSS_MAX || strlen(kind) >= STORE_KIND_MAX) {
         snprintf(err, errlen, "%s: signs[%zu]: needs gloss, kind, words and provenance", file, i);
@@ -34,6 +35,7 @@ static int parse_entry(json_t *entry, const char *file, size_t i, struct store_s
     strcpy(sign->gloss, gloss);
     strcpy(sign->kind, kind);
     sign->provenance = (char *)prov;
+    sign->provenance_uk = (char *)prov_uk;
     sign->verified = verified;
     sign->demo = demo;
     json_array_foreach(words, k, w) {
@@ -182,6 +184,8 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
         rc = seed_file(&sd, schema_dir, "signs.json", err, errlen);
     if (rc == 0)
         rc = seed_file(&sd, schema_dir, "lexicon.json", err, errlen);
+    if (rc == 0)
+        rc = seed_file(&sd, schema_dir, "phrases.json", err, errlen);
     if (sd.have_neutral)
         motion_free(&sd.neutral);
     inv_free(&inv);

@@ -64,10 +64,11 @@ static const char *const sql[Q_COUNT] = {
     [Q_AVATAR_GET] = "SELECT name, skeleton, nverts, ntris, pos, nrm, uv, color, idx, joints,"
                      " weights, morph_names, morph_pos, capsules, revision FROM avatars WHERE id = ?1",
     [Q_AVATAR_IDS] = "SELECT id FROM avatars ORDER BY id",
-    [Q_SIGN_INSERT] = "INSERT INTO signs (gloss, kind, description, keys, provenance, verified, demo)"
-                      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+    [Q_SIGN_INSERT] = "INSERT INTO signs (gloss, kind, description, keys, provenance, verified, demo,"
+                      " provenance_uk) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
     [Q_WORD_INSERT] = "INSERT INTO sign_words (sign_id, pos, word, folded) VALUES (?1, ?2, ?3, ?4)",
-    [Q_SIGN_GET] = "SELECT id, gloss, kind, description, keys, provenance, verified, demo, revision"
+    [Q_SIGN_GET] = "SELECT id, gloss, kind, description, keys, provenance, verified, demo, revision,"
+                   " provenance_uk"
                    " FROM signs WHERE id = ?1",
     [Q_WORDS_GET] = "SELECT word FROM sign_words WHERE sign_id = ?1 AND pos >= 0 ORDER BY pos",
     /* Prefix match by range, so the index on folded serves it; or one of
@@ -105,7 +106,8 @@ static const char *const sql[Q_COUNT] = {
     [Q_CLIPS] = "SELECT fps, nbones, nframes, frames FROM clips WHERE avatar_id = ?1 ORDER BY id",
     [Q_TOKEN_ALL] = "SELECT hash FROM tokens",
     [Q_SIGN_UPDATE] = "UPDATE signs SET gloss = ?2, kind = ?3, description = ?4, keys = ?5,"
-                      " provenance = ?6, verified = ?7, demo = ?8, revision = revision + 1,"
+                      " provenance = ?6, verified = ?7, demo = ?8, provenance_uk = ?9,"
+                      " revision = revision + 1,"
                       " updated = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1"
                       " RETURNING revision",
     [Q_WORDS_DELETE] = "DELETE FROM sign_words WHERE sign_id = ?1",
@@ -659,7 +661,8 @@ static int insert_words(struct store *st, int64_t id, const struct store_sign *s
     return 0;
 }
 
-/* Binds a sign's seven columns (gloss .. demo) from parameter `first` on. */
+/* Binds a sign's eight columns (gloss .. demo, provenance_uk) from
+ * parameter `first` on. */
 static void bind_sign(sqlite3_stmt *s, int first, const struct store_sign *sign)
 {
     sqlite3_bind_text(s, first, sign->gloss, -1, SQLITE_STATIC);
@@ -669,6 +672,8 @@ static void bind_sign(sqlite3_stmt *s, int first, const struct store_sign *sign)
     sqlite3_bind_text(s, first + 4, sign->provenance ? sign->provenance : "", -1, SQLITE_STATIC);
     sqlite3_bind_int(s, first + 5, sign->verified ? 1 : 0);
     sqlite3_bind_int(s, first + 6, sign->demo ? 1 : 0);
+    sqlite3_bind_text(s, first + 7, sign->provenance_uk ? sign->provenance_uk : "", -1,
+                      SQLITE_STATIC);
 }
 
 int store_sign_insert(struct store *st, const struct store_sign *sign, int64_t *id)
@@ -773,8 +778,9 @@ int store_sign_get(struct store *st, int64_t id, struct store_sign *sign)
     sign->verified = sqlite3_column_int(s, 6);
     sign->demo = sqlite3_column_int(s, 7);
     sign->revision = sqlite3_column_int(s, 8);
+    sign->provenance_uk = column_strdup(s, 9);
     sqlite3_reset(s);
-    rc = sign->provenance ? read_words(st, sign) : -ENOMEM;
+    rc = sign->provenance && sign->provenance_uk ? read_words(st, sign) : -ENOMEM;
     if (rc < 0)
         store_sign_clear(sign);
     return rc;
@@ -787,6 +793,7 @@ void store_sign_clear(struct store_sign *sign)
     free(sign->description);
     free(sign->keys);
     free(sign->provenance);
+    free(sign->provenance_uk);
     memset(sign, 0, sizeof(*sign));
 }
 

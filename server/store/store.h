@@ -29,7 +29,8 @@ struct store_sign {
     char *words[STORE_MAX_WORDS];
     char *description; /* formal notation, JSON text, or NULL */
     char *keys;        /* hand-keyed key states, JSON text, or NULL */
-    char *provenance;
+    char *provenance;    /* in English */
+    char *provenance_uk; /* in Ukrainian, "" when there is none */
     int verified;
     int demo;
     int revision;

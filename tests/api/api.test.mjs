@@ -88,15 +88,15 @@ test('search is a case-insensitive prefix match on words and glosses', async () 
   for (const q of ['прив', 'ПРИВ', 'Привіт']) {
     const { body } = await json('/api/v1/signs?q=' + encodeURIComponent(q));
     const glosses = body.signs.map((s) => s.gloss);
-    assert.ok(glosses.includes('ПРИВІТ'), `${q}: ${glosses}`);
+    assert.ok(glosses.includes('ВІТАННЯ'), `${q}: ${glosses}`);
     for (const s of body.signs)
       assert.ok([s.gloss, ...s.words].some((w) => fold(w).startsWith(fold(q))), `${q} found ${s.gloss}`);
     assert.equal(body.total, body.signs.length);
     first ??= glosses;
     if (q !== 'Привіт') assert.deepEqual(glosses, first, 'case does not matter');
   }
-  const alt = await json('/api/v1/signs?q=' + encodeURIComponent('вітаю'));
-  assert.ok(alt.body.signs.some((s) => s.gloss === 'ПРИВІТ'), 'found by its second word');
+  const alt = await json('/api/v1/signs?q=' + encodeURIComponent('здрастуйте'));
+  assert.ok(alt.body.signs.some((s) => s.gloss === 'ВІТАННЯ'), 'found by another of its words');
   const none = await json('/api/v1/signs?q=' + encodeURIComponent('щось'));
   assert.equal(none.body.total, 0);
   assert.deepEqual(none.body.signs, []);

@@ -209,7 +209,7 @@ test('the paper\'s labels are the Ukrainian terms', () => {
   assert.equal(uk('finger_states', 'pressed'), 'притиснутий до долоні чи інших пальців');
   assert.equal(uk('palm_orientations', 'self'), 'до себе');
   assert.equal(uk('location_levels', 'above_head'), 'над маківкою');
-  assert.equal(uk('movement_directions', 'alternate_up_down'), 'догори-донизу по черзі');
+  assert.equal(uk('movement_directions', 'alternate_up_down'), 'по черзі угору й униз');
   assert.equal(uk('movement_speeds', 'slow'), 'повільно (плавно)');
   assert.equal(uk('movement_paths', 'stepped'), 'східчасто');
 });
@@ -358,7 +358,7 @@ test('glosses are unique across lexicon.json and signs.json', () => {
   const all = [...signs, ...demos.signs].map((s) => s.gloss);
   const dup = all.filter((g, i) => all.indexOf(g) !== i);
   assert.deepEqual(dup, []);
-  for (const g of ['ПРИВІТ', 'ТАК', 'НІ']) assert.ok(!byGloss[g], `${g} belongs to the demonstrations`);
+  for (const g of ['ПОМАХ', 'ТАК', 'НІ']) assert.ok(!byGloss[g], `${g} belongs to the demonstrations`);
 });
 
 test('words are lower-case search keys', () => {
@@ -457,4 +457,61 @@ test('the validator refuses what NOTATION.md refuses', () => {
   bad((d, p) => { delete p.dominant; }, /dominant: missing/);
   bad((d, p) => { p.tempo = 1; }, /unknown field/);
   bad((d, p) => { d.hands = 2; p.relation = 'facing_touching'; }, /contradicts the relation/);
+});
+
+// --- phrases, provenance in Ukrainian, wording -------------------------------
+const phrases = JSON.parse(read('schema/seed/phrases.json')).signs;
+const everyEntry = [...signs, ...phrases, ...demos.signs];
+
+test('phrases: entries of several words in the notation, unverified, with provenance', () => {
+  assert.ok(phrases.length >= 4, `phrases: ${phrases.length}`);
+  for (const s of phrases) {
+    assert.equal(s.kind, 'sign', s.gloss);
+    assert.equal(s.verified, false, s.gloss);
+    assert.ok(s.words.some((w) => w.includes(' ')), `${s.gloss}: a phrase of several words`);
+    for (const w of s.words) assert.equal(w, w.toLocaleLowerCase('uk'), `${s.gloss}: "${w}"`);
+    assert.deepEqual(validate(s.description), [], s.gloss);
+    assert.match(s.provenance, /not verified/, s.gloss);
+  }
+  const all = everyEntry.map((s) => s.gloss);
+  assert.deepEqual(all.filter((g, i) => all.indexOf(g) !== i), [], 'glosses unique across the seed files');
+});
+
+test('every entry has its provenance in English and in Ukrainian', () => {
+  // The share of a text's letters that are Cyrillic: glosses and quoted
+  // letters aside, English prose has few, Ukrainian prose most.
+  const cyrillic = (t) => { const l = t.match(/\p{L}/gu); return l.filter((c) => CYRILLIC.test(c)).length / l.length; };
+  for (const s of everyEntry) {
+    assert.ok(typeof s.provenance === 'string' && cyrillic(s.provenance) < 0.2, `${s.gloss}: provenance in English`);
+    assert.ok(typeof s.provenance_uk === 'string' && s.provenance_uk.length > 30, `${s.gloss}: provenance_uk`);
+    assert.ok(cyrillic(s.provenance_uk) > 0.8, `${s.gloss}: provenance_uk in Ukrainian`);
+  }
+  for (const s of signs.filter((x) => /not verified/.test(x.provenance)))
+    assert.match(s.provenance_uk, /не перевірено/, s.gloss);
+});
+
+test('one word, one sign: the demonstrations share no word with the dictionary', () => {
+  const fold = (w) => w.toLocaleLowerCase('uk');
+  const keys = (s) => [s.gloss, ...s.words].map(fold);
+  const dictionary = new Set([...signs, ...phrases].filter((s) => s.kind !== 'letter').flatMap(keys));
+  for (const d of demos.signs) for (const w of keys(d)) assert.ok(!dictionary.has(w), `${d.gloss}: "${w}"`);
+  const owner = new Map();
+  // я їм (I eat) and їм (to them) are two words spelt alike.
+  const homonyms = new Set(['їм']);
+  for (const s of [...signs, ...phrases].filter((x) => x.kind !== 'letter'))
+    for (const w of keys(s)) {
+      if (!homonyms.has(w)) assert.ok(!owner.has(w) || owner.get(w) === s.gloss, `"${w}": ${owner.get(w)} and ${s.gloss}`);
+      owner.set(w, s.gloss);
+    }
+});
+
+test('the inventory says up one way and names no source codes', () => {
+  for (const [name, members] of Object.entries(inventory.sets))
+    for (const m of members) {
+      assert.ok(!/(?<!\p{L})(вверх|догори|донизу)(?!\p{L})/u.test(m.uk), `${name}.${m.id}: ${m.uk}`);
+    }
+  for (const h of inventory.handshapes) {
+    assert.ok(!/джерела|source [A-D]\b/u.test(`${h.uk} ${h.en}`), `${h.id}: ${h.uk} / ${h.en}`);
+    assert.ok(!/(?<!\p{L})(вверх|догори|донизу)(?!\p{L})/u.test(h.uk), `${h.id}: ${h.uk}`);
+  }
 });

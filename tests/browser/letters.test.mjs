@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 
 import { close, open, saveArtifact } from './harness.mjs';
 
-const SAMPLE_SIGNS = ['ПРИВІТ', 'ДЯКУЮ', 'МАМА', 'ТАТО', 'БУДЬ ЛАСКА', 'ДОБРЕ', 'ДРУГ', 'ЇСТИ', 'ПИТИ', 'КНИГА', 'ДІМ', 'ЛЮБИТИ'];
+const SAMPLE_SIGNS = ['ВІТАННЯ', 'ДЯКУЮ', 'МАМА', 'ТАТО', 'БУДЬ ЛАСКА', 'ДОБРЕ', 'ДРУГ', 'ЇСТИ', 'ПИТИ', 'КНИГА', 'ДІМ', 'ЛЮБИТИ'];
 
 let srv;
 let browser;
