@@ -13,7 +13,8 @@ export const repoRoot = path.resolve(path.dirname(fileURLToPath(import.meta.url)
 // ZHESTD points the tests at another build (a sanitizer one, say).
 export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd');
 
-const START_TIMEOUT_MS = 20000;
+// A sanitizer build seeds the database several times slower: ZHEST_START_MS.
+const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 20000;
 const STOP_TIMEOUT_MS = 10000;
 
 // Starts zhestd on a free port with a fresh database in a temporary
