@@ -14,58 +14,40 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "notation/morph.h"
 #include "store/sentence.h"
 #include "store/store.h"
+#include "tmpdb.h"
 
 struct fixture {
-    char dir[64];
-    char path[128];
+    struct tmpdb db;
     struct store *st;
     struct morph *morph;
     struct sentence sen;
 };
-
-static void add_sign(struct store *st, const char *gloss, const char *word, const char *kind)
-{
-    struct store_sign s = {.nwords = 1, .words = {(char *)word}, .provenance = "test"};
-    int64_t id = 0;
-
-    snprintf(s.gloss, sizeof(s.gloss), "%s", gloss);
-    snprintf(s.kind, sizeof(s.kind), "%s", kind);
-    assert_int_equal(store_sign_insert(st, &s, &id), 0);
-}
 
 static int setup(void **state)
 {
     static const char *const letters[][2] = {{"Ж", "ж"}, {"О", "о"}, {"Р", "р"}, {"Н", "н"},
                                              {"У", "у"}, {"Л", "л"}, {"Ь", "ь"}, {"Б", "б"}};
     struct fixture *f = calloc(1, sizeof(*f));
-    char err[256] = "";
 
-    snprintf(f->dir, sizeof(f->dir), "/tmp/zhest-sentence-XXXXXX");
-    if (!mkdtemp(f->dir))
+    if (tmpdb_open(&f->db, &f->st) < 0)
         return -1;
-    snprintf(f->path, sizeof(f->path), "%s/t.db", f->dir);
-    if (store_open(f->path, "schema", &f->st, err, sizeof(err)) < 0) {
-        fprintf(stderr, "store_open: %s\n", err);
-        return -1;
-    }
     if (morph_open(MORPH_DICT_DEFAULT, &f->morph) < 0) {
         fprintf(stderr, "no hunspell dictionary at %s\n", MORPH_DICT_DEFAULT);
         return -1;
     }
     store_begin(f->st);
-    add_sign(f->st, "МАМА", "мама", "sign");
-    add_sign(f->st, "ЯК", "як", "sign");
-    add_sign(f->st, "ЯК СПРАВИ", "як справи", "sign");
-    add_sign(f->st, "ОДИН", "1", "sign");
-    add_sign(f->st, "ДВА", "2", "sign");
-    add_sign(f->st, "ДЕСЯТЬ", "10", "sign");
+    tmpdb_add_sign(f->st, "МАМА", "мама", "sign");
+    tmpdb_add_sign(f->st, "ЯК", "як", "sign");
+    tmpdb_add_sign(f->st, "ЯК СПРАВИ", "як справи", "sign");
+    tmpdb_add_sign(f->st, "ОДИН", "1", "sign");
+    tmpdb_add_sign(f->st, "ДВА", "2", "sign");
+    tmpdb_add_sign(f->st, "ДЕСЯТЬ", "10", "sign");
     for (size_t i = 0; i < sizeof(letters) / sizeof(letters[0]); i++)
-        add_sign(f->st, letters[i][0], letters[i][1], "letter");
+        tmpdb_add_sign(f->st, letters[i][0], letters[i][1], "letter");
     store_commit(f->st);
     sentence_init(&f->sen, f->st, f->morph);
     *state = f;
@@ -75,18 +57,11 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     struct fixture *f = *state;
-    char p[160];
 
     sentence_clear(&f->sen);
     morph_free(f->morph);
     store_close(f->st);
-    for (const char *suffix = "", *next[] = {"-wal", "-shm", NULL}, **s = next; ; suffix = *s++) {
-        snprintf(p, sizeof(p), "%s%s", f->path, suffix);
-        unlink(p);
-        if (!*s)
-            break;
-    }
-    rmdir(f->dir);
+    tmpdb_remove(&f->db);
     free(f);
     return 0;
 }

@@ -20,26 +20,19 @@
 #include "store/seed.h"
 #include "store/store.h"
 #include "notation/text.h"
+#include "tmpdb.h"
 
 struct fixture {
-    char dir[64];
-    char path[128];
+    struct tmpdb db;
     struct store *st;
 };
 
 static int setup(void **state)
 {
     struct fixture *f = calloc(1, sizeof(*f));
-    char err[256] = "";
 
-    snprintf(f->dir, sizeof(f->dir), "/tmp/zhest-store-XXXXXX");
-    if (!mkdtemp(f->dir))
+    if (tmpdb_open(&f->db, &f->st) < 0)
         return -1;
-    snprintf(f->path, sizeof(f->path), "%s/t.db", f->dir);
-    if (store_open(f->path, "schema", &f->st, err, sizeof(err)) < 0) {
-        fprintf(stderr, "store_open: %s\n", err);
-        return -1;
-    }
     *state = f;
     return 0;
 }
@@ -47,16 +40,9 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     struct fixture *f = *state;
-    char p[160];
 
     store_close(f->st);
-    for (const char *suffix = "", *next[] = {"-wal", "-shm", NULL}, **s = next; ; suffix = *s++) {
-        snprintf(p, sizeof(p), "%s%s", f->path, suffix);
-        unlink(p);
-        if (!*s)
-            break;
-    }
-    rmdir(f->dir);
+    tmpdb_remove(&f->db);
     free(f);
     return 0;
 }
@@ -73,12 +59,12 @@ static void test_migrated(void **state)
     assert_int_equal(store_count_signs(f->st, &n), 0);
     assert_int_equal(n, 0);
     /* Opening again applies nothing new and keeps the version. */
-    assert_int_equal(store_open(f->path, "schema", &again, err, sizeof(err)), 0);
+    assert_int_equal(store_open(f->db.path, "schema", &again, err, sizeof(err)), 0);
     assert_int_equal(store_version(again, &n), 0);
     assert_int_equal(n, v);
     store_close(again);
     /* A schema folder without migrations is an error that says so. */
-    assert_true(store_open(f->path, "/nonexistent", &again, err, sizeof(err)) < 0);
+    assert_true(store_open(f->db.path, "/nonexistent", &again, err, sizeof(err)) < 0);
     assert_non_null(strstr(err, "/nonexistent"));
 }
 
@@ -131,17 +117,6 @@ static int collect(void *ctx, const struct store_sign *s)
     return 0;
 }
 
-static int64_t add_sign(struct store *st, const char *gloss, const char *word, const char *kind)
-{
-    struct store_sign s = {.nwords = 1, .words = {(char *)word}, .provenance = "test"};
-    int64_t id = 0;
-
-    strcpy(s.gloss, gloss);
-    strcpy(s.kind, kind);
-    assert_int_equal(store_sign_insert(st, &s, &id), 0);
-    return id;
-}
-
 static void test_signs_and_search(void **state)
 {
     struct fixture *f = *state;
@@ -151,9 +126,9 @@ static void test_signs_and_search(void **state)
     int64_t id;
 
     assert_int_equal(store_begin(f->st), 0);
-    id = add_sign(f->st, "ПРИВІТ", "привіт", "sign");
-    add_sign(f->st, "ПРИЙТИ", "прийти", "sign");
-    add_sign(f->st, "А", "а", "letter");
+    id = tmpdb_add_sign(f->st, "ПРИВІТ", "привіт", "sign");
+    tmpdb_add_sign(f->st, "ПРИЙТИ", "прийти", "sign");
+    tmpdb_add_sign(f->st, "А", "а", "letter");
     assert_int_equal(store_commit(f->st), 0);
 
     assert_int_equal(store_sign_get(f->st, id, &s), 0);
@@ -188,7 +163,7 @@ static void test_rollback_writes_nothing(void **state)
     int n = 0;
 
     assert_int_equal(store_begin(f->st), 0);
-    add_sign(f->st, "ТИМЧАСОВО", "тимчасово", "sign");
+    tmpdb_add_sign(f->st, "ТИМЧАСОВО", "тимчасово", "sign");
     store_rollback(f->st);
     assert_int_equal(store_count_signs(f->st, &n), 0);
     assert_int_equal(n, 0);
