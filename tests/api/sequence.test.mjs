@@ -89,7 +89,10 @@ test('text: words matched case-insensitively, apostrophes alike, punctuation ign
   const letters = spelled.body.segments.filter((s) => s.kind === 'letter');
   assert.deepEqual(letters.map((s) => s.gloss), ['О', 'Л', 'Я']);
   assert.ok(letters.every((s) => s.word === 1));
-  assert.deepEqual(spelled.body.words, [{ text: 'мама', fingerspelled: false }, { text: 'Оля', fingerspelled: true }]);
+  assert.deepEqual(spelled.body.words, [
+    { text: 'мама', how: 'word', fingerspelled: false, sign: byGloss('МАМА').id, gloss: 'МАМА' },
+    { text: 'Оля', how: 'fingerspelled', fingerspelled: true },
+  ]);
   const viaGet = await getJson(`/api/v1/sequence?text=${q('мама Оля')}`);
   assert.deepEqual(viaGet.body.segments, spelled.body.segments);
 });
