@@ -64,17 +64,21 @@ static const char *const sql[Q_COUNT] = {
     [Q_AVATAR_GET] = "SELECT name, skeleton, nverts, ntris, pos, nrm, uv, color, idx, joints,"
                      " weights, morph_names, morph_pos, capsules, revision FROM avatars WHERE id = ?1",
     [Q_AVATAR_IDS] = "SELECT id FROM avatars ORDER BY id",
-    [Q_SIGN_INSERT] = "INSERT INTO signs (gloss, kind, description, keys, provenance, verified, demo)"
-                      " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+    [Q_SIGN_INSERT] = "INSERT INTO signs (gloss, kind, description, keys, provenance, verified, demo,"
+                      " provenance_uk) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
     [Q_WORD_INSERT] = "INSERT INTO sign_words (sign_id, pos, word, folded) VALUES (?1, ?2, ?3, ?4)",
-    [Q_SIGN_GET] = "SELECT id, gloss, kind, description, keys, provenance, verified, demo, revision"
+    [Q_SIGN_GET] = "SELECT id, gloss, kind, description, keys, provenance, verified, demo, revision,"
+                   " provenance_uk"
                    " FROM signs WHERE id = ?1",
     [Q_WORDS_GET] = "SELECT word FROM sign_words WHERE sign_id = ?1 AND pos >= 0 ORDER BY pos",
-    /* Prefix match by range, so the index on folded serves it. */
+    /* Prefix match by range, so the index on folded serves it; or one of
+     * the words of the JSON array ?4 exactly (the lemmas of the query). */
     [Q_SEARCH_COUNT] = "SELECT count(DISTINCT sign_id) FROM sign_words"
-                       " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'",
+                       " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'"
+                       " OR folded IN (SELECT value FROM json_each(?4))",
     [Q_SEARCH] = "SELECT s.id FROM signs s WHERE s.id IN (SELECT sign_id FROM sign_words"
-                 " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF')"
+                 " WHERE folded >= ?1 AND folded < ?1 || x'F48FBFBF'"
+                 " OR folded IN (SELECT value FROM json_each(?4)))"
                  " ORDER BY s.kind = 'posture' DESC, s.kind, s.gloss COLLATE uk, s.id LIMIT ?2 OFFSET ?3",
     [Q_MOTION_PUT] = "INSERT OR REPLACE INTO motions (sign_id, avatar_id, sign_revision,"
                      " avatar_revision, fps, nbones, nkeys, key_frames, key_states, nframes, frames,"
@@ -102,7 +106,8 @@ static const char *const sql[Q_COUNT] = {
     [Q_CLIPS] = "SELECT fps, nbones, nframes, frames FROM clips WHERE avatar_id = ?1 ORDER BY id",
     [Q_TOKEN_ALL] = "SELECT hash FROM tokens",
     [Q_SIGN_UPDATE] = "UPDATE signs SET gloss = ?2, kind = ?3, description = ?4, keys = ?5,"
-                      " provenance = ?6, verified = ?7, demo = ?8, revision = revision + 1,"
+                      " provenance = ?6, verified = ?7, demo = ?8, provenance_uk = ?9,"
+                      " revision = revision + 1,"
                       " updated = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1"
                       " RETURNING revision",
     [Q_WORDS_DELETE] = "DELETE FROM sign_words WHERE sign_id = ?1",
@@ -656,7 +661,8 @@ static int insert_words(struct store *st, int64_t id, const struct store_sign *s
     return 0;
 }
 
-/* Binds a sign's seven columns (gloss .. demo) from parameter `first` on. */
+/* Binds a sign's eight columns (gloss .. demo, provenance_uk) from
+ * parameter `first` on. */
 static void bind_sign(sqlite3_stmt *s, int first, const struct store_sign *sign)
 {
     sqlite3_bind_text(s, first, sign->gloss, -1, SQLITE_STATIC);
@@ -666,6 +672,8 @@ static void bind_sign(sqlite3_stmt *s, int first, const struct store_sign *sign)
     sqlite3_bind_text(s, first + 4, sign->provenance ? sign->provenance : "", -1, SQLITE_STATIC);
     sqlite3_bind_int(s, first + 5, sign->verified ? 1 : 0);
     sqlite3_bind_int(s, first + 6, sign->demo ? 1 : 0);
+    sqlite3_bind_text(s, first + 7, sign->provenance_uk ? sign->provenance_uk : "", -1,
+                      SQLITE_STATIC);
 }
 
 int store_sign_insert(struct store *st, const struct store_sign *sign, int64_t *id)
@@ -770,8 +778,9 @@ int store_sign_get(struct store *st, int64_t id, struct store_sign *sign)
     sign->verified = sqlite3_column_int(s, 6);
     sign->demo = sqlite3_column_int(s, 7);
     sign->revision = sqlite3_column_int(s, 8);
+    sign->provenance_uk = column_strdup(s, 9);
     sqlite3_reset(s);
-    rc = sign->provenance ? read_words(st, sign) : -ENOMEM;
+    rc = sign->provenance && sign->provenance_uk ? read_words(st, sign) : -ENOMEM;
     if (rc < 0)
         store_sign_clear(sign);
     return rc;
@@ -784,37 +793,61 @@ void store_sign_clear(struct store_sign *sign)
     free(sign->description);
     free(sign->keys);
     free(sign->provenance);
+    free(sign->provenance_uk);
     memset(sign, 0, sizeof(*sign));
 }
 
-int store_sign_search(struct store *st, const char *prefix, int limit, int offset, int *total,
-                      store_sign_fn fn, void *ctx)
+/* words[0..n) as the text of a JSON array; NULL when out of memory. The
+ * caller frees it. */
+static char *words_json(const char *const *words, int n)
+{
+    json_t *a = json_array();
+    char *text;
+
+    for (int i = 0; a && i < n; i++)
+        json_array_append_new(a, json_string(words[i]));
+    text = a ? json_dumps(a, JSON_COMPACT) : NULL;
+    json_decref(a);
+    return text;
+}
+
+int store_sign_search(struct store *st, const char *prefix, const char *const *exact, int nexact,
+                      int limit, int offset, int *total, store_sign_fn fn, void *ctx)
 {
     sqlite3_stmt *s = stmt(st, Q_SEARCH_COUNT);
+    char *also = words_json(exact, nexact);
     int64_t ids[256];
-    int n = 0, rc;
+    int n = 0, rc = -EIO;
 
+    if (!also)
+        return -ENOMEM;
     if (!s)
-        return -EIO;
+        goto out;
     sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
+    sqlite3_bind_text(s, 4, also, -1, SQLITE_STATIC);
     rc = sqlite3_step(s);
     *total = rc == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
     sqlite3_reset(s);
-    if (rc != SQLITE_ROW)
-        return -EIO;
+    sqlite3_clear_bindings(s);
+    rc = rc == SQLITE_ROW ? 0 : -EIO;
     /* Collect the page's ids first: fn loads each sign with other
      * statements of this connection. */
-    s = stmt(st, Q_SEARCH);
+    s = rc == 0 ? stmt(st, Q_SEARCH) : NULL;
     if (!s)
-        return -EIO;
+        goto out;
     sqlite3_bind_text(s, 1, prefix, -1, SQLITE_STATIC);
     sqlite3_bind_int(s, 2, limit < 256 ? limit : 256);
     sqlite3_bind_int(s, 3, offset);
+    sqlite3_bind_text(s, 4, also, -1, SQLITE_STATIC);
     while ((rc = sqlite3_step(s)) == SQLITE_ROW)
         ids[n++] = sqlite3_column_int64(s, 0);
     sqlite3_reset(s);
-    if (rc != SQLITE_DONE)
-        return -EIO;
+    sqlite3_clear_bindings(s);
+    rc = rc == SQLITE_DONE ? 0 : -EIO;
+out:
+    free(also);
+    if (rc < 0)
+        return rc;
     for (int i = 0; i < n; i++) {
         struct store_sign sign;
 

@@ -13,7 +13,9 @@ export const repoRoot = path.resolve(path.dirname(fileURLToPath(import.meta.url)
 // ZHESTD points the tests at another build (a sanitizer one, say).
 export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd');
 
-const START_TIMEOUT_MS = 90000; // the first start synthesises the whole lexicon
+// The first start synthesises the whole lexicon (slow on a busy machine);
+// a sanitizer build seeds several times slower still: ZHEST_START_MS.
+const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 90000;
 const STOP_TIMEOUT_MS = 10000;
 
 // Starts zhestd on a free port with a fresh database in a temporary
