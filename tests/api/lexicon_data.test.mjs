@@ -288,7 +288,12 @@ test('the 33 letters, in alphabet order, unverified, with sources and confidence
     assert.match(s.provenance, /not verified/, s.gloss);
     assert.equal(s.description.hands ?? 1, 1, s.gloss);
     for (const p of phasesOf(s)) {
-      assert.deepEqual(p.dominant.location, { level: 'neck_shoulders', side: 'right', contact: false }, s.gloss);
+      // In front of the shoulder (dactyl.md), but the letters that point
+      // down at the chest, where the elbow can stay down and bent; their
+      // provenance says so.
+      const down = p.dominant.fingers === 'down';
+      assert.deepEqual(p.dominant.location, { level: down ? 'chest' : 'neck_shoulders', side: 'right', contact: false }, s.gloss);
+      if (down) assert.match(s.provenance, /formed at the chest/, `${s.gloss}: says why it is at the chest`);
       assert.ok(num(p.dominant.distance, 0.2, 0.4), `${s.gloss}: distance`);
     }
   }
