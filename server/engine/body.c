@@ -127,8 +127,9 @@ static void level_place(const struct marks *k, int level, bool centre, float *y,
     case LEVEL_CHIN: *y = chin, *lateral = 0.25f * k->eye_x; break;
     /* the ray's start: below the jaw, in front of the throat */
     case LEVEL_UNDER_CHIN: *y = glm_lerp(k->shoulder_y, k->chin[1], 0.75f), *lateral = 0.25f * k->eye_x; break;
-    /* the shoulders' line is their top, halfway up to the chin from the joints */
-    case LEVEL_NECK_SHOULDERS: *y = glm_lerp(k->shoulder_y, k->chin[1], 0.5f), *lateral = 0.85f * k->shoulder_x; break;
+    /* the front of the shoulder, at its joint's height (synthesis holds a
+     * hand in the air higher, at the shoulder's top) */
+    case LEVEL_NECK_SHOULDERS: *y = k->shoulder_y, *lateral = 0.72f * k->shoulder_x; break;
     /* the middle of the chest: 44% of the way from the shoulders to the waist */
     case LEVEL_CHEST: *y = glm_lerp(k->shoulder_y, glm_lerp(k->spine, k->chest, 0.25f), 0.44f), *lateral = 0.55f * k->shoulder_x; break;
     case LEVEL_WAIST: *y = glm_lerp(k->spine, k->chest, 0.25f), *lateral = 0.6f * k->shoulder_x; break;

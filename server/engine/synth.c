@@ -19,6 +19,8 @@
 #define END_HOLD 0.2f         /* s held at the end of a movement, at least */
 #define CITATION_MIN 0.8f     /* s a sign alone lasts at least */
 #define WRIST_SHARE 0.78f     /* of each wrist limit the arms' IK may use */
+#define SHOULDER_TOP 0.04f    /* m from the front of the shoulder up to its top */
+#define SHOULDER_OUT 0.05f    /* m from the front of the shoulder out to over its joint */
 #define FACE_DISTANCE 0.07f   /* m in front of the face without contact */
 #define TORSO_DISTANCE 0.25f  /* m in front of the torso without contact */
 #define APART 0.09f           /* m between two hands that do not touch */
@@ -67,7 +69,8 @@ struct placed {
 #define SINK_ALLOWED 0.002f /* m a contact may press in or stay short of the skin */
 #define ORIENT_OK 8.0f      /* degrees off the asked orientation a hand in the air may be */
 #define MOVE_COST 40.0f     /* degrees of orientation worth a metre's move of its target */
-#define SIDE_MARGIN 0.03f   /* m from the midline a hand on one side stays at least */
+#define SIDE_MARGIN 0.06f   /* m from the midline a hand on one side stays at least */
+#define SIDE_OUTER 0.30f    /* m from the midline a hand on one side stays at most */
 #define CENTRE_BAND 0.08f   /* m from the midline a hand at the centre stays at most */
 #define TILT_SINK 0.006f    /* m a contact's skin may sink before a tilt is sought */
 #define SINK_COST 2000.0f   /* degrees of tilt worth a metre's sink past that */
@@ -421,6 +424,14 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
 
             away_from(&site[i], p->h.level, out);
             glm_vec3_muladds(out, dist, p->target);
+            /* the site is the front of the shoulder, where a contact
+             * lands; a hand in the air is held over it at the shoulder's
+             * top, beside the face (fingerspelling) rather than before it */
+            if (p->h.level == LEVEL_NECK_SHOULDERS) {
+                p->target[1] += SHOULDER_TOP;
+                p->target[0] += p->h.side == SIDE_LEFT ? SHOULDER_OUT
+                                : p->h.side == SIDE_RIGHT ? -SHOULDER_OUT : 0.0f;
+            }
         }
     }
     if (shared) {
@@ -721,11 +732,15 @@ static float orient_error(const struct synth *sy, const struct placed *p, const 
     return glm_deg(fmaxf(glm_vec3_angle(palm, (float *)p->palm), glm_vec3_angle(axis, (float *)p->fingers)));
 }
 
-/* Whether x (world) is on the signer's side `side` of the body. */
+/* Whether x (world) is on the signer's side `side` of the body: past the
+ * midline's band, but not beyond the shoulder's outer edge. */
 static int on_side(float x, int side)
 {
-    return side == SIDE_RIGHT ? x <= -SIDE_MARGIN : side == SIDE_LEFT ? x >= SIDE_MARGIN
-                                                                     : fabsf(x) <= CENTRE_BAND;
+    float out = side == SIDE_RIGHT ? -x : x;
+
+    if (side == SIDE_CENTRE)
+        return fabsf(x) <= CENTRE_BAND;
+    return out >= SIDE_MARGIN && out <= SIDE_OUTER;
 }
 
 static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t,
