@@ -113,6 +113,7 @@ unit: $(UNIT)
 bench: deps deps-bench node-deps build/zhestd $(BENCH)
 	@for b in $(BENCH); do echo "== $$b"; ./$$b; done
 	@for b in tests/bench/*.mjs; do echo "== $$b"; node $$b; done
+	@echo "== tests/bench/synth_compare.sh"; tests/bench/synth_compare.sh
 
 docker:
 	docker build -t zhest .
