@@ -44,8 +44,15 @@ static const char serve_usage[] =
     "  --threads N         worker threads (the number of CPUs, at least 4)\n"
     "  --max-body BYTES    largest request body, K or M suffix allowed (1M)\n"
     "  --timeout SECONDS   idle connection timeout (15)\n"
+    "  --header-timeout SECONDS  a request's headers must arrive within this (10)\n"
+    "  --body-timeout SECONDS    and its body within this after them (30)\n"
     "  --max-conns N       connections at once (512)\n"
-    "  --max-conns-per-ip N  connections from one address (128)\n"
+    "  --max-conns-per-ip N  connections from one address (32; raise it behind a\n"
+    "                      reverse proxy, whose connections all come from one address)\n"
+    "  --workers N         threads for synthesis and uncached sentences (the number of\n"
+    "                      CPUs, at least 2)\n"
+    "  --queue N           such requests that may wait for a thread (16)\n"
+    "  --max-jobs-per-ip N   such requests of one address, running or waiting (2)\n"
     "  --help, --version\n";
 
 /* Parses a decimal number in [min, max] with an optional K or M (binary)
@@ -98,12 +105,22 @@ static unsigned default_threads(void)
     return n > 4 ? (unsigned)(n > 256 ? 256 : n) : 4;
 }
 
+/* Synthesis is CPU-bound: one thread per CPU, and two at least so that
+ * one long request does not hold every other one back. */
+static unsigned default_workers(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+
+    return n > 2 ? (unsigned)(n > 64 ? 64 : n) : 2;
+}
+
 /* Fills o from the command line. Returns 0, 1 when --help or --version
  * was answered, or -EINVAL after printing what was wrong. */
 static int parse_serve_options(int argc, char **argv, struct serve_options *o)
 {
     enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_THREADS, O_MAX_BODY, O_TIMEOUT,
-           O_MAX_CONNS, O_MAX_CONNS_IP, O_HELP, O_VERSION };
+           O_HEADER_TIMEOUT, O_BODY_TIMEOUT, O_MAX_CONNS, O_MAX_CONNS_IP, O_WORKERS, O_QUEUE,
+           O_MAX_JOBS_IP, O_HELP, O_VERSION };
     static const struct option longopts[] = {
         {"port", required_argument, NULL, O_PORT},
         {"bind", required_argument, NULL, O_BIND},
@@ -114,6 +131,11 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         {"threads", required_argument, NULL, O_THREADS},
         {"max-body", required_argument, NULL, O_MAX_BODY},
         {"timeout", required_argument, NULL, O_TIMEOUT},
+        {"header-timeout", required_argument, NULL, O_HEADER_TIMEOUT},
+        {"body-timeout", required_argument, NULL, O_BODY_TIMEOUT},
+        {"workers", required_argument, NULL, O_WORKERS},
+        {"queue", required_argument, NULL, O_QUEUE},
+        {"max-jobs-per-ip", required_argument, NULL, O_MAX_JOBS_IP},
         {"max-conns", required_argument, NULL, O_MAX_CONNS},
         {"max-conns-per-ip", required_argument, NULL, O_MAX_CONNS_IP},
         {"help", no_argument, NULL, O_HELP},
@@ -126,7 +148,8 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
     *o = (struct serve_options){
         .http = {.bind = "127.0.0.1", .port = 8080, .web_root = "web",
                  .threads = default_threads(), .max_body = 1 << 20, .timeout_s = 15,
-                 .conn_limit = 512, .per_ip_limit = 128},
+                 .header_s = 10, .body_s = 30, .conn_limit = 512, .per_ip_limit = 32,
+                 .workers = default_workers(), .queue = 16, .per_ip_jobs = 2},
         .db = "var/zhest.db",
         .schema = "schema",
         .dict = MORPH_DICT_DEFAULT,
@@ -165,6 +188,26 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         case O_TIMEOUT:
             rc = option_number("timeout", optarg, 1, 3600, 0, &v);
             o->http.timeout_s = (unsigned)v;
+            break;
+        case O_HEADER_TIMEOUT:
+            rc = option_number("header-timeout", optarg, 1, 3600, 0, &v);
+            o->http.header_s = (unsigned)v;
+            break;
+        case O_BODY_TIMEOUT:
+            rc = option_number("body-timeout", optarg, 1, 3600, 0, &v);
+            o->http.body_s = (unsigned)v;
+            break;
+        case O_WORKERS:
+            rc = option_number("workers", optarg, 1, 256, 0, &v);
+            o->http.workers = (unsigned)v;
+            break;
+        case O_QUEUE:
+            rc = option_number("queue", optarg, 0, 4096, 0, &v);
+            o->http.queue = (unsigned)v;
+            break;
+        case O_MAX_JOBS_IP:
+            rc = option_number("max-jobs-per-ip", optarg, 1, 4096, 0, &v);
+            o->http.per_ip_jobs = (unsigned)v;
             break;
         case O_MAX_CONNS:
             rc = option_number("max-conns", optarg, 1, 65536, 0, &v);
@@ -249,6 +292,12 @@ static int cmd_serve(int argc, char **argv)
         return EXIT_FAILURE;
     }
     rc = http_start(&o.http, api_handle, api, &srv);
+    if (rc == -EADDRINUSE) {
+        fprintf(stderr, "zhestd: cannot serve on %s:%u: the port is already in use (another "
+                "zhestd?); stop it or choose another --port\n", o.http.bind, (unsigned)o.http.port);
+        api_free(api);
+        return EXIT_FAILURE;
+    }
     if (rc < 0) {
         fprintf(stderr, "zhestd: cannot serve on %s:%u (web root %s): %s\n", o.http.bind,
                 (unsigned)o.http.port, o.http.web_root, strerror(-rc));

@@ -27,6 +27,10 @@
 
 #include <microhttpd.h>
 
+#include "net/conns.h"
+#include "net/logline.h"
+#include "net/pool.h"
+
 #define JSON_TYPE "application/json; charset=utf-8"
 #define STATIC_ALLOW "GET, HEAD, OPTIONS"
 /* Revalidate every time: a 304 costs little and a deploy is seen at once
@@ -40,6 +44,26 @@
 /* Static files above this are refused rather than read into memory. */
 #define STATIC_MAX (64 << 20)
 #define STATIC_BUCKETS 64
+/* Our own limits on the request target and the headers, below the buffer
+ * past which MHD answers by itself in HTML (MHD_MEMORY), so that a request
+ * over them still gets a JSON 414 or 431. */
+#define URI_MAX (16u << 10)
+#define HEADERS_MAX (32u << 10)
+#define MHD_MEMORY (128u << 10)
+/* What a client is told to wait when the pool is full. */
+#define RETRY_AFTER_S 2
+/* The header deadline when the connection budget runs short (conns.h). */
+#define PRESSURE_S 2
+/* Kinds of MHD message remembered for rate limiting (on_mhd_log). */
+#define LOG_KINDS 8
+/* Pages: scripts from this origin only (no inline script); styles may be
+ * inline (the embed page's and the player's shadow root); the dictionary and
+ * the editor are never framed, the embed page is made to be. */
+#define CSP_PAGE \
+    "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; " \
+    "img-src 'self' data: blob:; connect-src 'self'; object-src 'none'; base-uri 'none'; " \
+    "form-action 'self'"
+#define EMBED_PAGE "/embed.html"
 
 /* What identifies one version of a static file. */
 struct file_id {
@@ -61,8 +85,20 @@ struct static_cache {
     struct static_entry *buckets[STATIC_BUCKETS];
 };
 
+/* One kind of MHD message (its format string) and when it was last let
+ * through. */
+struct log_kind {
+    const char *fmt;
+    time_t second;
+    unsigned dropped;
+};
+
 struct http_server {
     struct MHD_Daemon *daemon;
+    struct pool *pool;
+    struct conns *conns;
+    pthread_mutex_t log_lock;
+    struct log_kind log_kinds[LOG_KINDS];
     http_handler handler;
     void *ctx;
     size_t max_body;
@@ -78,6 +114,13 @@ struct http_server {
 struct http_request {
     struct http_server *srv;
     struct MHD_Connection *conn;
+    struct conn_track *track; /* NULL when it could not be tracked */
+    char ip[INET6_ADDRSTRLEN];
+    uint32_t client;     /* the IPv4 address, for the pool's shares */
+    int in_pool;         /* the handler runs on the pool now */
+    int pooled;          /* pool_rep holds the answer to send */
+    struct http_reply pool_rep;
+    int logged;
     char *raw_uri;       /* the request target as sent */
     const char *verb;    /* the method as sent, for the log */
     const char *method;  /* what handlers see: "GET" for HEAD */
@@ -256,24 +299,37 @@ static void log_escape(const char *s, char *out, size_t cap)
     out[o] = '\0';
 }
 
-/* Writes the access-log line: client, request line, status, body bytes
- * sent, time since the request line arrived. */
-static void log_request(const struct http_request *req, int status, size_t sent)
+/* The client's IPv4 address as text into ip ("-" if not IPv4), and as a
+ * number (0 if not). */
+static uint32_t client_of(struct MHD_Connection *conn, char ip[INET6_ADDRSTRLEN])
 {
     const union MHD_ConnectionInfo *ci =
-        MHD_get_connection_info(req->conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
-    char ip[INET6_ADDRSTRLEN] = "-";
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+
+    strcpy(ip, "-");
+    if (!ci || !ci->client_addr || ci->client_addr->sa_family != AF_INET)
+        return 0;
+    const struct in_addr *a = &((const struct sockaddr_in *)ci->client_addr)->sin_addr;
+    inet_ntop(AF_INET, a, ip, INET6_ADDRSTRLEN);
+    return a->s_addr;
+}
+
+/* Writes the access-log line: client, request line, status (0: the
+ * connection closed before any answer), body bytes sent, time since the
+ * request line arrived, and why when MHD ended the request itself. */
+static void log_request(struct http_request *req, int status, size_t sent, const char *why)
+{
     char verb[32], uri[512];
     struct timespec now;
 
-    if (ci && ci->client_addr && ci->client_addr->sa_family == AF_INET)
-        inet_ntop(AF_INET, &((const struct sockaddr_in *)ci->client_addr)->sin_addr, ip, sizeof ip);
-    log_escape(req->verb, verb, sizeof verb);
+    req->logged = 1;
+    log_escape(req->verb ? req->verb : "-", verb, sizeof verb);
     log_escape(req->raw_uri, uri, sizeof uri);
     clock_gettime(CLOCK_MONOTONIC, &now);
     double ms = (double)(now.tv_sec - req->t0.tv_sec) * 1e3 +
                 (double)(now.tv_nsec - req->t0.tv_nsec) / 1e6;
-    fprintf(stderr, "%s \"%s %s\" %d %zu %.1fms\n", ip, verb, uri, status, sent, ms);
+    logline("%s \"%s %s\" %d %zu %.1fms%s%s", req->ip, verb, uri, status, sent, ms,
+            why ? " " : "", why ? why : "");
 }
 
 /* Whether a finished reply can be sent as it is: a real status, and a body
@@ -323,6 +379,22 @@ static int add_headers(struct MHD_Response *r, const struct http_request *req,
     ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL,
                                   rep->cache_control ? rep->cache_control : "no-cache") == MHD_YES;
     ok &= MHD_add_response_header(r, "X-Content-Type-Options", "nosniff") == MHD_YES;
+    ok &= MHD_add_response_header(r, "Referrer-Policy", "same-origin") == MHD_YES;
+    if (strncmp(blob_type(b), "text/html", 9) == 0) {
+        int embed = strcmp(req->path, EMBED_PAGE) == 0;
+
+        ok &= MHD_add_response_header(r, "Content-Security-Policy",
+                                      embed ? CSP_PAGE : CSP_PAGE "; frame-ancestors 'none'") ==
+              MHD_YES;
+        if (!embed)
+            ok &= MHD_add_response_header(r, "X-Frame-Options", "DENY") == MHD_YES;
+    }
+    if (rep->retry_after) {
+        char secs[16];
+
+        snprintf(secs, sizeof secs, "%u", rep->retry_after);
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_RETRY_AFTER, secs) == MHD_YES;
+    }
     if (compressible(blob_type(b)))
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_VARY, "Accept-Encoding") == MHD_YES;
     if (gz)
@@ -370,7 +442,7 @@ static int build_response(const struct http_request *req, const struct http_repl
 /* Queues the prebuilt 500 for when an answer could not be built. */
 static enum MHD_Result send_oom(struct http_request *req)
 {
-    log_request(req, MHD_HTTP_INTERNAL_SERVER_ERROR, sizeof oom_json - 1);
+    log_request(req, MHD_HTTP_INTERNAL_SERVER_ERROR, sizeof oom_json - 1, NULL);
     return MHD_queue_response(req->conn, MHD_HTTP_INTERNAL_SERVER_ERROR, req->srv->oom);
 }
 
@@ -403,7 +475,7 @@ static enum MHD_Result send_reply(struct http_request *req, struct http_reply *r
     }
     int status = not_modified ? MHD_HTTP_NOT_MODIFIED : rep->status;
     int head = strcmp(req->verb, "HEAD") == 0;
-    log_request(req, status, not_modified || head ? 0 : gz ? blob_gzip_size(b) : blob_size(b));
+    log_request(req, status, not_modified || head ? 0 : gz ? blob_gzip_size(b) : blob_size(b), NULL);
     ret = MHD_queue_response(req->conn, (unsigned)status, r);
     MHD_destroy_response(r);
     blob_unref(b);
@@ -695,12 +767,16 @@ static int raw_path_suspicious(const char *raw)
 static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
 {
     struct http_request *req = calloc(1, sizeof *req);
+    const union MHD_ConnectionInfo *ci;
 
     if (!req)
         return NULL;
     req->srv = cls;
     req->conn = conn;
     req->raw_uri = strdup(uri);
+    req->client = client_of(conn, req->ip);
+    ci = MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+    req->track = ci ? ci->socket_context : NULL;
     clock_gettime(CLOCK_MONOTONIC, &req->t0);
     if (!req->raw_uri) {
         free(req);
@@ -709,20 +785,64 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
     return req;
 }
 
+/* MHD's completion callback. A request MHD ended by itself (a malformed
+ * one it answered in its own words, a client gone, a timeout) has not been
+ * logged yet: it is now, with the status MHD sent, if any. */
 static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
                          enum MHD_RequestTerminationCode toe)
 {
+    static const char *const why[] = {
+        [MHD_REQUEST_TERMINATED_COMPLETED_OK] = "(ended by the server)",
+        [MHD_REQUEST_TERMINATED_WITH_ERROR] = "(ended on an error)",
+        [MHD_REQUEST_TERMINATED_TIMEOUT_REACHED] = "(idle timeout)",
+        [MHD_REQUEST_TERMINATED_DAEMON_SHUTDOWN] = "(shutdown)",
+        [MHD_REQUEST_TERMINATED_READ_ERROR] = "(the client went away)",
+        [MHD_REQUEST_TERMINATED_CLIENT_ABORT] = "(the client went away)",
+    };
     struct http_request *req = *con_cls;
 
     (void)cls;
-    (void)conn;
-    (void)toe;
     if (!req)
         return;
+    if (!req->logged) {
+        const union MHD_ConnectionInfo *ci =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_HTTP_STATUS);
+        unsigned t = (unsigned)toe;
+
+        log_request(req, ci ? (int)ci->http_status : 0, 0,
+                    t < sizeof why / sizeof *why && why[t] ? why[t] : "(ended)");
+    }
+    if (req->track)
+        conns_phase(req->track, CONN_HEADERS); /* the next request's clock */
+    reply_clear(&req->pool_rep);
     free(req->body);
     free(req->raw_uri);
     free(req);
     *con_cls = NULL;
+}
+
+/* MHD's connection callback: every connection is tracked for its request
+ * deadlines (conns.h) from its opening to its closing. */
+static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+                          enum MHD_ConnectionNotificationCode code)
+{
+    struct http_server *s = cls;
+
+    if (code == MHD_CONNECTION_NOTIFY_STARTED) {
+        const union MHD_ConnectionInfo *fd =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+        char ip[INET6_ADDRSTRLEN];
+        struct conn_track *t = NULL;
+
+        client_of(conn, ip);
+        /* Out of memory: the connection goes untracked, with MHD's idle
+         * timeout only. */
+        if (fd && conns_add(s->conns, fd->connect_fd, ip, &t) == 0)
+            *socket_context = t;
+    } else if (code == MHD_CONNECTION_NOTIFY_CLOSED && *socket_context) {
+        conns_remove(s->conns, *socket_context);
+        *socket_context = NULL;
+    }
 }
 
 /* Appends upload data to the body, or counts it as dropped once the body
@@ -765,12 +885,71 @@ static enum MHD_Result send_too_large(struct http_request *req)
                       "the request body is too large", NULL);
 }
 
-/* Runs the api handler on the complete request and sends its reply. */
+/* Sends a 400 naming the field at fault. */
+static enum MHD_Result send_bad(struct http_request *req, int status, const char *code,
+                                const char *message, const char *field)
+{
+    struct http_reply rep = {.cors = 1};
+
+    http_reply_error(&rep, status, code, message, field);
+    return send_reply(req, &rep);
+}
+
+int http_defer(const struct http_request *req, struct http_reply *rep)
+{
+    if (req->in_pool)
+        return 0;
+    rep->deferred = 1;
+    return 1;
+}
+
+/* The pool's job: runs the handler for a suspended request, keeps its
+ * answer for on_request to send, and wakes the connection. */
+static void run_pooled(void *arg)
+{
+    struct http_request *req = arg;
+
+    req->srv->handler(req->srv->ctx, req, &req->pool_rep);
+    req->pool_rep.deferred = 0;
+    req->pooled = 1;
+    MHD_resume_connection(req->conn);
+}
+
+/* Hands a deferred request to the pool. The connection is suspended first
+ * (the job may end before pool_submit returns); a refused job resumes it at
+ * once with a 503 waiting in pool_rep. */
+static enum MHD_Result to_pool(struct http_request *req)
+{
+    int rc;
+
+    req->in_pool = 1;
+    MHD_suspend_connection(req->conn);
+    rc = pool_submit(req->srv->pool, req->client, run_pooled, req);
+    if (rc < 0) {
+        req->pool_rep = (struct http_reply){.retry_after = RETRY_AFTER_S};
+        http_reply_error(&req->pool_rep, MHD_HTTP_SERVICE_UNAVAILABLE, "busy",
+                         rc == -EBUSY ? "too many costly requests at once; retry later"
+                                      : "the server is stopping",
+                         NULL);
+        req->pooled = 1;
+        MHD_resume_connection(req->conn);
+    }
+    return MHD_YES;
+}
+
+/* Runs the api handler on the complete request and sends its reply, or
+ * hands the request to the pool when the handler defers it. */
 static enum MHD_Result serve_api(struct http_request *req)
 {
     struct http_reply rep = {0};
 
+    if (req->pooled)
+        return send_reply(req, &req->pool_rep);
     req->srv->handler(req->srv->ctx, req, &rep);
+    if (rep.deferred) {
+        reply_clear(&rep);
+        return to_pool(req);
+    }
     return send_reply(req, &rep);
 }
 
@@ -778,12 +957,14 @@ static enum MHD_Result serve_api(struct http_request *req)
  * headers are in, keeps the connection alive for the next request. */
 static enum MHD_Result route(struct http_request *req)
 {
+    if (req->track)
+        conns_phase(req->track, CONN_BUSY);
     if (req->too_large)
         return send_too_large(req);
     if (req->path[0] != '/' || raw_path_suspicious(req->raw_uri))
         return send_error(req, MHD_HTTP_BAD_REQUEST, "bad_path", "the path is not allowed", NULL);
     if (strcmp(req->verb, "OPTIONS") == 0) {
-        log_request(req, MHD_HTTP_NO_CONTENT, 0);
+        log_request(req, MHD_HTTP_NO_CONTENT, 0, NULL);
         return MHD_queue_response(req->conn, MHD_HTTP_NO_CONTENT, req->srv->preflight);
     }
     if (strncmp(req->path, "/api/", 5) == 0)
@@ -791,16 +972,91 @@ static enum MHD_Result route(struct http_request *req)
     return serve_static(req);
 }
 
+/* MHD_get_connection_values_n's iterator: stops at the first query value
+ * with a NUL inside (decoded from %00), which C strings would cut short;
+ * its name goes to *cls. */
+static enum MHD_Result find_nul(void *cls, enum MHD_ValueKind kind, const char *key,
+                                size_t key_size, const char *value, size_t value_size)
+{
+    (void)kind;
+    if ((key && strlen(key) != key_size) || (value && strlen(value) != value_size)) {
+        *(const char **)cls = key ? key : "";
+        return MHD_NO;
+    }
+    return MHD_YES;
+}
+
+/* Whether an Origin header names the host the request was sent to. A
+ * missing Origin (not a browser, or a same-origin GET) passes. */
+static int same_origin(const char *origin, const char *host)
+{
+    const char *sep = origin ? strstr(origin, "://") : NULL;
+
+    if (!origin)
+        return 1;
+    return sep && host && strcasecmp(sep + 3, host) == 0;
+}
+
+/* Whether a Content-Type names a type a write route reads: only JSON, which
+ * a cross-origin page cannot send without asking first (a preflight, which
+ * is refused), unlike text/plain or a form. */
+static int body_type_ok(const char *type)
+{
+    static const char json[] = "application/json";
+    size_t n = type ? strcspn(type, " \t;") : 0;
+
+    return n == sizeof json - 1 && strncasecmp(type, json, n) == 0;
+}
+
+/* Checks what the headers alone show to be wrong: the target's and headers'
+ * size, Host, NULs hidden in the query, the declared body's size and, for
+ * writes, their body type and Origin. Answers and returns 1 when refused. */
+static int refuse_early(struct http_request *req, const char *version, enum MHD_Result *ret)
+{
+    struct MHD_Connection *conn = req->conn;
+    const union MHD_ConnectionInfo *hs =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_REQUEST_HEADER_SIZE);
+    const char *host = http_header(req, MHD_HTTP_HEADER_HOST), *nul = NULL;
+    int write = strcmp(req->method, "GET") != 0 && strcmp(req->verb, "OPTIONS") != 0;
+
+    if (strlen(req->raw_uri) > URI_MAX)
+        *ret = send_bad(req, MHD_HTTP_URI_TOO_LONG, "uri_too_long",
+                        "the request target is longer than 16 KiB", NULL);
+    else if (hs && hs->header_size > HEADERS_MAX)
+        *ret = send_bad(req, MHD_HTTP_REQUEST_HEADER_FIELDS_TOO_LARGE, "headers_too_large",
+                        "the request headers are larger than 32 KiB", NULL);
+    else if (!host && strcmp(version, MHD_HTTP_VERSION_1_1) == 0)
+        *ret = send_bad(req, MHD_HTTP_BAD_REQUEST, "bad_request",
+                        "an HTTP/1.1 request must have a Host header", "Host");
+    else if (MHD_get_connection_values_n(conn, MHD_GET_ARGUMENT_KIND, find_nul, &nul) >= 0 && nul)
+        *ret = send_bad(req, MHD_HTTP_BAD_REQUEST, "invalid", "a query value holds a NUL byte", nul);
+    else if (declared_too_large(conn, req->srv->max_body))
+        *ret = send_too_large(req); /* before a byte of the body is read; MHD then closes */
+    else if (write && strncmp(req->path, "/api/", 5) == 0 &&
+             !same_origin(http_header(req, "Origin"), host))
+        *ret = send_bad(req, MHD_HTTP_FORBIDDEN, "cross_origin",
+                        "writes are taken from this server's own pages only", "Origin");
+    else if (write && strncmp(req->path, "/api/", 5) == 0 && strcmp(req->method, "DELETE") != 0 &&
+             !body_type_ok(http_header(req, MHD_HTTP_HEADER_CONTENT_TYPE)))
+        *ret = send_bad(req, MHD_HTTP_UNSUPPORTED_MEDIA_TYPE, "unsupported_media_type",
+                        "send the body as Content-Type: application/json", "Content-Type");
+    else
+        return 0;
+    return 1;
+}
+
 /* MHD's access handler: called once with the headers, once per piece of
- * body, and once more when the request is complete. */
+ * body, and once more when the request is complete (and again after the
+ * pool has answered a suspended one). */
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
                                   const char *method, const char *version,
                                   const char *upload, size_t *upload_size, void **con_cls)
 {
     struct http_request *req = *con_cls;
+    enum MHD_Result ret;
 
     (void)cls;
-    (void)version;
+    (void)conn;
     if (!req)
         return MHD_NO; /* on_uri ran out of memory */
     if (!req->started) {
@@ -808,10 +1064,9 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         req->verb = method;
         req->method = strcmp(method, "HEAD") == 0 ? "GET" : method;
         req->path = url;
-        /* Refused before a byte of the body is read; MHD then closes. */
-        if (declared_too_large(conn, req->srv->max_body))
-            return send_too_large(req);
-        return MHD_YES;
+        if (req->track)
+            conns_phase(req->track, CONN_BODY);
+        return refuse_early(req, version, &ret) ? ret : MHD_YES;
     }
     if (*upload_size) {
         int rc = take_body(req, upload, *upload_size);
@@ -823,11 +1078,36 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
 
 /* ---- the daemon ------------------------------------------------------- */
 
+/* MHD's log: each kind of message at most once a second, with a count of
+ * those held back (at the connection limit MHD says the same thing for
+ * every connection it refuses), one whole line per message. */
 static void on_mhd_log(void *cls, const char *fmt, va_list ap)
 {
-    (void)cls;
-    fputs("zhestd: http: ", stderr);
-    vfprintf(stderr, fmt, ap);
+    struct http_server *s = cls;
+    struct log_kind *k;
+    time_t now = time(NULL);
+    unsigned dropped;
+    char msg[512], more[64] = "";
+    int i, oldest = 0;
+
+    pthread_mutex_lock(&s->log_lock);
+    for (i = 0; i < LOG_KINDS && s->log_kinds[i].fmt != fmt; i++)
+        if (s->log_kinds[i].second < s->log_kinds[oldest].second)
+            oldest = i;
+    k = &s->log_kinds[i < LOG_KINDS ? i : oldest]; /* a new kind replaces the least recent */
+    if (k->fmt == fmt && k->second == now) {
+        k->dropped++;
+        pthread_mutex_unlock(&s->log_lock);
+        return;
+    }
+    dropped = k->fmt == fmt ? k->dropped : 0;
+    *k = (struct log_kind){.fmt = fmt, .second = now};
+    pthread_mutex_unlock(&s->log_lock);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    msg[strcspn(msg, "\n")] = '\0';
+    if (dropped)
+        snprintf(more, sizeof more, " (and %u times more in the second before)", dropped);
+    logline("zhestd: http: %s%s", msg, more);
 }
 
 /* Builds the responses that never change. Returns 0 or -ENOMEM. */
@@ -855,32 +1135,62 @@ static int canned_responses(struct http_server *s)
     return ok ? 0 : -ENOMEM;
 }
 
-/* Starts MHD on cfg's address. Returns 0 or a negative errno. */
-static int start_daemon(struct http_server *s, const struct http_config *cfg)
+/* Binds and listens on cfg's address with SO_REUSEADDR only (a restart
+ * need not wait for old connections to time out). MHD's
+ * MHD_OPTION_LISTENING_ADDRESS_REUSE would add SO_REUSEPORT, which lets a
+ * second daemon bind the same port and the kernel split requests between
+ * the two. On success *fd is the listening socket. Returns 0, -EINVAL for
+ * a bad address, -EADDRINUSE, or another negative errno. */
+static int listen_on(const struct http_config *cfg, int *fd)
 {
     struct sockaddr_in addr = {.sin_family = AF_INET, .sin_port = htons(cfg->port)};
-    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG;
-    const union MHD_DaemonInfo *info;
+    int one = 1, rc;
 
     if (inet_pton(AF_INET, cfg->bind, &addr.sin_addr) != 1)
         return -EINVAL;
-    errno = 0;
+    *fd = socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (*fd < 0)
+        return -errno;
+    if (setsockopt(*fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) < 0 ||
+        bind(*fd, (struct sockaddr *)&addr, sizeof addr) < 0 || listen(*fd, SOMAXCONN) < 0) {
+        rc = -errno;
+        close(*fd);
+        *fd = -1;
+        return rc;
+    }
+    return 0;
+}
+
+/* Starts MHD on cfg's address. Returns 0 or a negative errno. */
+static int start_daemon(struct http_server *s, const struct http_config *cfg)
+{
+    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG |
+                     MHD_ALLOW_SUSPEND_RESUME;
+    struct sockaddr_in bound;
+    socklen_t blen = sizeof bound;
+    int fd, rc = listen_on(cfg, &fd);
+
+    if (rc < 0)
+        return rc;
+    s->port = getsockname(fd, (struct sockaddr *)&bound, &blen) == 0 ? ntohs(bound.sin_port)
+                                                                     : cfg->port;
     s->daemon = MHD_start_daemon(
-        flags, cfg->port, NULL, NULL, on_request, s,
-        MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, NULL,
-        MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&addr,
+        flags, 0, NULL, NULL, on_request, s,
+        MHD_OPTION_EXTERNAL_LOGGER, on_mhd_log, s,
+        MHD_OPTION_LISTEN_SOCKET, fd,
         MHD_OPTION_THREAD_POOL_SIZE, cfg->threads > 1 ? cfg->threads : 0u,
         MHD_OPTION_CONNECTION_TIMEOUT, cfg->timeout_s,
         MHD_OPTION_CONNECTION_LIMIT, cfg->conn_limit,
         MHD_OPTION_PER_IP_CONNECTION_LIMIT, cfg->per_ip_limit,
-        MHD_OPTION_LISTENING_ADDRESS_REUSE, 1u,
+        MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)MHD_MEMORY,
         MHD_OPTION_URI_LOG_CALLBACK, on_uri, s,
         MHD_OPTION_NOTIFY_COMPLETED, on_completed, s,
+        MHD_OPTION_NOTIFY_CONNECTION, on_connection, s,
         MHD_OPTION_END);
-    if (!s->daemon)
-        return errno ? -errno : -EIO;
-    info = MHD_get_daemon_info(s->daemon, MHD_DAEMON_INFO_BIND_PORT);
-    s->port = info ? info->port : cfg->port;
+    if (!s->daemon) {
+        close(fd);
+        return -EIO;
+    }
     return 0;
 }
 
@@ -888,6 +1198,8 @@ int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
                struct http_server **out)
 {
     struct http_server *s = calloc(1, sizeof *s);
+    struct conns_config cc = {.header_s = cfg->header_s, .body_s = cfg->body_s,
+                              .pressure_s = PRESSURE_S, .budget = cfg->conn_limit};
     int rc = -ENOMEM;
 
     if (!s)
@@ -897,12 +1209,17 @@ int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
     s->max_body = cfg->max_body;
     s->root_fd = -1;
     pthread_mutex_init(&s->cache.lock, NULL);
+    pthread_mutex_init(&s->log_lock, NULL);
     s->root_fd = open(cfg->web_root, O_PATH | O_DIRECTORY | O_CLOEXEC);
     if (s->root_fd < 0) {
         rc = -errno;
         goto fail;
     }
     rc = canned_responses(s);
+    if (rc == 0)
+        rc = pool_new(cfg->workers, cfg->queue, cfg->per_ip_jobs, &s->pool);
+    if (rc == 0)
+        rc = conns_new(&cc, &s->conns);
     if (rc == 0)
         rc = start_daemon(s, cfg);
     if (rc < 0)
@@ -923,13 +1240,18 @@ void http_stop(struct http_server *s)
 {
     if (!s)
         return;
+    /* The pool first: its jobs resume their suspended connections, which
+     * MHD must have back before it stops. */
+    pool_free(s->pool);
     if (s->daemon)
         MHD_stop_daemon(s->daemon);
+    conns_free(s->conns);
     if (s->oom)
         MHD_destroy_response(s->oom);
     if (s->preflight)
         MHD_destroy_response(s->preflight);
     cache_free(&s->cache);
+    pthread_mutex_destroy(&s->log_lock);
     if (s->root_fd >= 0)
         close(s->root_fd);
     free(s);

@@ -1,9 +1,10 @@
 /* http: the libmicrohttpd glue. A thread pool, connection limits and
- * timeouts, request bodies gathered by hand under a cap, static files from
- * beneath the web root only, and for every answer: ETag / 304,
- * Cache-Control, gzip when accepted, CORS for public GETs, one access-log
- * line on stderr. Requests under /api/ go to one handler (api_handle); the
- * rest are static files. */
+ * timeouts, request deadlines (conns), request bodies gathered by hand under
+ * a cap, static files from beneath the web root only, a bounded pool for
+ * costly requests (pool, see http_defer), and for every answer: ETag / 304,
+ * Cache-Control, gzip when accepted, CORS for public GETs, security headers
+ * for pages, one access-log line on stderr. Requests under /api/ go to one
+ * handler (api_handle); the rest are static files. */
 #ifndef ZHEST_HTTP_H
 #define ZHEST_HTTP_H
 
@@ -21,8 +22,13 @@ struct http_config {
     unsigned threads;      /* worker threads in the pool */
     size_t max_body;       /* request bodies above this get 413 */
     unsigned timeout_s;    /* idle connection timeout */
+    unsigned header_s;     /* the headers must arrive within this (see conns.h) */
+    unsigned body_s;       /* and then the body within this */
     unsigned conn_limit;   /* total connections */
     unsigned per_ip_limit; /* connections from one address */
+    unsigned workers;      /* threads of the pool for costly requests */
+    unsigned queue;        /* costly requests that may wait for them */
+    unsigned per_ip_jobs;  /* costly requests of one address, running or waiting */
 };
 
 struct http_request;  /* opaque, valid during the handler call only */
@@ -40,6 +46,8 @@ struct http_reply {
     char location[256];        /* Location header when not empty */
     const char *allow;         /* Allow header for 405 */
     int cors;                  /* 1: Access-Control-Allow-Origin: * */
+    unsigned retry_after;      /* Retry-After seconds when not 0 */
+    int deferred;              /* set by http_defer only */
 };
 
 typedef void (*http_handler)(void *ctx, const struct http_request *req, struct http_reply *rep);
@@ -50,6 +58,13 @@ const char *http_path(const struct http_request *req);   /* decoded path, no que
 const char *http_query(const struct http_request *req, const char *key); /* NULL if absent */
 const char *http_header(const struct http_request *req, const char *name);
 const char *http_body(const struct http_request *req, size_t *len); /* NUL-terminated */
+
+/* Whether the handler must stop here because what follows is costly: then
+ * it returns at once leaving rep otherwise untouched, and http runs it
+ * again for the same request on the pool (or answers 503 with Retry-After
+ * when the pool or this client's share of it is full). Returns 1 to stop,
+ * 0 when already running on the pool. */
+int http_defer(const struct http_request *req, struct http_reply *rep);
 
 /* Fills rep with `json` dumped compactly (JSON_REAL_PRECISION(7)) and status.
  * Steals the reference to json. Returns 0 or -ENOMEM. */

@@ -71,7 +71,7 @@ test('writes need a token: 401 without, 403 with a wrong one, no CORS grant', as
   const wrong = await call('POST', '/api/v1/signs', { body: entry(), auth: 'zt_' + '0'.repeat(64) });
   assert.equal(wrong.status, 403);
   assert.equal(wrong.body.error.code, 'forbidden');
-  const notBearer = await fetch(srv.url + '/api/v1/signs', { method: 'POST', headers: { authorization: `Basic ${token}` }, body: '{}' });
+  const notBearer = await fetch(srv.url + '/api/v1/signs', { method: 'POST', headers: { authorization: `Basic ${token}`, 'content-type': 'application/json' }, body: '{}' });
   assert.equal(notBearer.status, 401);
 });
 
