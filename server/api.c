@@ -9,6 +9,7 @@
 
 #include "store/auth.h"
 #include "net/cache.h"
+#include "net/param.h"
 #include "store/clip.h"
 #include "engine/collide.h"
 #include "formats/glb.h"
@@ -24,6 +25,7 @@
 #define API_PREFIX "/api/v1/"
 #define MAX_AVATARS 16
 #define SEARCH_LIMIT_MAX 200
+#define SEARCH_Q_CHARS 200
 #define CACHE_AVATAR "public, max-age=300"
 #define CACHE_BYTES (64u << 20) /* built motions and sequences kept in memory */
 #define JSON_TYPE "application/json; charset=utf-8"
@@ -382,7 +384,7 @@ static void get_signs(struct route_args *r)
         http_reply_error(r->rep, 400, "invalid", "offset must be a non-negative integer", "offset");
         return;
     }
-    if (text_fold(q ? q : "", folded, sizeof(folded)) < 0) {
+    if ((q && text_chars(q) > SEARCH_Q_CHARS) || text_fold(q ? q : "", folded, sizeof(folded)) < 0) {
         http_reply_error(r->rep, 400, "invalid", "q must be UTF-8 text of at most 200 characters",
                          "q");
         return;
@@ -631,7 +633,7 @@ static void put_sign(struct route_args *r)
     int64_t id = 0;
     int revision = 0, rc;
 
-    if (authorised(r, st) < 0)
+    if (authorised(r, st) < 0 || http_defer(r->req, r->rep))
         return;
     if (r->nseg == 2) {
         if (load_sign(r, st, &old) < 0)
@@ -791,6 +793,8 @@ static void get_motion(struct route_args *r)
     if (r->rep->blob) {
         r->rep->status = 200;
         r->rep->content_type = JSON_TYPE;
+    } else if (http_defer(r->req, r->rep)) {
+        /* reading or making the motion: on the pool */
     } else if ((o = motion_answer(r->api, st, &s, aa, &status))) {
         reply_cached_json(r, key, o);
     } else if (status == 404) {
@@ -802,11 +806,30 @@ static void get_motion(struct route_args *r)
     store_sign_clear(&s);
 }
 
+/* The first key of object body that is not one of the n known, or NULL. */
+static const char *unknown_field(json_t *body, const char *const *known, size_t n)
+{
+    const char *key;
+    json_t *v;
+
+    json_object_foreach(body, key, v) {
+        size_t k = 0;
+
+        while (k < n && strcmp(known[k], key) != 0)
+            k++;
+        if (k == n)
+            return key;
+    }
+    return NULL;
+}
+
 /* POST /api/v1/synthesize {"description": {...}, "avatar", "hand"}: the
  * motion of a description that is not stored, for editors to preview as
  * they write; the same validation as authoring. Writes nothing. */
 static void post_synthesize(struct route_args *r)
 {
+    static const char *const synth_fields[] = {"description", "avatar", "hand"};
+    const char *key;
     size_t len;
     const char *text = http_body(r->req, &len);
     json_error_t jerr;
@@ -825,6 +848,13 @@ static void post_synthesize(struct route_args *r)
     if (!json_is_object(body)) {
         json_decref(body);
         http_reply_error(r->rep, 400, "invalid_json", "the body must be a JSON object", NULL);
+        return;
+    }
+    if ((key = unknown_field(body, synth_fields, sizeof(synth_fields) / sizeof(synth_fields[0]))) ||
+        http_defer(r->req, r->rep)) {
+        if (key)
+            bad_input(r, key, "unknown field");
+        json_decref(body);
         return;
     }
     aa = find_avatar(r->api, av ? (json_string_value(av) ? json_string_value(av) : "") : "default");
@@ -861,6 +891,7 @@ static void post_synthesize(struct route_args *r)
 
 #define SEQ_MAX_SIGNS 100
 #define SEQ_MAX_TEXT 2000
+#define SEQ_MAX_FRAMES 6000 /* of an answer: 200 s at 30 fps, about 5 to 7 MB of JSON */
 
 /* A sentence being answered: its signs (resolved by sentence.h), their
  * parts and motions. */
@@ -948,15 +979,14 @@ static int seq_options(struct route_args *r, struct seq_req *q, const char *fps,
                        const char *hand, const char *mode, const char *avatar)
 {
     long long f = MOTION_FPS;
-    char *end = NULL;
-    double sp = speed ? strtod(speed, &end) : 1.0;
+    double sp = 1.0;
 
     q->aa = find_avatar(r->api, avatar ? avatar : "default");
     if (!q->aa)
         return bad_input(r, "avatar", "no avatar has this id");
     if (fps && parse_int(fps, 10, 60, &f) < 0)
         return bad_input(r, "fps", "frames per second, 10 to 60");
-    if ((speed && (*end || !*speed)) || !(sp >= 0.25 && sp <= 4.0))
+    if ((speed && param_decimal(speed, &sp) < 0) || !(sp >= 0.25 && sp <= 4.0))
         return bad_input(r, "speed", "a speed from 0.25 to 4");
     if (hand && strcmp(hand, "right") != 0 && strcmp(hand, "left") != 0)
         return bad_input(r, "hand", "the dominant hand: right or left");
@@ -969,6 +999,24 @@ static int seq_options(struct route_args *r, struct seq_req *q, const char *fps,
                                  q->aa->avatar.id, q->aa->avatar.revision, q->opts.mode, q->opts.fps,
                                  (double)q->opts.speed, q->opts.left_handed, (double)q->opts.koef);
     return 0;
+}
+
+/* Gives each part its motion, and refuses (413) a sentence that would have
+ * more than SEQ_MAX_FRAMES frames at its fps and speed, before it is built. */
+static int seq_within_budget(struct route_args *r, struct seq_req *q)
+{
+    char msg[160];
+    double n;
+
+    for (int i = 0; i < q->sen.nsigns; i++)
+        q->parts[i].m = &q->motions[q->motion_of[i]];
+    n = sequence_frames_min(q->parts, q->sen.nsigns, &q->opts);
+    if (n <= SEQ_MAX_FRAMES)
+        return 0;
+    snprintf(msg, sizeof(msg), "the sentence would have at least %.0f frames at this fps and speed; "
+             "at most %d (fewer signs, a lower fps or a higher speed)", n, SEQ_MAX_FRAMES);
+    http_reply_error(r->rep, 413, "too_large", msg, "signs");
+    return -E2BIG;
 }
 
 /* Builds (or finds in the cache) the answer for a resolved sentence. */
@@ -994,7 +1042,7 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
         r->rep->content_type = JSON_TYPE;
         return;
     }
-    if (seq_motions(r, q) < 0)
+    if (http_defer(r->req, r->rep) || seq_motions(r, q) < 0 || seq_within_budget(r, q) < 0)
         return;
     rc = store_posture_id(q->st, &pid);
     if (rc == 0)
@@ -1006,8 +1054,6 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
     rc = store_motion_get(q->st, pid, q->aa->avatar.id, &pm);
     if (rc == -ENOENT)
         rc = make_motion(r->api, q->st, &posture, q->aa, &pm);
-    for (int i = 0; i < q->sen.nsigns; i++)
-        q->parts[i].m = &q->motions[q->motion_of[i]];
     pp = (struct seq_part){.m = &pm, .sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
     if (rc == 0)
         rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
@@ -1069,8 +1115,8 @@ static void get_sequence(struct route_args *r)
     } else if (rc == 0 && text) {
         rc = seq_refused(r, q, sentence_text(&q->sen, text));
         list = NULL;
-    } else if (rc == 0 && !*list) {
-        rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses");
+    } else if (rc == 0 && param_list_has_empty(list)) {
+        rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses, none empty");
     }
     if (rc == 0 && list && strlen(list) >= sizeof(buf)) {
         http_reply_error(r->rep, 413, "too_large", "the list of signs is too long", "signs");

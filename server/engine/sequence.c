@@ -286,3 +286,12 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
     free(st.morphs);
     return rc;
 }
+
+double sequence_frames_min(const struct seq_part *parts, int nparts, const struct seq_opts *o)
+{
+    double n = 2.0 + (double)(nparts + 1) * (TRANSITION_MIN_FRAMES - 1);
+
+    for (int i = 0; i < nparts; i++)
+        n += parts[i].m->nframes;
+    return (n - 1.0) * o->fps / (MOTION_FPS * (double)o->speed) + 1.0;
+}

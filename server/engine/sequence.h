@@ -54,4 +54,10 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
                    const struct seq_part *posture, const struct seq_part *parts, int nparts,
                    const struct seq_opts *o, struct motion *out, json_t **segments);
 
+/* The fewest frames sequence_build can make of these parts (their .m set)
+ * at o's fps and speed: the two posture frames, every part's own frames and
+ * the shortest transition before each and back, resampled. For refusing a
+ * sentence too long to build before building it. */
+double sequence_frames_min(const struct seq_part *parts, int nparts, const struct seq_opts *o);
+
 #endif

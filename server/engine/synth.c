@@ -1068,6 +1068,25 @@ static void carry_arms(const struct synth *sy, const struct placed hp[2], int nh
     }
 }
 
+/* How many frames phase ph makes after its key state: *nmove of movement
+ * (or wrist or head movement; the wrist's *cycles), then *nhold held. */
+static void phase_lengths(const struct desc_phase *ph, int *nmove, int *nhold, float *cycles)
+{
+    float seconds = 0.0f;
+
+    *cycles = 0.0f;
+    if (ph->has_movement)
+        seconds = movement_duration(&ph->movement);
+    else if (ph->wrist >= 0) {
+        *cycles = (float)ph->movement.repeat;
+        seconds = WRIST_CYCLE * *cycles * speed_factor(ph->movement.speed);
+    } else if (ph->head != HEAD_NONE)
+        seconds = 0.8f;
+    *nmove = (int)lroundf(seconds * MOTION_FPS);
+    *nhold = (int)lroundf((*nmove > 0 ? fmaxf(ph->hold, END_HOLD) : ph->hold > 0 ? ph->hold : STATIC_HOLD) *
+                          MOTION_FPS);
+}
+
 /* The frames of phase pi after its key state: movement (or wrist
  * movement), head movement, and the hold. */
 static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhands,
@@ -1076,17 +1095,10 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
     const struct desc_phase *ph = &sy->d->phase[pi];
     float pose[SKEL_MAX_BONES * 3];
     struct kept_out ko = {.clear = {-1.0f, -1.0f}};
-    float seconds = 0.0f, cycles = 0.0f;
-    int n, rc = 0;
+    float cycles;
+    int n, nhold, rc = 0;
 
-    if (ph->has_movement)
-        seconds = movement_duration(&ph->movement);
-    else if (ph->wrist >= 0) {
-        cycles = (float)ph->movement.repeat;
-        seconds = WRIST_CYCLE * cycles * speed_factor(ph->movement.speed);
-    } else if (ph->head != HEAD_NONE)
-        seconds = 0.8f;
-    n = (int)lroundf(seconds * MOTION_FPS);
+    phase_lengths(ph, &n, &nhold, &cycles);
     for (int f = 1; rc == 0 && f <= n; f++) {
         float t = (float)f / (float)n;
         vec3 disp[2] = {{0, 0, 0}, {0, 0, 0}};
@@ -1108,11 +1120,9 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
         if (rc == 0)
             rc = push(sy, pose, face);
     }
-    n = (int)lroundf((n > 0 ? fmaxf(ph->hold, END_HOLD) : ph->hold > 0 ? ph->hold : STATIC_HOLD) *
-                     MOTION_FPS);
     memcpy(pose, &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan],
            sizeof(pose[0]) * (size_t)sy->nchan);
-    for (int f = 0; rc == 0 && f < n; f++)
+    for (int f = 0; rc == 0 && f < nhold; f++)
         rc = push(sy, pose, face);
     return rc;
 }
@@ -1152,6 +1162,23 @@ static int store_keys(struct synth *sy, struct motion *m, const float *keys, con
         memcpy(&m->key_morphs[(size_t)k * (size_t)sy->nmorphs],
                &m->morphs[(size_t)at[k] * (size_t)sy->nmorphs], sizeof(float) * (size_t)sy->nmorphs);
     return 0;
+}
+
+/* Whether d's movements and holds alone pass MAX_SECONDS: then it is
+ * refused before any pose is solved (the transitions between its phases
+ * only add to that). */
+static int too_long(const struct desc *d)
+{
+    long frames = 1;
+
+    for (int pi = 0; pi < d->nphases; pi++) {
+        int nmove, nhold;
+        float cycles;
+
+        phase_lengths(&d->phase[pi], &nmove, &nhold, &cycles);
+        frames += nmove + nhold;
+    }
+    return frames > MAX_SECONDS * MOTION_FPS;
 }
 
 static int build(struct synth *sy, const float *neutral, float *keys, int *at)
@@ -1212,6 +1239,10 @@ int synth_sign(const struct desc *d, const struct collide_body *body, const floa
     memset(err, 0, sizeof(*err));
     if (!keys || sy.nmorphs > MOTION_MAX_MORPHS)
         goto fail;
+    if (too_long(d)) {
+        rc = desc_fail(err, "phases", "the sign lasts longer than %.0f s", MAX_SECONDS);
+        goto fail;
+    }
     if (collide_arm_body(body, &sy.solids, HAND_LEFT, &sy.arm_body[HAND_LEFT]) < 0 ||
         collide_arm_body(body, &sy.solids, HAND_RIGHT, &sy.arm_body[HAND_RIGHT]) < 0) {
         rc = desc_fail(err, "avatar", "has no upper arm or forearm");

@@ -25,6 +25,8 @@ struct conn_track {
     struct conn_track *prev, *next;
     int fd;
     int late; /* shut down already */
+    uint64_t opened; /* ms */
+    atomic_int logged; /* a request of it is in the access log */
     _Atomic uint64_t stamp; /* (ms << PHASE_BITS) | phase */
     char ip[48];
 };
@@ -134,6 +136,7 @@ int conns_add(struct conns *c, int fd, const char *ip, struct conn_track **out)
     if (!t)
         return -ENOMEM;
     t->fd = fd;
+    t->opened = now_ms();
     snprintf(t->ip, sizeof t->ip, "%s", ip);
     conns_phase(t, CONN_HEADERS);
     pthread_mutex_lock(&c->lock);
@@ -147,8 +150,16 @@ int conns_add(struct conns *c, int fd, const char *ip, struct conn_track **out)
     return 0;
 }
 
+void conns_logged(struct conn_track *t)
+{
+    atomic_store(&t->logged, 1);
+}
+
 void conns_remove(struct conns *c, struct conn_track *t)
 {
+    if (!t->late && !atomic_load(&t->logged))
+        logline("%s \"-\" 0 0 %.1fms (closed without a request that could be read)", t->ip,
+                (double)(now_ms() - t->opened));
     pthread_mutex_lock(&c->lock);
     if (t->prev)
         t->prev->next = t->next;

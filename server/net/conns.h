@@ -33,7 +33,12 @@ int conns_new(const struct conns_config *cfg, struct conns **out);
  * Returns 0 or -ENOMEM. */
 int conns_add(struct conns *c, int fd, const char *ip, struct conn_track **out);
 
-/* Forgets t; call before its socket is closed. */
+/* Notes that a request of t was written to the access log. */
+void conns_logged(struct conn_track *t);
+
+/* Forgets t; call before its socket is closed. A connection that closes
+ * with nothing logged (a request line MHD could not parse, a version it
+ * refused) gets an access-log line of its own here. */
 void conns_remove(struct conns *c, struct conn_track *t);
 
 /* Moves t to phase ph, starting its clock again. */

@@ -323,6 +323,8 @@ static void log_request(struct http_request *req, int status, size_t sent, const
     struct timespec now;
 
     req->logged = 1;
+    if (req->track)
+        conns_logged(req->track);
     log_escape(req->verb ? req->verb : "-", verb, sizeof verb);
     log_escape(req->raw_uri, uri, sizeof uri);
     clock_gettime(CLOCK_MONOTONIC, &now);
@@ -1030,6 +1032,11 @@ static int refuse_early(struct http_request *req, const char *version, enum MHD_
                         "an HTTP/1.1 request must have a Host header", "Host");
     else if (MHD_get_connection_values_n(conn, MHD_GET_ARGUMENT_KIND, find_nul, &nul) >= 0 && nul)
         *ret = send_bad(req, MHD_HTTP_BAD_REQUEST, "invalid", "a query value holds a NUL byte", nul);
+    else if (http_header(req, MHD_HTTP_HEADER_TRANSFER_ENCODING))
+        /* A chunked body's size is not known in advance, and MHD waits on a
+         * chunk size of 2^64 - 1; every client of ours sends a length. */
+        *ret = send_bad(req, MHD_HTTP_LENGTH_REQUIRED, "length_required",
+                        "send the body with a Content-Length, not chunked", "Transfer-Encoding");
     else if (declared_too_large(conn, req->srv->max_body))
         *ret = send_too_large(req); /* before a byte of the body is read; MHD then closes */
     else if (write && strncmp(req->path, "/api/", 5) == 0 &&

@@ -9,6 +9,12 @@
 #include "engine/transition.h"
 
 #define CLIP_MAX_FRAMES 3600 /* two minutes at 30 fps */
+/* The plausible range of koef at MOTION_FPS: a hand between signs moves at
+ * 0.25 to 5 m/s, 120 to 6 frames per metre. Outside it a clip is a
+ * mistake (a held pose, a wrong fps), and one such clip made a one-sign
+ * sentence 3.5 s and 16 MB. */
+#define KOEF_MIN 6.0f
+#define KOEF_MAX 120.0f
 
 /* Reads the clip's frames into m (avatar order, radians). */
 static int read_frames(const struct avatar *a, const json_t *bones, const json_t *frames,
@@ -55,6 +61,7 @@ int clip_import(struct store *st, const struct avatar *a, const char *name, cons
 {
     const json_t *fps = json_object_get(motion, "fps"), *frames = json_object_get(motion, "frames");
     struct motion m = {.nbones = a->skel.n};
+    float k;
     int rc;
 
     if (!json_is_integer(fps) || json_integer_value(fps) < 1 || json_integer_value(fps) > 1000) {
@@ -69,6 +76,13 @@ int clip_import(struct store *st, const struct avatar *a, const char *name, cons
     m.fps = (int)json_integer_value(fps);
     m.nframes = (int)json_array_size(frames);
     rc = read_frames(a, json_object_get(motion, "bones"), frames, &m, err, errlen);
+    /* -ENOENT: it moves less than a centimetre, and the estimate skips it. */
+    if (rc == 0 && transition_estimate_koef(&a->skel, &m, 1, &k) == 0 &&
+        !(k >= KOEF_MIN && k <= KOEF_MAX)) {
+        snprintf(err, errlen, "frames: the clip moves at %.4g frames per metre; koef must be %g to %g",
+                 (double)k, (double)KOEF_MIN, (double)KOEF_MAX);
+        rc = -EINVAL;
+    }
     if (rc == 0)
         rc = store_clip_put(st, name, a->id, &m);
     if (rc < 0 && rc != -EINVAL)
@@ -88,6 +102,8 @@ int clip_koef(struct store *st, const struct avatar *a, float *koef, int *nclips
         return rc;
     *nclips = n;
     rc = n ? transition_estimate_koef(&a->skel, clips, n, koef) : -ENOENT;
+    if (rc == 0 && !(*koef >= KOEF_MIN && *koef <= KOEF_MAX))
+        rc = -ERANGE; /* clips stored before the range was checked: keep the setting */
     for (int i = 0; i < n; i++)
         motion_free(&clips[i]);
     free(clips);
@@ -104,5 +120,5 @@ int clip_koef(struct store *st, const struct avatar *a, float *koef, int *nclips
     if (rc < 0)
         return rc;
     *koef = strtof(buf, &end);
-    return *end || !(*koef > 0.0f && *koef < 1000.0f) ? -EINVAL : 0;
+    return *end || !(*koef >= KOEF_MIN && *koef <= KOEF_MAX) ? -EINVAL : 0;
 }
