@@ -243,3 +243,14 @@ describe('recorded clips', () => {
     }
   });
 });
+
+describe('the word limit of a text', () => {
+  test('a word of 41 letters is 400 even when its bytes fit; 40 letters are spelled', async () => {
+    const text = (n) => `${'м'.repeat(n)}`;
+    assertJsonError(await post('/api/v1/sequence', { text: text(41) }), 400, 'text');
+    assertJsonError(await post('/api/v1/sequence', { text: 'a'.repeat(41) }), 400, 'text');
+    const ok = await post('/api/v1/sequence', { text: text(40) });
+    assert.equal(ok.status, 200, ok.body.toString().slice(0, 200));
+    assert.equal(ok.json().words[0].fingerspelled, true);
+  });
+});
