@@ -596,16 +596,65 @@ static int synth_all(struct route_args *r, struct store *st, const struct sign_i
     return 0;
 }
 
+/* A POST's Idempotency-Key (key NULL without one) and its body's SHA-256. */
+struct idem {
+    const char *key;
+    uint8_t sha[AUTH_HASH_LEN];
+};
+
+/* For a POST with an Idempotency-Key: answers a retry with what the first
+ * request made (201, its Location and the sign as it is now) and returns
+ * 1; returns 0 to go on with idem filled in (key NULL without one), or a
+ * negative value after answering an error. */
+static int idem_replay(struct route_args *r, struct store *st, const char *body, size_t len,
+                       struct idem *idem)
+{
+    uint8_t first[AUTH_HASH_LEN];
+    struct store_sign s;
+    int64_t id;
+    int rc;
+
+    idem->key = r->nseg == 1 ? http_header(r->req, "Idempotency-Key") : NULL;
+    if (!idem->key)
+        return 0;
+    if (!auth_idem_key_valid(idem->key))
+        return bad_input(r, "Idempotency-Key", "1 to 64 letters, digits or - _ . :");
+    rc = auth_digest(body, len, idem->sha);
+    if (rc == 0 && (rc = store_idem_get(st, idem->key, &id, first)) == -ENOENT)
+        return 0;
+    if (rc == 0 && memcmp(first, idem->sha, AUTH_HASH_LEN) != 0) {
+        http_reply_error(r->rep, 422, "idempotency_conflict",
+                         "this Idempotency-Key was used with another body", "Idempotency-Key");
+        return -1;
+    }
+    if (rc == 0 && (rc = store_sign_get(st, id, &s)) == -ENOENT) {
+        http_reply_error(r->rep, 409, "conflict",
+                         "the sign made under this Idempotency-Key was deleted since", "Idempotency-Key");
+        return -1;
+    }
+    if (rc < 0) {
+        http_reply_error(r->rep, 503, "unavailable", "the dictionary cannot be read", NULL);
+        return -1;
+    }
+    snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
+    http_reply_json(r->rep, 201, sign_detail(&s));
+    store_sign_clear(&s);
+    return 1;
+}
+
 /* Inserts (id 0) or updates the sign and stores its motions, all in one
- * transaction. *id and *revision get what was written. */
+ * transaction, with the Idempotency-Key of a new one. *id and *revision get
+ * what was written. */
 static int write_sign(struct store *st, const struct store_sign *sign, const struct motion *m,
-                      const struct api *api, int64_t *id, int *revision)
+                      const struct api *api, const struct idem *idem, int64_t *id, int *revision)
 {
     int rc = store_begin(st);
 
     if (rc == 0 && *id == 0) {
         rc = store_sign_insert(st, sign, id);
         *revision = 1;
+        if (rc == 0 && idem->key)
+            rc = store_idem_put(st, idem->key, idem->sha, *id);
     } else if (rc == 0) {
         rc = store_sign_update(st, *id, sign, revision);
     }
@@ -626,6 +675,7 @@ static void put_sign(struct route_args *r)
     struct motion m[MAX_AVATARS];
     struct sign_input in;
     struct store_sign old, saved;
+    struct idem idem;
     json_error_t jerr;
     json_t *body = NULL;
     size_t len;
@@ -633,7 +683,8 @@ static void put_sign(struct route_args *r)
     int64_t id = 0;
     int revision = 0, rc;
 
-    if (authorised(r, st) < 0 || http_defer(r->req, r->rep))
+    if (authorised(r, st) < 0 || http_defer(r->req, r->rep) ||
+        idem_replay(r, st, text ? text : "", len, &idem) != 0)
         return;
     if (r->nseg == 2) {
         if (load_sign(r, st, &old) < 0)
@@ -660,7 +711,7 @@ static void put_sign(struct route_args *r)
         return;
     }
     in.sign.description = json_dumps(json_object_get(body, "description"), JSON_COMPACT);
-    rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &id, &revision) : -ENOMEM;
+    rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &idem, &id, &revision) : -ENOMEM;
     for (int i = 0; i < r->api->navatars; i++)
         motion_free(&m[i]);
     free(in.sign.description);

@@ -314,9 +314,13 @@ static int cmd_serve(int argc, char **argv)
 }
 
 static const char token_usage[] =
-    "usage: zhestd token create NAME [--db PATH] [--schema DIR]\n"
-    "  makes an API token for authoring (POST/PUT/DELETE /api/v1/signs) and\n"
-    "  prints it once; only its hash is kept in the database\n";
+    "usage: zhestd token create NAME [--expires DAYS] [--db PATH] [--schema DIR]\n"
+    "       zhestd token list [--db PATH]\n"
+    "       zhestd token revoke ID [--db PATH]\n"
+    "  create makes an API token for authoring (POST/PUT/DELETE /api/v1/signs),\n"
+    "  valid for DAYS days if given, and prints it once (only its hash is kept);\n"
+    "  list shows every token's id, name, creation, expiry and last use;\n"
+    "  revoke deletes one\n";
 
 static const char clip_usage[] =
     "usage: zhestd clip import FILE [--name NAME] [--avatar ID] [--db PATH] [--schema DIR]\n"
@@ -325,7 +329,7 @@ static const char clip_usage[] =
 
 /* The options of the commands that work on the database, not the service. */
 struct admin_options {
-    const char *db, *schema, *name, *avatar;
+    const char *db, *schema, *name, *avatar, *expires;
     char *const *args; /* the words after the options */
     int nargs;
 };
@@ -336,6 +340,7 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
     static const struct option longopts[] = {
         {"db", required_argument, NULL, 'd'},     {"schema", required_argument, NULL, 's'},
         {"name", required_argument, NULL, 'n'},   {"avatar", required_argument, NULL, 'a'},
+        {"expires", required_argument, NULL, 'e'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0},
     };
     int c;
@@ -352,6 +357,8 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
             o->name = optarg;
         else if (c == 'a')
             o->avatar = optarg;
+        else if (c == 'e')
+            o->expires = optarg;
         else {
             fputs(usage, c == 'h' ? stdout : stderr);
             return c == 'h' ? 1 : -EINVAL;
@@ -370,32 +377,54 @@ static int open_admin_store(const struct admin_options *o, struct store **st, ch
     return rc < 0 ? rc : store_open(o->db, o->schema, st, err, len);
 }
 
-/* zhestd token create NAME: the token goes to stdout, nothing else does. */
+static int print_token(void *ctx, const struct store_token *t)
+{
+    (void)ctx;
+    printf("%lld\t%s\tcreated %s\texpires %s\tlast used %s\n", (long long)t->id, t->name,
+           t->created, t->expires[0] ? t->expires : "never", t->last_used[0] ? t->last_used : "never");
+    return 0;
+}
+
+/* zhestd token create NAME: the token goes to stdout, nothing else does.
+ * token list, token revoke ID. */
 static int cmd_token(int argc, char **argv)
 {
     struct admin_options o;
     char token[AUTH_TOKEN_MAX], err[256] = "";
     struct store *st = NULL;
+    unsigned long long n = 0;
+    const char *verb;
     int rc = parse_admin_options(argc, argv, token_usage, &o);
 
     if (rc != 0)
         return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
-    if (o.nargs != 2 || strcmp(o.args[0], "create") != 0) {
+    verb = o.nargs > 0 ? o.args[0] : "";
+    if (!((strcmp(verb, "create") == 0 && o.nargs == 2) || (strcmp(verb, "list") == 0 && o.nargs == 1) ||
+          (strcmp(verb, "revoke") == 0 && o.nargs == 2))) {
         fputs(token_usage, stderr);
         return EXIT_USAGE;
     }
+    if ((o.expires && option_number("expires", o.expires, 1, 36500, 0, &n) < 0) ||
+        (verb[0] == 'r' && option_number("revoke", o.args[1], 1, INT64_MAX, 0, &n) < 0))
+        return EXIT_USAGE;
     rc = open_admin_store(&o, &st, err, sizeof err);
-    if (rc == 0)
-        rc = auth_token_create(st, o.args[1], token);
+    if (rc == 0 && verb[0] == 'c')
+        rc = auth_token_create(st, o.args[1], (int)n, token);
+    else if (rc == 0 && verb[0] == 'l')
+        rc = store_token_list(st, print_token, NULL);
+    else if (rc == 0)
+        rc = store_token_revoke(st, (int64_t)n);
     store_close(st);
     if (rc < 0) {
         fprintf(stderr, "zhestd: token: %s\n",
-                rc == -EINVAL ? "the name must be 1 to 64 characters of text"
-                : err[0]      ? err
-                              : strerror(-rc));
-        return rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
+                rc == -EINVAL   ? "the name must be 1 to 64 characters of text"
+                : rc == -ENOENT ? "no token has this id (zhestd token list shows them)"
+                : err[0]        ? err
+                                : strerror(-rc));
+        return rc == -EINVAL || rc == -ENOENT ? EXIT_USAGE : EXIT_FAILURE;
     }
-    printf("%s\n", token);
+    if (verb[0] == 'c')
+        printf("%s\n", token);
     return EXIT_SUCCESS;
 }
 
@@ -445,7 +474,7 @@ int main(int argc, char **argv)
 {
     static const struct command commands[] = {
         {"serve", cmd_serve, "run the HTTP service (the default)"},
-        {"token", cmd_token, "create an API token for authoring"},
+        {"token", cmd_token, "create, list or revoke API tokens for authoring"},
         {"clip", cmd_clip, "import a recorded transition; re-estimates koef"},
     };
 

@@ -15,24 +15,34 @@
 #define TOKEN_BYTES 32
 #define NAME_MAX_LEN 64
 
-static int hash_token(const char *token, uint8_t hash[AUTH_HASH_LEN])
+int auth_digest(const void *data, size_t n, uint8_t out[AUTH_HASH_LEN])
 {
     unsigned int len = 0;
 
-    return EVP_Digest(token, strlen(token), hash, &len, EVP_sha256(), NULL) == 1 &&
-                   len == AUTH_HASH_LEN
-               ? 0
-               : -EIO;
+    return EVP_Digest(data, n, out, &len, EVP_sha256(), NULL) == 1 && len == AUTH_HASH_LEN ? 0 : -EIO;
 }
 
-int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MAX])
+static int hash_token(const char *token, uint8_t hash[AUTH_HASH_LEN])
+{
+    return auth_digest(token, strlen(token), hash);
+}
+
+int auth_idem_key_valid(const char *key)
+{
+    size_t n = key ? strlen(key) : 0;
+
+    return n >= 1 && n <= 64 &&
+           strspn(key, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.:") == n;
+}
+
+int auth_token_create(struct store *st, const char *name, int days, char out[AUTH_TOKEN_MAX])
 {
     static const char hex[] = "0123456789abcdef";
     uint8_t raw[TOKEN_BYTES], hash[AUTH_HASH_LEN];
     char *p = out + strlen(TOKEN_PREFIX);
     int rc;
 
-    if (!name || !*name || strlen(name) > NAME_MAX_LEN || !text_valid(name))
+    if (!name || !*name || strlen(name) > NAME_MAX_LEN || !text_valid(name) || days < 0)
         return -EINVAL;
     if (RAND_bytes(raw, sizeof(raw)) != 1)
         return -EIO;
@@ -45,7 +55,7 @@ int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MA
     OPENSSL_cleanse(raw, sizeof(raw));
     rc = hash_token(out, hash);
     if (rc == 0)
-        rc = store_token_put(st, name, hash);
+        rc = store_token_put(st, name, hash, days);
     if (rc < 0)
         OPENSSL_cleanse(out, AUTH_TOKEN_MAX);
     return rc;
@@ -56,13 +66,16 @@ int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MA
 struct match {
     uint8_t hash[AUTH_HASH_LEN];
     int found;
+    int64_t id;
 };
 
-static int compare(void *ctx, const uint8_t *hash)
+static int compare(void *ctx, int64_t id, const uint8_t *hash)
 {
     struct match *m = ctx;
+    int same = CRYPTO_memcmp(m->hash, hash, AUTH_HASH_LEN) == 0;
 
-    m->found |= CRYPTO_memcmp(m->hash, hash, AUTH_HASH_LEN) == 0;
+    m->found |= same;
+    m->id = same ? id : m->id;
     return 0;
 }
 
@@ -82,6 +95,8 @@ int auth_check(struct store *st, const char *authorization)
     rc = hash_token(token, m.hash);
     if (rc == 0)
         rc = store_token_each(st, compare, &m);
+    if (rc == 0 && m.found)
+        rc = store_token_used(st, m.id);
     if (rc < 0)
         return rc;
     return m.found ? 0 : -EPERM;

@@ -12,14 +12,21 @@
 #define AUTH_TOKEN_MAX 80 /* "zt_" + 64 hex digits + NUL, with room */
 #define AUTH_HASH_LEN 32
 
-/* Makes a new token called name (1..64 bytes of UTF-8) and stores its
- * hash. The token is written to out (NUL-terminated) and is not kept.
- * Returns 0, -EINVAL for a bad name, or another negative error code. */
-int auth_token_create(struct store *st, const char *name, char out[AUTH_TOKEN_MAX]);
+/* Makes a new token called name (1..64 bytes of UTF-8), valid for `days`
+ * days (0: no expiry), and stores its hash. The token is written to out
+ * (NUL-terminated) and is not kept. Returns 0, -EINVAL for a bad name, or
+ * another negative error code. */
+int auth_token_create(struct store *st, const char *name, int days, char out[AUTH_TOKEN_MAX]);
 
-/* Checks an Authorization header value ("Bearer <token>"). Returns 0 for a
- * stored token, -EACCES when there is no bearer token at all (answer 401)
+/* Checks an Authorization header value ("Bearer <token>") and records the
+ * token's use. Returns 0 for a stored token that has not expired, -EACCES when there is no bearer token at all (answer 401)
  * and -EPERM for a token that is not known (answer 403), or -EIO. */
 int auth_check(struct store *st, const char *authorization);
+
+/* An Idempotency-Key as zhestd takes it: 1 to 64 of A-Z a-z 0-9 - _ . : */
+int auth_idem_key_valid(const char *key);
+
+/* SHA-256 of len bytes at data into out. Returns 0 or -EIO. */
+int auth_digest(const void *data, size_t len, uint8_t out[AUTH_HASH_LEN]);
 
 #endif

@@ -2,9 +2,11 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <jansson.h>
 #include <sqlite3.h>
@@ -39,6 +41,11 @@ enum {
     Q_WORD_LETTER,
     Q_TOKEN_PUT,
     Q_TOKEN_ALL,
+    Q_TOKEN_USED,
+    Q_TOKEN_LIST,
+    Q_TOKEN_REVOKE,
+    Q_IDEM_GET,
+    Q_IDEM_PUT,
     Q_CLIP_PUT,
     Q_CLIPS,
     Q_SIGN_UPDATE,
@@ -100,11 +107,18 @@ static const char *const sql[Q_COUNT] = {
                     " ORDER BY s.kind = 'sign' DESC, s.demo, s.id LIMIT 1",
     [Q_WORD_LETTER] = "SELECT s.id FROM sign_words w JOIN signs s ON s.id = w.sign_id"
                       " WHERE w.folded = ?1 AND s.kind = 'letter' ORDER BY s.id LIMIT 1",
-    [Q_TOKEN_PUT] = "INSERT INTO tokens (name, hash) VALUES (?1, ?2)",
+    [Q_TOKEN_PUT] = "INSERT INTO tokens (name, hash, expires) VALUES (?1, ?2,"
+                    " CASE WHEN ?3 > 0 THEN strftime('%Y-%m-%dT%H:%M:%SZ', 'now', '+' || ?3 || ' days') END)",
     [Q_CLIP_PUT] = "INSERT INTO clips (name, avatar_id, fps, nbones, nframes, frames)"
                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
     [Q_CLIPS] = "SELECT fps, nbones, nframes, frames FROM clips WHERE avatar_id = ?1 ORDER BY id",
-    [Q_TOKEN_ALL] = "SELECT hash FROM tokens",
+    [Q_TOKEN_ALL] = "SELECT id, hash FROM tokens"
+                    " WHERE expires IS NULL OR expires > strftime('%Y-%m-%dT%H:%M:%SZ', 'now')",
+    [Q_TOKEN_USED] = "UPDATE tokens SET last_used = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1",
+    [Q_TOKEN_LIST] = "SELECT id, name, created, expires, last_used FROM tokens ORDER BY id",
+    [Q_TOKEN_REVOKE] = "DELETE FROM tokens WHERE id = ?1",
+    [Q_IDEM_GET] = "SELECT sign_id, body_sha FROM idempotency WHERE key = ?1",
+    [Q_IDEM_PUT] = "INSERT INTO idempotency (key, body_sha, sign_id) VALUES (?1, ?2, ?3)",
     [Q_SIGN_UPDATE] = "UPDATE signs SET gloss = ?2, kind = ?3, description = ?4, keys = ?5,"
                       " provenance = ?6, verified = ?7, demo = ?8, provenance_uk = ?9,"
                       " revision = revision + 1,"
@@ -212,6 +226,11 @@ int store_connect(const char *path, struct store **out)
 
     if (!st)
         return -ENOMEM;
+    /* A new database is the owner's only (tokens' hashes, unpublished
+     * signs); SQLite gives its -wal and -shm files the same mode. */
+    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd >= 0)
+        close(fd);
     if (sqlite3_open_v2(path, &st->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
                         NULL) != SQLITE_OK) {
         rc = -EIO;
@@ -1113,7 +1132,7 @@ int store_inventory_get(struct store *st, json_t **out)
 
 /* --- tokens --- */
 
-int store_token_put(struct store *st, const char *name, const uint8_t *hash)
+int store_token_put(struct store *st, const char *name, const uint8_t *hash, int days)
 {
     sqlite3_stmt *s = stmt(st, Q_TOKEN_PUT);
 
@@ -1121,6 +1140,7 @@ int store_token_put(struct store *st, const char *name, const uint8_t *hash)
         return -EIO;
     sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
     sqlite3_bind_blob(s, 2, hash, 32, SQLITE_STATIC);
+    sqlite3_bind_int(s, 3, days);
     return step_done(s);
 }
 
@@ -1132,11 +1152,94 @@ int store_token_each(struct store *st, store_hash_fn fn, void *ctx)
     if (!s)
         return -EIO;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
-        if (sqlite3_column_bytes(s, 0) == 32 && fn(ctx, sqlite3_column_blob(s, 0)) < 0)
+        if (sqlite3_column_bytes(s, 1) == 32 &&
+            fn(ctx, sqlite3_column_int64(s, 0), sqlite3_column_blob(s, 1)) < 0)
             break;
     }
     sqlite3_reset(s);
     return rc == SQLITE_DONE ? 0 : -EIO;
+}
+
+int store_token_used(struct store *st, int64_t id)
+{
+    sqlite3_stmt *s = stmt(st, Q_TOKEN_USED);
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_int64(s, 1, id);
+    return step_done(s);
+}
+
+static const char *text_or_empty(sqlite3_stmt *s, int col)
+{
+    const unsigned char *t = sqlite3_column_text(s, col);
+
+    return t ? (const char *)t : "";
+}
+
+int store_token_list(struct store *st, store_token_fn fn, void *ctx)
+{
+    sqlite3_stmt *s = stmt(st, Q_TOKEN_LIST);
+    int rc;
+
+    if (!s)
+        return -EIO;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        struct store_token t = {.id = sqlite3_column_int64(s, 0)};
+
+        snprintf(t.name, sizeof(t.name), "%s", text_or_empty(s, 1));
+        snprintf(t.created, sizeof(t.created), "%s", text_or_empty(s, 2));
+        snprintf(t.expires, sizeof(t.expires), "%s", text_or_empty(s, 3));
+        snprintf(t.last_used, sizeof(t.last_used), "%s", text_or_empty(s, 4));
+        if (fn(ctx, &t) < 0)
+            break;
+    }
+    sqlite3_reset(s);
+    return rc == SQLITE_DONE || rc == SQLITE_ROW ? 0 : -EIO;
+}
+
+int store_token_revoke(struct store *st, int64_t id)
+{
+    sqlite3_stmt *s = stmt(st, Q_TOKEN_REVOKE);
+    int rc;
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_int64(s, 1, id);
+    rc = step_done(s);
+    return rc == 0 && sqlite3_changes(st->db) == 0 ? -ENOENT : rc;
+}
+
+int store_idem_get(struct store *st, const char *key, int64_t *sign_id, uint8_t body_sha[32])
+{
+    sqlite3_stmt *s = stmt(st, Q_IDEM_GET);
+    int rc;
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_text(s, 1, key, -1, SQLITE_STATIC);
+    rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW && sqlite3_column_bytes(s, 1) == 32) {
+        *sign_id = sqlite3_column_int64(s, 0);
+        memcpy(body_sha, sqlite3_column_blob(s, 1), 32);
+        rc = 0;
+    } else {
+        rc = rc == SQLITE_DONE ? -ENOENT : -EIO;
+    }
+    sqlite3_reset(s);
+    return rc;
+}
+
+int store_idem_put(struct store *st, const char *key, const uint8_t body_sha[32], int64_t sign_id)
+{
+    sqlite3_stmt *s = stmt(st, Q_IDEM_PUT);
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_text(s, 1, key, -1, SQLITE_STATIC);
+    sqlite3_bind_blob(s, 2, body_sha, 32, SQLITE_STATIC);
+    sqlite3_bind_int64(s, 3, sign_id);
+    return step_done(s);
 }
 
 /* --- recorded clips --- */

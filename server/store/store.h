@@ -105,12 +105,38 @@ int store_motion_get(struct store *st, int64_t sign_id, const char *avatar_id, s
 int store_setting_get(struct store *st, const char *key, char *buf, size_t len);
 int store_setting_put(struct store *st, const char *key, const char *value);
 
-/* Stores a token's name and SHA-256 hash (AUTH_HASH_LEN bytes). */
-int store_token_put(struct store *st, const char *name, const uint8_t *hash);
+/* Stores a token's name and SHA-256 hash (AUTH_HASH_LEN bytes), valid for
+ * `days` days from now (0: with no expiry). */
+int store_token_put(struct store *st, const char *name, const uint8_t *hash, int days);
 
-/* Calls fn with every stored token hash. */
-typedef int (*store_hash_fn)(void *ctx, const uint8_t *hash);
+/* Calls fn with the id and hash of every token that has not expired. */
+typedef int (*store_hash_fn)(void *ctx, int64_t id, const uint8_t *hash);
 int store_token_each(struct store *st, store_hash_fn fn, void *ctx);
+
+/* Records that token id was used now. */
+int store_token_used(struct store *st, int64_t id);
+
+/* A token as `zhestd token list` shows it (times ISO 8601 UTC, "" when
+ * none). */
+struct store_token {
+    int64_t id;
+    char name[260];
+    char created[32], expires[32], last_used[32];
+};
+typedef int (*store_token_fn)(void *ctx, const struct store_token *t);
+
+/* Calls fn with every token, expired ones too, by id. */
+int store_token_list(struct store *st, store_token_fn fn, void *ctx);
+
+/* Deletes token id. Returns 0, -ENOENT or -EIO. */
+int store_token_revoke(struct store *st, int64_t id);
+
+/* The sign created under an Idempotency-Key, and the SHA-256 of the body
+ * that created it. Returns 0, -ENOENT or -EIO. */
+int store_idem_get(struct store *st, const char *key, int64_t *sign_id, uint8_t body_sha[32]);
+
+/* Keeps key -> sign_id (in the transaction that creates the sign). */
+int store_idem_put(struct store *st, const char *key, const uint8_t body_sha[32], int64_t sign_id);
 
 /* Replaces sign id's fields and words (sign->id is ignored) and moves its
  * revision on; *revision gets the new one. Returns 0, -ENOENT or < 0. */
