@@ -17,7 +17,7 @@ DB      ?= var/zhest.db
 # optional load tools of the benchmarks.
 APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlite3-dev \
             zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk
-APT_TEST  = libcmocka-dev chromium
+APT_TEST  = libcmocka-dev chromium clang libclang-rt-14-dev wrk
 APT_BENCH = wrk nginx-light
 
 SRCS     = $(filter-out server/main.c,$(wildcard server/*.c server/*/*.c))
@@ -26,13 +26,22 @@ OBJS     = $(SRCS:server/%.c=build/obj/%.o)
 SAN_OBJS = $(SRCS:server/%.c=build/san/%.o)
 UNIT     = $(patsubst tests/unit/%.c,build/%,$(wildcard tests/unit/test_*.c))
 BENCH    = $(patsubst tests/bench/%.c,build/%,$(wildcard tests/bench/bench_*.c))
+# libFuzzer harnesses (clang): each parser of outside input, with seed
+# corpora made from schema/seed and README.md.
+FUZZ     = $(patsubst tests/fuzz/fuzz_%.c,build/fuzz_%,$(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_CC ?= clang
+FUZZ_SAN = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FUZZ_OBJS = $(SRCS:server/%.c=build/fuzzobj/%.o)
+FUZZ_SECONDS ?= 60
+FUZZ_SMOKE_SECONDS ?= 4
 
-.PHONY: all deps deps-build deps-node deps-bench run test unit node-deps node-test bench clean docker
+.PHONY: all deps deps-build deps-node deps-bench run test unit node-deps node-test bench clean docker \
+        fuzz fuzz-smoke stress
 
 all: build/zhestd
 
 # Keep the sanitizer objects between runs: every test binary shares them.
-.SECONDARY: $(SAN_OBJS)
+.SECONDARY: $(SAN_OBJS) $(FUZZ_OBJS)
 
 # Installs the packages in $(1) that are missing; nothing when all are there.
 define apt_install
@@ -85,6 +94,39 @@ build/zhestd-san: server/main.c $(SAN_OBJS)
 build/test_%: tests/unit/test_%.c $(SAN_OBJS)
 	$(CC) $(CFLAGS) -O1 $(SAN) $(PKG_CFLAGS) -Itests/unit $^ -o $@ $(PKG_LIBS) -lcmocka
 
+build/fuzzobj/%.o: server/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c11 -D_GNU_SOURCE -g -O1 -Iserver -DZHEST_VERSION=\"$(VERSION)\" \
+	  -fsanitize=fuzzer-no-link $(FUZZ_SAN) $(PKG_CFLAGS) -c $< -o $@
+
+build/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJS)
+	$(FUZZ_CC) -std=c11 -D_GNU_SOURCE -g -O1 -Iserver -Wall -Wextra -Werror -fsanitize=fuzzer $(FUZZ_SAN) \
+	  $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
+
+build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) README.md
+	node tests/fuzz/seeds.mjs build/fuzz-corpus
+	@touch $@
+
+# Each harness for $(1) seconds (the corpus it grows stays in
+# build/fuzz-corpus/NAME.work, its log in NAME.log); a crash or a leak
+# stops the run with the log's end.
+define run_fuzz
+	@for f in $(FUZZ); do n=$${f#build/fuzz_}; mkdir -p build/fuzz-corpus/$$n.work; \
+	  echo "== $$f ($(1) s)"; \
+	  ZHEST_SCHEMA=schema ./$$f -max_total_time=$(1) -max_len=65536 -print_final_stats=1 \
+	    -artifact_prefix=build/fuzz-corpus/$$n- build/fuzz-corpus/$$n.work build/fuzz-corpus/$$n \
+	    >build/fuzz-corpus/$$n.log 2>&1; rc=$$?; \
+	  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done [0-9]+ runs" build/fuzz-corpus/$$n.log; \
+	  if [ $$rc -ne 0 ]; then tail -40 build/fuzz-corpus/$$n.log; exit 1; fi; \
+	done
+endef
+
+fuzz: $(FUZZ) build/fuzz-corpus/.made
+	$(call run_fuzz,$(FUZZ_SECONDS))
+
+fuzz-smoke: $(FUZZ) build/fuzz-corpus/.made
+	$(call run_fuzz,$(FUZZ_SMOKE_SECONDS))
+
 build/bench_%: tests/bench/bench_%.c $(OBJS)
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
 
@@ -96,7 +138,7 @@ run: deps-build build/zhestd | var
 
 # Node tests first (API over a real daemon, the glTF validator, the browser),
 # the cmocka unit tests last so that the run ends with their summary.
-test: deps node-deps build/zhestd node-test unit
+test: deps node-deps build/zhestd node-test fuzz-smoke unit
 
 # API tests against a real daemon, the web modules against the shared test
 # vectors, and the page in headless Chromium.

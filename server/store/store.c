@@ -228,7 +228,9 @@ int store_connect(const char *path, struct store **out)
         return -ENOMEM;
     /* A new database is the owner's only (tokens' hashes, unpublished
      * signs); SQLite gives its -wal and -shm files the same mode. */
-    int fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    int fd = path[0] && path[0] != ':' && strncmp(path, "file:", 5) != 0
+                 ? open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600)
+                 : -1; /* ":memory:" and URIs name no file of ours */
     if (fd >= 0)
         close(fd);
     if (sqlite3_open_v2(path, &st->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
