@@ -18,7 +18,7 @@ DB      ?= var/zhest.db
 APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlite3-dev \
             zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk
 APT_TEST  = libcmocka-dev chromium clang libclang-rt-14-dev wrk
-APT_BENCH = wrk nginx-light
+APT_BENCH = wrk nginx-light sqlite3
 
 SRCS     = $(filter-out server/main.c,$(wildcard server/*.c server/*/*.c))
 HDRS     = $(wildcard server/*.h server/*/*.h)
@@ -156,6 +156,13 @@ bench: deps deps-bench node-deps build/zhestd $(BENCH)
 	@for b in $(BENCH); do echo "== $$b"; ./$$b; done
 	@for b in tests/bench/*.mjs; do echo "== $$b"; node $$b; done
 	@echo "== tests/bench/synth_compare.sh"; tests/bench/synth_compare.sh
+
+# Load and crash tests, on loopback, bounded: wrk at 256 connections for
+# STRESS_SECONDS (60) on a motion, a sentence and a search, then
+# STRESS_CYCLES (40) kill -9 cycles over a write client. Figures printed;
+# fails on errors under load or a lost acknowledged write.
+stress: deps-bench node-deps build/zhestd
+	node tests/stress/stress.mjs
 
 docker:
 	docker build -t zhest .
