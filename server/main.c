@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <limits.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -118,9 +119,26 @@ static unsigned default_workers(void)
  * was answered, or -EINVAL after printing what was wrong. */
 static int parse_serve_options(int argc, char **argv, struct serve_options *o)
 {
-    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_THREADS, O_MAX_BODY, O_TIMEOUT,
-           O_HEADER_TIMEOUT, O_BODY_TIMEOUT, O_MAX_CONNS, O_MAX_CONNS_IP, O_WORKERS, O_QUEUE,
-           O_MAX_JOBS_IP, O_HELP, O_VERSION };
+    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_MAX_BODY, O_HELP, O_VERSION,
+           O_COUNT /* + an index into counts */ };
+    enum { C_THREADS, C_TIMEOUT, C_HEADER, C_BODY, C_WORKERS, C_QUEUE, C_JOBS_IP, C_CONNS,
+           C_CONNS_IP, C_N };
+    /* The options that set one unsigned field of struct http_config. */
+    static const struct {
+        const char *name;
+        unsigned long long min, max;
+        size_t offset;
+    } counts[C_N] = {
+        [C_THREADS] = {"threads", 1, 256, offsetof(struct http_config, threads)},
+        [C_TIMEOUT] = {"timeout", 1, 3600, offsetof(struct http_config, timeout_s)},
+        [C_HEADER] = {"header-timeout", 1, 3600, offsetof(struct http_config, header_s)},
+        [C_BODY] = {"body-timeout", 1, 3600, offsetof(struct http_config, body_s)},
+        [C_WORKERS] = {"workers", 1, 256, offsetof(struct http_config, workers)},
+        [C_QUEUE] = {"queue", 0, 4096, offsetof(struct http_config, queue)},
+        [C_JOBS_IP] = {"max-jobs-per-ip", 1, 4096, offsetof(struct http_config, per_ip_jobs)},
+        [C_CONNS] = {"max-conns", 1, 65536, offsetof(struct http_config, conn_limit)},
+        [C_CONNS_IP] = {"max-conns-per-ip", 1, 65536, offsetof(struct http_config, per_ip_limit)},
+    };
     static const struct option longopts[] = {
         {"port", required_argument, NULL, O_PORT},
         {"bind", required_argument, NULL, O_BIND},
@@ -128,16 +146,16 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         {"web", required_argument, NULL, O_WEB},
         {"schema", required_argument, NULL, O_SCHEMA},
         {"dict", required_argument, NULL, O_DICT},
-        {"threads", required_argument, NULL, O_THREADS},
         {"max-body", required_argument, NULL, O_MAX_BODY},
-        {"timeout", required_argument, NULL, O_TIMEOUT},
-        {"header-timeout", required_argument, NULL, O_HEADER_TIMEOUT},
-        {"body-timeout", required_argument, NULL, O_BODY_TIMEOUT},
-        {"workers", required_argument, NULL, O_WORKERS},
-        {"queue", required_argument, NULL, O_QUEUE},
-        {"max-jobs-per-ip", required_argument, NULL, O_MAX_JOBS_IP},
-        {"max-conns", required_argument, NULL, O_MAX_CONNS},
-        {"max-conns-per-ip", required_argument, NULL, O_MAX_CONNS_IP},
+        {"threads", required_argument, NULL, O_COUNT + C_THREADS},
+        {"timeout", required_argument, NULL, O_COUNT + C_TIMEOUT},
+        {"header-timeout", required_argument, NULL, O_COUNT + C_HEADER},
+        {"body-timeout", required_argument, NULL, O_COUNT + C_BODY},
+        {"workers", required_argument, NULL, O_COUNT + C_WORKERS},
+        {"queue", required_argument, NULL, O_COUNT + C_QUEUE},
+        {"max-jobs-per-ip", required_argument, NULL, O_COUNT + C_JOBS_IP},
+        {"max-conns", required_argument, NULL, O_COUNT + C_CONNS},
+        {"max-conns-per-ip", required_argument, NULL, O_COUNT + C_CONNS_IP},
         {"help", no_argument, NULL, O_HELP},
         {"version", no_argument, NULL, O_VERSION},
         {NULL, 0, NULL, 0},
@@ -157,6 +175,13 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
     optind = 1;
     opterr = 0;
     while (rc == 0 && (c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        if (c >= O_COUNT && c < O_COUNT + C_N) {
+            int i = c - O_COUNT;
+
+            rc = option_number(counts[i].name, optarg, counts[i].min, counts[i].max, 0, &v);
+            *(unsigned *)((char *)&o->http + counts[i].offset) = (unsigned)v;
+            continue;
+        }
         switch (c) {
         case O_PORT:
             rc = option_number("port", optarg, 0, 65535, 0, &v);
@@ -177,45 +202,9 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         case O_DICT:
             o->dict = optarg;
             break;
-        case O_THREADS:
-            rc = option_number("threads", optarg, 1, 256, 0, &v);
-            o->http.threads = (unsigned)v;
-            break;
         case O_MAX_BODY:
             rc = option_number("max-body", optarg, 1, 1ull << 30, 1, &v);
             o->http.max_body = (size_t)v;
-            break;
-        case O_TIMEOUT:
-            rc = option_number("timeout", optarg, 1, 3600, 0, &v);
-            o->http.timeout_s = (unsigned)v;
-            break;
-        case O_HEADER_TIMEOUT:
-            rc = option_number("header-timeout", optarg, 1, 3600, 0, &v);
-            o->http.header_s = (unsigned)v;
-            break;
-        case O_BODY_TIMEOUT:
-            rc = option_number("body-timeout", optarg, 1, 3600, 0, &v);
-            o->http.body_s = (unsigned)v;
-            break;
-        case O_WORKERS:
-            rc = option_number("workers", optarg, 1, 256, 0, &v);
-            o->http.workers = (unsigned)v;
-            break;
-        case O_QUEUE:
-            rc = option_number("queue", optarg, 0, 4096, 0, &v);
-            o->http.queue = (unsigned)v;
-            break;
-        case O_MAX_JOBS_IP:
-            rc = option_number("max-jobs-per-ip", optarg, 1, 4096, 0, &v);
-            o->http.per_ip_jobs = (unsigned)v;
-            break;
-        case O_MAX_CONNS:
-            rc = option_number("max-conns", optarg, 1, 65536, 0, &v);
-            o->http.conn_limit = (unsigned)v;
-            break;
-        case O_MAX_CONNS_IP:
-            rc = option_number("max-conns-per-ip", optarg, 1, 65536, 0, &v);
-            o->http.per_ip_limit = (unsigned)v;
             break;
         case O_HELP:
             fputs(serve_usage, stdout);

@@ -10,7 +10,8 @@
 //    signs from two clients until a kill -9 at a random moment, then
 //    PRAGMA integrity_check (sqlite3); at the end every write that was
 //    answered 201 must be there.
-import { execFileSync, spawn } from 'node:child_process';
+import { execFile, execFileSync, spawn } from 'node:child_process';
+import { promisify } from 'node:util';
 import { mkdtemp, rm } from 'node:fs/promises';
 import os from 'node:os';
 import path from 'node:path';
@@ -23,9 +24,11 @@ const schema = path.join(repoRoot, 'schema');
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 let failed = false;
 
-function wrk(url) {
-  const out = execFileSync('wrk', ['-t2', '-c256', `-d${SECONDS}s`, '--latency', '--timeout', '10s', url],
-    { encoding: 'utf8', maxBuffer: 1 << 24 });
+// Asynchronous, so that node keeps reading zhestd's log meanwhile (a full
+// pipe would block the daemon's writes).
+async function wrk(url) {
+  const { stdout: out } = await promisify(execFile)('wrk',
+    ['-t2', '-c256', `-d${SECONDS}s`, '--latency', '--timeout', '10s', url], { encoding: 'utf8', maxBuffer: 1 << 24 });
   const num = (re) => { const m = re.exec(out); return m ? m[1] : null; };
   const errors = /Socket errors: connect (\d+), read (\d+), write (\d+), timeout (\d+)/.exec(out);
   const socketErrors = errors ? errors.slice(1).reduce((a, b) => a + Number(b), 0) : 0;
@@ -45,7 +48,7 @@ async function load() {
     };
     for (const [name, url] of Object.entries(targets)) {
       if ((await fetch(url)).status !== 200) throw new Error(`${name}: not 200 before the load`);
-      const r = wrk(url);
+      const r = await wrk(url);
       console.log(`wrk ${name}: ${r.requests} requests, ${r.rps} req/s, p50 ${r.p50}, p99 ${r.p99}, ` +
                   `socket errors ${r.socketErrors}, non-2xx ${r.non2xx}`);
       if (r.socketErrors || r.non2xx) failed = true;
