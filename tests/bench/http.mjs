@@ -64,7 +64,9 @@ http { access_log off; gzip_static on; default_type application/json;
   return () => new Promise((r) => { child.on('exit', r); child.kill('SIGQUIT'); });
 }
 
-const srv = await startServer({ args: ['--max-conns-per-ip', '512'] });
+// Every wrk connection comes from one address, as behind a proxy: the
+// per-address limits are raised so that the figures measure the work.
+const srv = await startServer({ args: ['--max-conns-per-ip', '512', '--max-jobs-per-ip', '64'] });
 const tmp = await mkdtemp(path.join(os.tmpdir(), 'zhest-bench-'));
 try {
   const glbUrl = `${srv.url}/api/v1/avatars/default/model.glb`;
