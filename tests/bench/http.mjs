@@ -65,8 +65,9 @@ http { access_log off; gzip_static on; default_type application/json;
 }
 
 // Every wrk connection comes from one address, as behind a proxy: the
-// per-address limits are raised so that the figures measure the work.
-const srv = await startServer({ args: ['--max-conns-per-ip', '512', '--max-jobs-per-ip', '64'] });
+// per-address limits and the pool's queue are raised so that the figures
+// measure the work and not 503s.
+const srv = await startServer({ args: ['--max-conns-per-ip', '512', '--max-jobs-per-ip', '64', '--queue', '64'] });
 const tmp = await mkdtemp(path.join(os.tmpdir(), 'zhest-bench-'));
 try {
   const glbUrl = `${srv.url}/api/v1/avatars/default/model.glb`;
