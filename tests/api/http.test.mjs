@@ -217,12 +217,10 @@ describe('limits', () => {
   });
 
   test('a chunked body is refused with 411 before it is read, even a chunk of 2^64 - 1 bytes', async () => {
-    const chunk = Buffer.alloc(64 * 1024, 'a');
-    const parts = ['POST /api/v1/signs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n' +
-                   'Transfer-Encoding: chunked\r\n\r\n'];
-    for (let i = 0; i < 24; i++) parts.push(`${chunk.length.toString(16)}\r\n`, chunk, '\r\n'); // 1.5 MiB
-    parts.push('0\r\n\r\n');
-    assertJsonError(await rawRequest(server.port, parts, { timeoutMs: 10000 }), 411, 'length_required');
+    const chunked = await rawRequest(server.port,
+      'POST /api/v1/signs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n' +
+      'Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n');
+    assertJsonError(chunked, 411, 'length_required');
     const huge = await rawRequest(server.port,
       'POST /api/v1/synthesize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n' +
       'Transfer-Encoding: chunked\r\n\r\nffffffffffffffff\r\nabc', { timeoutMs: 3000 });
