@@ -1,7 +1,7 @@
 -- Tokens that can expire and say when they were last used, and the answers
 -- of POST /api/v1/signs kept by Idempotency-Key so that a retried write
 -- (its 201 lost at a crash or a timeout) returns the first answer instead
--- of a duplicate. Applied inside one transaction; user_version becomes 4.
+-- of a duplicate. Applied inside one transaction; user_version becomes 5.
 ALTER TABLE tokens ADD COLUMN expires TEXT;   -- ISO 8601 UTC, NULL: never
 ALTER TABLE tokens ADD COLUMN last_used TEXT; -- ISO 8601 UTC, NULL: never used
 
