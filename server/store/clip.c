@@ -10,10 +10,10 @@
 
 #define CLIP_MAX_FRAMES 3600 /* two minutes at 30 fps */
 /* The plausible range of koef at MOTION_FPS: a hand between signs moves at
- * 0.25 to 5 m/s, 120 to 6 frames per metre. Outside it a clip is a
- * mistake (a held pose, a wrong fps), and one such clip made a one-sign
- * sentence 3.5 s and 16 MB. */
-#define KOEF_MIN 6.0f
+ * 0.25 to 15 m/s, 120 to 2 frames per metre (the default is 8). Outside it
+ * a clip is a mistake (a held pose, a wrong fps), and one such clip made a
+ * one-sign sentence 3.5 s and 16 MB. */
+#define KOEF_MIN 2.0f
 #define KOEF_MAX 120.0f
 
 /* Reads the clip's frames into m (avatar order, radians). */

@@ -14,13 +14,13 @@
 /* Imports a recorded clip given as Motion JSON ({"fps", "bones": [names],
  * "frames": [[x,y,z degrees per bone], ...]}) onto avatar a, mapping bones
  * by name (bones the clip lacks keep 0). A clip whose own koef is outside
- * 6..120 frames per metre is refused. Returns 0, or -EINVAL with a message
+ * 2..120 frames per metre is refused. Returns 0, or -EINVAL with a message
  * in err naming the field. */
 int clip_import(struct store *st, const struct avatar *a, const char *name, const json_t *motion,
                 char *err, size_t errlen);
 
 /* koef for avatar a: estimated from its recorded clips when there are any
- * and the estimate is within 6..120 (and stored), else the stored setting, else TRANSITION_KOEF_DEFAULT
+ * and the estimate is within 2..120 (and stored), else the stored setting, else TRANSITION_KOEF_DEFAULT
  * (stored). *nclips gets how many clips it came from. Returns 0 or < 0. */
 int clip_koef(struct store *st, const struct avatar *a, float *koef, int *nclips);
 

@@ -222,22 +222,24 @@ describe('recorded clips', () => {
     const db = path.join(dir, 'zhest.db');
     try {
       const srv = await startServer({ args: ['--db', db] });
+      const koef = (await get(`${srv.url}/api/v1/health`)).json().koef;
       const seq = (await get(`${srv.url}/api/v1/sequence?signs=${signIds[0]}`)).json();
       await srv.stop();
       const t = seq.segments[1];
       // the recorded transition of a sentence, each frame held 400 times over
+      // (thousands of frames per metre)
       const span = seq.frames.slice(t.start - 1, t.end + 2);
       const slow = { fps: 30, bones: seq.bones, frames: span.flatMap((f) => Array(400).fill(f)).slice(0, 3600) };
       const file = path.join(dir, 'slow.json');
       await writeFile(file, JSON.stringify(slow));
       const r = spawnSync(zhestd, ['clip', 'import', file, '--db', db, '--schema', schema], { encoding: 'utf8' });
       assert.equal(r.status, 2, r.stdout + r.stderr);
-      assert.match(r.stderr, /frames: .*koef must be 6 to 120/);
+      assert.match(r.stderr, /frames: .*koef must be 2 to 120/);
       const again = await startServer({ args: ['--db', db] });
       const health = (await get(`${again.url}/api/v1/health`)).json();
       await again.stop();
       assert.equal(health.clips, 0);
-      assert.equal(health.koef, 30);
+      assert.equal(health.koef, koef);
     } finally {
       await rm(dir, { recursive: true, force: true });
     }
