@@ -131,7 +131,7 @@ static void level_place(const struct marks *k, int level, bool centre, float *y,
      * hand in the air higher, at the shoulder's top) */
     case LEVEL_NECK_SHOULDERS: *y = k->shoulder_y, *lateral = 0.72f * k->shoulder_x; break;
     /* the middle of the chest: 44% of the way from the shoulders to the waist */
-    case LEVEL_CHEST: *y = glm_lerp(k->shoulder_y, glm_lerp(k->spine, k->chest, 0.25f), 0.44f), *lateral = 0.55f * k->shoulder_x; break;
+    case LEVEL_CHEST: *y = glm_lerp(k->shoulder_y, glm_lerp(k->spine, k->chest, 0.25f), 0.44f), *lateral = 0.5f * k->shoulder_x; break;
     case LEVEL_WAIST: *y = glm_lerp(k->spine, k->chest, 0.25f), *lateral = 0.6f * k->shoulder_x; break;
     /* the sides are the thighs; between them, the lower belly */
     default: *y = centre ? glm_lerp(k->thigh_y, k->hips, 0.6f) : k->thigh_y, *lateral = k->thigh_x; break;

@@ -44,8 +44,6 @@
 #define IK_SWIVEL_SAMPLES 24          /* the whole circle, every 15 degrees */
 #define IK_SWIVEL_WEIGHT 0.1f         /* per squared radian away from the natural elbow */
 #define IK_LIFT_WEIGHT 8.0f           /* per squared upper arm the elbow rises above shoulder and wrist */
-#define IK_WRIST_EASY 0.6f            /* of the wrist's half-range from its middle: free */
-#define IK_WRIST_WEIGHT 0.05f         /* per squared half-range the wrist bends past that */
 #define IK_KEEP_WEIGHT 0.1f           /* per squared upper arm the elbow moves from where it was */
 #define IK_BODY_WEIGHT 1000.0f        /* per squared metre the arm goes into the body beyond: */
 #define IK_BODY_SLACK 0.01f           /* metres: the capsules are rounder than the skin */
@@ -330,24 +328,6 @@ static float range_excess(const struct arm *arm, const float *angles)
     return sum;
 }
 
-/* How far (squared shares of the range) the wrist's two angles go past
- * IK_WRIST_EASY of their range from its middle: a signer turns the forearm
- * and moves the elbow before bending the wrist to its limit. */
-static float wrist_strain(const struct arm *arm, const float *angles)
-{
-    float sum = 0;
-
-    for (int k = 1; k < 3; k++) {
-        float lo = arm->lo[HAND][k], hi = arm->hi[HAND][k], v = angles[3 * arm->bone[HAND] + k];
-        float half = 0.5f * (hi - lo), mid = 0.5f * (hi + lo);
-        float past = half > 0 ? fabsf(v - mid) / half - IK_WRIST_EASY : 0;
-
-        if (past > 0)
-            sum += past * past;
-    }
-    return sum;
-}
-
 /* Where swivel φ puts the elbow, from the shoulder. */
 static void elbow_from_shoulder(const struct reach_geom *g, float phi, vec3 out)
 {
@@ -399,8 +379,9 @@ static float swivel_cost(const struct arm *arm, const struct goal *goal, const s
     elbow_from_shoulder(g, phi, elbow);
     moved = glm_vec3_distance(elbow, (float *)arm->elbow0) / arm->upper;
     pose_at_swivel(arm, goal, g, phi, angles);
-    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift +
-           IK_WRIST_WEIGHT * wrist_strain(arm, angles) + IK_KEEP_WEIGHT * moved * moved;
+    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
+    if (goal->body && goal->body->keep_elbow)
+        cost += IK_KEEP_WEIGHT * moved * moved;
     if (goal->body) {
         float depth = fmaxf(body_depth(arm, goal->body, g, phi) - IK_BODY_SLACK, 0.0f);
 

@@ -24,6 +24,10 @@ struct ik_body {
      * the forearm and moves the elbow before bending the wrist to its end);
      * 0 for the whole range */
     float wrist_share;
+    /* 1: keep the elbow near where it is in the pose solved from (the
+     * frames of a movement, so that the arm never flips to another branch);
+     * 0: only the natural elbow counts (a key state, solved from rest) */
+    int keep_elbow;
 };
 
 /* Solves the arm of side (enum hand_side) of skeleton s. `angles` (s->n

@@ -1094,6 +1094,7 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
         memcpy(pose, key, sizeof(pose[0]) * (size_t)sy->nchan);
         if (ph->has_movement) {
             carry_arms(sy, hp, nhands, pose);
+            sy->arm_body[HAND_LEFT].keep_elbow = sy->arm_body[HAND_RIGHT].keep_elbow = 1;
             rc = movement_at(&ph->movement, 1.0f, t, disp[0]);
             if (rc == 0 && nhands == 2)
                 rc = other_displacement(sy, &ph->movement, t, disp[1]);
@@ -1101,6 +1102,7 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
                 rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
             if (rc == 0)
                 rc = keep_out(sy, pi, hp, nhands, disp, &ko, pose);
+            sy->arm_body[HAND_LEFT].keep_elbow = sy->arm_body[HAND_RIGHT].keep_elbow = 0;
         }
         for (int i = 0; rc == 0 && ph->wrist >= 0 && i < nhands; i++)
             wrist_at(sy->s, ph->wrist, hp[i].side, cycles, t, pose);
