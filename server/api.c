@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,8 @@
 #include "store/clip.h"
 #include "engine/collide.h"
 #include "formats/glb.h"
+#include "formats/motionbin.h"
+#include "formats/motionjson.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
 #include "store/seed.h"
@@ -25,15 +28,22 @@
 #define MAX_AVATARS 16
 #define SEARCH_LIMIT_MAX 200
 #define CACHE_AVATAR "public, max-age=300"
+/* A content-addressed answer never changes: its URL is its bytes' digest. */
+#define CACHE_IMMUTABLE "public, max-age=31536000, immutable"
+#define ANSWERS API_PREFIX "answers/"
 #define CACHE_BYTES (64u << 20) /* built motions and sequences kept in memory */
+#define KEPT_BYTES (16u << 20)  /* planned transitions and sign motions kept, per avatar */
 #define JSON_TYPE "application/json; charset=utf-8"
 
-/* An avatar with its two responses that never change while it does. */
+/* An avatar with its two responses that never change while it does, and
+ * the transitions planned and the sign motions read on it. */
 struct api_avatar {
     struct avatar avatar;
     struct collide_body collide;
     struct blob *json;
     struct blob *glb;
+    struct cache *kept;
+    struct seq_memo memo; /* the plans in kept */
 };
 
 struct api {
@@ -47,6 +57,7 @@ struct api {
     int nclips;                  /* the recorded clips koef was estimated from */
     struct cache *cache;
     struct morph *morph;         /* NULL: no dictionary, no stemming */
+    atomic_uint generation;      /* bumped by every write to the dictionary */
 };
 
 static void close_conn(void *st)
@@ -152,6 +163,68 @@ static int load_inventory(struct api *a, struct store *st, char *err, size_t err
     return rc;
 }
 
+/* The key of a transition plan: the two poses bit for bit, koef, mode
+ * (the avatar is the cache's own). */
+static int plan_key(const struct seq_plan_key *k, struct cache_key *out)
+{
+    struct cache_keyer w;
+
+    cache_key_begin(&w);
+    cache_key_bytes(&w, k->from, sizeof(float) * (size_t)k->nchan);
+    cache_key_bytes(&w, k->to, sizeof(float) * (size_t)k->nchan);
+    cache_key_bytes(&w, &k->koef, sizeof(k->koef));
+    cache_key_int(&w, k->mode);
+    return cache_key_end(&w, out);
+}
+
+/* A kept plan is a blob of two ints (via, frames) and the frames. */
+static int plan_get(void *ctx, const struct seq_plan_key *k, float **frames, int *nframes, int *via)
+{
+    struct api_avatar *aa = ctx;
+    struct cache_key key;
+    struct blob *b = plan_key(k, &key) == 0 ? cache_get(aa->kept, &key) : NULL;
+    const int *head;
+    size_t len, bytes;
+    int rc = -ENOENT;
+
+    if (!b)
+        return rc;
+    head = blob_bytes(b, 0, &len);
+    bytes = sizeof(float) * (size_t)head[1] * (size_t)k->nchan;
+    *frames = malloc(bytes ? bytes : 1);
+    if (*frames) {
+        memcpy(*frames, head + 2, bytes);
+        *via = head[0];
+        *nframes = head[1];
+        rc = 0;
+    }
+    blob_unref(b);
+    return rc;
+}
+
+static void plan_put(void *ctx, const struct seq_plan_key *k, const float *frames, int nframes,
+                     int via)
+{
+    struct api_avatar *aa = ctx;
+    size_t bytes = sizeof(float) * (size_t)nframes * (size_t)k->nchan;
+    int *data = malloc(2 * sizeof(int) + bytes);
+    struct cache_key key;
+    struct blob *b;
+
+    if (!data || plan_key(k, &key) < 0) {
+        free(data);
+        return;
+    }
+    data[0] = via;
+    data[1] = nframes;
+    if (bytes)
+        memcpy(data + 2, frames, bytes);
+    if (blob_new("application/octet-stream", data, 2 * sizeof(int) + bytes, 0, &b) == 0) {
+        cache_put(aa->kept, &key, b);
+        blob_unref(b);
+    }
+}
+
 static int load_avatars(struct api *a, struct store *st)
 {
     char ids[MAX_AVATARS][AVATAR_ID_MAX];
@@ -162,7 +235,10 @@ static int load_avatars(struct api *a, struct store *st)
         if (rc < 0)
             break;
         a->navatars++;
-        rc = avatar_blobs(&a->avatars[i]);
+        a->avatars[i].memo = (struct seq_memo){.ctx = &a->avatars[i], .get = plan_get, .put = plan_put};
+        rc = cache_new(KEPT_BYTES, &a->avatars[i].kept);
+        if (rc == 0)
+            rc = avatar_blobs(&a->avatars[i]);
         if (rc == 0)
             rc = collide_init(&a->avatars[i].avatar, &a->avatars[i].collide);
     }
@@ -234,6 +310,7 @@ void api_free(struct api *a)
             blob_unref(a->avatars[i].json);
         if (a->avatars[i].glb)
             blob_unref(a->avatars[i].glb);
+        cache_free(a->avatars[i].kept);
     }
     /* The calling thread's connection; the workers' closed as they ended. */
     st = pthread_getspecific(a->conn_key);
@@ -659,6 +736,8 @@ static void put_sign(struct route_args *r)
     }
     in.sign.description = json_dumps(json_object_get(body, "description"), JSON_COMPACT);
     rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &id, &revision) : -ENOMEM;
+    if (rc == 0)
+        atomic_fetch_add(&r->api->generation, 1);
     for (int i = 0; i < r->api->navatars; i++)
         motion_free(&m[i]);
     free(in.sign.description);
@@ -696,28 +775,97 @@ static void delete_sign(struct route_args *r)
         store_rollback(st);
         http_reply_error(r->rep, 503, "unavailable", "the sign could not be deleted", NULL);
     } else {
+        atomic_fetch_add(&r->api->generation, 1);
         r->rep->status = 204;
     }
     store_sign_clear(&s);
 }
 
-/* Answers with json (stolen) as a blob kept in the cache under key, so the
- * next identical request is served without building it again. */
-static void reply_cached_json(struct route_args *r, const char *key, json_t *json)
+/* Starts the cache key of an answer with what every answer depends on:
+ * the route, the avatar and its revision, and the dictionary's generation
+ * (read before the dictionary is, so an answer is never kept under a
+ * generation older than what it was built from). */
+static void key_begin(struct cache_keyer *k, struct api *a, const char *route,
+                      const struct api_avatar *aa)
 {
-    char *text = json ? json_dumps(json, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
-    struct blob *b = NULL;
+    cache_key_begin(k);
+    cache_key_str(k, route);
+    cache_key_str(k, aa->avatar.id);
+    cache_key_int(k, aa->avatar.revision);
+    cache_key_int(k, atomic_load(&a->generation));
+}
 
-    json_decref(json);
-    if (!text || blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_QUICK, &b) < 0) {
-        free(text);
+/* The key of the answer whose content address is name. */
+static int answer_key(const char *name, struct cache_key *out)
+{
+    struct cache_keyer k;
+
+    cache_key_begin(&k);
+    cache_key_str(&k, "answer");
+    cache_key_str(&k, name);
+    return cache_key_end(&k, out);
+}
+
+/* Answers with blob b (the caller's reference, which the reply takes),
+ * naming its immutable content-addressed URL. */
+static void reply_answer(struct route_args *r, struct blob *b)
+{
+    r->rep->status = 200;
+    r->rep->content_type = blob_type(b);
+    r->rep->blob = b;
+    snprintf(r->rep->content_location, sizeof(r->rep->content_location), ANSWERS "%s",
+             blob_name(b));
+}
+
+/* Whether the client asked for the binary Motion form (motionbin.h). */
+static int wants_binary(struct route_args *r)
+{
+    r->rep->negotiated = 1;
+    return http_accepts(r->req, MOTIONBIN_TYPE);
+}
+
+/* Answers with motion m (segments and words borrowed) as Motion JSON or,
+ * when binary, motionbin; the blob is kept in the cache under key (NULL:
+ * not kept) and under its content address, so the next identical request
+ * is served without building it again. */
+static void reply_motion(struct route_args *r, const struct cache_key *key, const struct motion *m,
+                         const struct api_avatar *aa, const json_t *segments, const json_t *words,
+                         int binary)
+{
+    void *data = NULL;
+    size_t len = 0;
+    struct blob *b = NULL;
+    struct cache_key named;
+    int rc = binary ? motionbin_write(m, &aa->avatar.skel, aa->avatar.id, segments, words,
+                                      (unsigned char **)&data, &len)
+                    : motionjson_write(m, &aa->avatar.skel, aa->avatar.id, segments, words,
+                                       (char **)&data, &len);
+
+    if (rc == 0)
+        rc = blob_new(binary ? MOTIONBIN_TYPE : JSON_TYPE, data, len, BLOB_GZIP_QUICK, &b);
+    if (rc < 0) {
         http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
         return;
     }
-    cache_put(r->api->cache, key, b);
-    r->rep->status = 200;
-    r->rep->content_type = JSON_TYPE;
-    r->rep->blob = b;
+    if (key && cache_put(r->api->cache, key, b) == 0 && answer_key(blob_name(b), &named) == 0)
+        cache_put(r->api->cache, &named, b);
+    reply_answer(r, b);
+}
+
+/* GET /api/v1/answers/{name}: an answer by its content address, for as
+ * long as the cache keeps it. */
+static void get_answer(struct route_args *r)
+{
+    struct cache_key key;
+    struct blob *b = answer_key(r->seg[1], &key) == 0 ? cache_get(r->api->cache, &key) : NULL;
+
+    if (!b) {
+        http_reply_error(r->rep, 404, "unknown_answer",
+                         "no answer has this address now; ask its request again", "name");
+        return;
+    }
+    reply_answer(r, b);
+    r->rep->cache_control = CACHE_IMMUTABLE;
 }
 
 /* Makes and stores the motion of sign s on avatar aa, for a sign or an
@@ -746,59 +894,133 @@ static int make_motion(struct api *api, struct store *st, const struct store_sig
     return rc;
 }
 
-/* The Motion JSON of one sign on one avatar. */
-static json_t *motion_answer(struct api *api, struct store *st, const struct store_sign *s,
-                             const struct api_avatar *aa, int *status)
+/* A sign's motion frozen into one blob: a struct motion whose frames,
+ * morphs, morph names and key frames (not the key states) lie in the blob
+ * after it, so that sentences borrow it while they hold a reference, with
+ * no copy. */
+static int motion_freeze(const struct motion *m, struct blob **out)
+{
+    size_t head = (sizeof(struct motion) + 15) & ~(size_t)15;
+    size_t fb = sizeof(float) * (size_t)m->nframes * (size_t)m->nbones * 3;
+    size_t mb = sizeof(float) * (size_t)m->nframes * (size_t)m->nmorphs;
+    size_t kb = sizeof(int) * (size_t)m->nkeys;
+    size_t nb = sizeof(*m->morph_names) * (size_t)m->nmorphs;
+    unsigned char *p = malloc(head + fb + mb + kb + nb);
+    struct motion *v = (struct motion *)p;
+
+    if (!p)
+        return -ENOMEM;
+    *v = (struct motion){.fps = m->fps, .nbones = m->nbones, .nframes = m->nframes,
+                         .nmorphs = m->nmorphs, .nkeys = m->nkeys};
+    v->frames = (float *)(p + head);
+    v->morphs = (float *)(p + head + fb);
+    v->key_frames = (int *)(p + head + fb + mb);
+    v->morph_names = (void *)(p + head + fb + mb + kb);
+    memcpy(v->frames, m->frames, fb);
+    if (mb)
+        memcpy(v->morphs, m->morphs, mb);
+    if (kb)
+        memcpy(v->key_frames, m->key_frames, kb);
+    if (nb)
+        memcpy(v->morph_names, m->morph_names, nb);
+    return blob_new("application/octet-stream", p, head + fb + mb + kb + nb, 0, out);
+}
+
+/* The motion in a blob from motion_freeze, valid while the blob is. */
+static const struct motion *motion_thawed(const struct blob *b)
+{
+    size_t len;
+
+    return blob_bytes(b, 0, &len);
+}
+
+/* The motion of sign s on avatar aa, kept in memory after its first read
+ * (or synthesis): *out is a new reference (the caller's) to a blob of
+ * motion_freeze. Returns 0 or a negative errno (-ENOENT: none yet). */
+static int kept_motion(struct api *api, struct store *st, const struct store_sign *s,
+                       const struct api_avatar *aa, struct blob **out)
+{
+    struct cache_keyer k;
+    struct cache_key key;
+    struct motion m;
+    int keyed, rc;
+
+    cache_key_begin(&k);
+    cache_key_str(&k, "motion");
+    cache_key_int(&k, s->id);
+    cache_key_int(&k, s->revision);
+    keyed = cache_key_end(&k, &key) == 0;
+    if (keyed && (*out = cache_get(aa->kept, &key)))
+        return 0;
+    rc = store_motion_get(st, s->id, aa->avatar.id, &m);
+    if (rc == -ENOENT)
+        rc = make_motion(api, st, s, aa, &m);
+    if (rc < 0)
+        return rc;
+    rc = motion_freeze(&m, out);
+    motion_free(&m);
+    if (rc == 0 && keyed)
+        cache_put(aa->kept, &key, *out);
+    return rc;
+}
+
+/* Answers with the motion of one sign on one avatar, kept under key. */
+static void motion_answer(struct route_args *r, struct store *st, const struct store_sign *s,
+                          const struct api_avatar *aa, const struct cache_key *key, int binary)
 {
     struct motion m;
-    json_t *seg, *o = NULL;
+    json_t *seg;
     int rc = store_motion_get(st, s->id, aa->avatar.id, &m);
 
     if (rc == -ENOENT)
-        rc = make_motion(api, st, s, aa, &m);
+        rc = make_motion(r->api, st, s, aa, &m);
+    if (rc == -ENOENT) {
+        http_reply_error(r->rep, 404, "no_motion", "this sign has no motion for this avatar yet",
+                         "avatar");
+        return;
+    }
     if (rc < 0) {
-        *status = rc == -ENOENT ? 404 : 503;
-        return NULL;
+        http_reply_error(r->rep, 503, "unavailable", "the motion cannot be read", NULL);
+        return;
     }
     seg = json_pack("[o]", motion_segment(&m, strcmp(s->kind, "posture") == 0 ? "posture" : "sign",
                                           s->id, s->gloss, 0));
-    if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
-        o = NULL;
+    if (seg)
+        reply_motion(r, key, &m, aa, seg, NULL, binary);
+    else
+        http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
+    json_decref(seg);
     motion_free(&m);
-    *status = o ? 200 : 500;
-    return o;
 }
 
 static void get_motion(struct route_args *r)
 {
     const char *av_id = http_query(r->req, "avatar");
     const struct api_avatar *aa = find_avatar(r->api, av_id ? av_id : "default");
-    struct store *st = conn(r->api);
+    struct store *st;
     struct store_sign s;
-    char key[128];
-    json_t *o;
-    int status;
+    struct cache_keyer k;
+    struct cache_key key;
+    struct blob *b;
+    int keyed, binary = wants_binary(r);
 
     if (!aa) {
         http_reply_error(r->rep, 400, "unknown_avatar", "no avatar has this id", "avatar");
         return;
     }
+    /* The cache first: a cached motion costs no database read. */
+    key_begin(&k, r->api, "motion", aa);
+    cache_key_str(&k, r->seg[1]);
+    cache_key_int(&k, binary);
+    keyed = cache_key_end(&k, &key) == 0;
+    if (keyed && (b = cache_get(r->api->cache, &key))) {
+        reply_answer(r, b);
+        return;
+    }
+    st = conn(r->api);
     if (load_sign(r, st, &s) < 0)
         return;
-    snprintf(key, sizeof(key), "motion/%lld/%d/%s/%d", (long long)s.id, s.revision, aa->avatar.id,
-             aa->avatar.revision);
-    r->rep->blob = cache_get(r->api->cache, key);
-    if (r->rep->blob) {
-        r->rep->status = 200;
-        r->rep->content_type = JSON_TYPE;
-    } else if ((o = motion_answer(r->api, st, &s, aa, &status))) {
-        reply_cached_json(r, key, o);
-    } else if (status == 404) {
-        http_reply_error(r->rep, 404, "no_motion", "this sign has no motion for this avatar yet",
-                         "avatar");
-    } else {
-        http_reply_error(r->rep, status, "unavailable", "the motion cannot be read", NULL);
-    }
+    motion_answer(r, st, &s, aa, keyed ? &key : NULL, binary);
     store_sign_clear(&s);
 }
 
@@ -869,28 +1091,19 @@ struct seq_req {
     struct store *st;
     const struct api_avatar *aa;
     struct seq_opts opts;
+    int binary;
     struct sentence sen;
     struct seq_part parts[SEQUENCE_MAX_PARTS];
-    struct motion motions[SEQUENCE_MAX_PARTS];
+    struct blob *motions[SEQUENCE_MAX_PARTS]; /* kept motions (motion_thawed) */
     int motion_of[SEQUENCE_MAX_PARTS]; /* index into motions of each part */
     int nmotions;
-    char key[4096];                    /* the cache key: what the answer depends on */
-    size_t keylen;
 };
 
 static void seq_free(struct seq_req *q)
 {
     sentence_clear(&q->sen);
     for (int i = 0; i < q->nmotions; i++)
-        motion_free(&q->motions[i]);
-}
-
-static void key_add(struct seq_req *q, const char *fmt, long long a, int b)
-{
-    int n = snprintf(q->key + q->keylen, sizeof(q->key) - q->keylen, fmt, a, b);
-
-    if (n > 0 && q->keylen + (size_t)n < sizeof(q->key))
-        q->keylen += (size_t)n;
+        blob_unref(q->motions[i]);
 }
 
 /* Answers the error the sentence was refused with; returns rc. */
@@ -903,8 +1116,7 @@ static int seq_refused(struct route_args *r, struct seq_req *q, int rc)
 }
 
 /* The resolved signs as parts, each sign's motion shared by its repeats.
- * The motions are loaded later, and only when the answer is not in the
- * cache (see seq_motions). */
+ * The motions are found later (see seq_motions). */
 static void seq_parts(struct seq_req *q)
 {
     for (int i = 0; i < q->sen.nsigns; i++) {
@@ -916,23 +1128,20 @@ static void seq_parts(struct seq_req *q)
         q->motion_of[i] = m < i ? q->motion_of[m] : q->nmotions++;
         q->parts[i] = (struct seq_part){.sign = s->id, .gloss = s->gloss, .word = q->sen.word[i],
                                         .kind = q->sen.letter[i] ? "letter" : s->kind};
-        key_add(q, "%lld:%d,", (long long)s->id, s->revision);
     }
 }
 
-/* Loads (or makes) the motion of every distinct sign of the sentence. */
+/* Finds (or reads, or makes) the motion of every distinct sign of the
+ * sentence. */
 static int seq_motions(struct route_args *r, struct seq_req *q)
 {
     for (int i = 0, next = 0; i < q->sen.nsigns; i++) {
-        struct motion *mo = &q->motions[q->motion_of[i]];
         int rc;
 
         if (q->motion_of[i] < next)
             continue; /* a sign met before */
         next++;
-        rc = store_motion_get(q->st, q->sen.signs[i].id, q->aa->avatar.id, mo);
-        if (rc == -ENOENT)
-            rc = make_motion(q->api, q->st, &q->sen.signs[i], q->aa, mo);
+        rc = kept_motion(q->api, q->st, &q->sen.signs[i], q->aa, &q->motions[q->motion_of[i]]);
         if (rc < 0) {
             http_reply_error(r->rep, 503, "no_motion", "a sign of the sentence has no motion now",
                              NULL);
@@ -942,9 +1151,17 @@ static int seq_motions(struct route_args *r, struct seq_req *q)
     return 0;
 }
 
+/* What a sentence request asks besides its signs, checked before the
+ * dictionary is read. */
+struct seq_ask {
+    const struct api_avatar *aa;
+    struct seq_opts opts;
+    int binary; /* the answer as motionbin */
+};
+
 /* The options shared by GET (query string) and POST (body): fps, speed,
- * hand, transition, avatar. get(name) returns the value as text or NULL. */
-static int seq_options(struct route_args *r, struct seq_req *q, const char *fps, const char *speed,
+ * hand, transition, avatar, each as text or NULL, checked into q. */
+static int seq_options(struct route_args *r, struct seq_ask *q, const char *fps, const char *speed,
                        const char *hand, const char *mode, const char *avatar)
 {
     long long f = MOTION_FPS;
@@ -962,38 +1179,56 @@ static int seq_options(struct route_args *r, struct seq_req *q, const char *fps,
         return bad_input(r, "hand", "the dominant hand: right or left");
     if (mode && strcmp(mode, "linear") != 0 && strcmp(mode, "smooth") != 0)
         return bad_input(r, "transition", "linear (formula 4) or smooth (minimum jerk)");
-    q->opts = (struct seq_opts){.mode = mode && mode[0] == 's' ? TRANSITION_SMOOTH : TRANSITION_LINEAR,
+    q->opts = (struct seq_opts){.memo = &q->aa->memo, .mode = mode && mode[0] == 's' ? TRANSITION_SMOOTH : TRANSITION_LINEAR,
                                 .koef = r->api->koef, .fps = (int)f, .speed = (float)sp,
                                 .left_handed = hand && hand[0] == 'l'};
-    q->keylen = (size_t)snprintf(q->key, sizeof(q->key), "seq/%s:%d/%d/%d/%g/%d/%g/",
-                                 q->aa->avatar.id, q->aa->avatar.revision, q->opts.mode, q->opts.fps,
-                                 (double)q->opts.speed, q->opts.left_handed, (double)q->opts.koef);
+    q->binary = wants_binary(r);
     return 0;
 }
 
-/* Builds (or finds in the cache) the answer for a resolved sentence. */
-static void seq_answer(struct route_args *r, struct seq_req *q)
+/* The cache key of a sentence: its checked options (so that "speed=1" and
+ * no speed are one answer) and what it is made of, `kind` ("list" for
+ * GET's signs, "array" for POST's, "text") and `value` as sent, whole. */
+static int seq_key(struct route_args *r, const struct seq_ask *q, const char *kind,
+                   const char *value, struct cache_key *out)
+{
+    struct cache_keyer k;
+
+    key_begin(&k, r->api, "sequence", q->aa);
+    cache_key_int(&k, q->opts.mode);
+    cache_key_int(&k, q->opts.fps);
+    cache_key_bytes(&k, &q->opts.speed, sizeof(q->opts.speed));
+    cache_key_bytes(&k, &q->opts.koef, sizeof(q->opts.koef));
+    cache_key_int(&k, q->opts.left_handed);
+    cache_key_int(&k, q->binary);
+    cache_key_str(&k, kind);
+    cache_key_str(&k, value);
+    return cache_key_end(&k, out);
+}
+
+/* Answers from the cache when it holds the sentence's answer. */
+static int seq_cached(struct route_args *r, const struct cache_key *key)
+{
+    struct blob *b = cache_get(r->api->cache, key);
+
+    if (b)
+        reply_answer(r, b);
+    return b != NULL;
+}
+
+/* Builds the answer for a resolved sentence and keeps it under key (NULL:
+ * not kept). */
+static void seq_answer(struct route_args *r, struct seq_req *q, const struct cache_key *key)
 {
     struct store_sign posture;
-    struct motion pm, out;
+    struct motion out;
+    struct blob *pm = NULL;
     struct seq_part pp;
-    json_t *segments = NULL, *o = NULL;
+    json_t *segments = NULL;
     int64_t pid;
     int rc;
 
     seq_parts(q);
-    if (q->sen.words) {
-        char *w = json_dumps(q->sen.words, JSON_COMPACT);
-
-        snprintf(q->key + q->keylen, sizeof(q->key) - q->keylen, "%s", w ? w : "");
-        free(w);
-    }
-    r->rep->blob = cache_get(r->api->cache, q->key);
-    if (r->rep->blob) {
-        r->rep->status = 200;
-        r->rep->content_type = JSON_TYPE;
-        return;
-    }
     if (seq_motions(r, q) < 0)
         return;
     rc = store_posture_id(q->st, &pid);
@@ -1003,31 +1238,28 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
         http_reply_error(r->rep, 503, "unavailable", "the neutral posture cannot be read", NULL);
         return;
     }
-    rc = store_motion_get(q->st, pid, q->aa->avatar.id, &pm);
-    if (rc == -ENOENT)
-        rc = make_motion(r->api, q->st, &posture, q->aa, &pm);
+    rc = kept_motion(r->api, q->st, &posture, q->aa, &pm);
     for (int i = 0; i < q->sen.nsigns; i++)
-        q->parts[i].m = &q->motions[q->motion_of[i]];
-    pp = (struct seq_part){.m = &pm, .sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
-    if (rc == 0)
+        q->parts[i].m = motion_thawed(q->motions[q->motion_of[i]]);
+    pp = (struct seq_part){.sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
+    if (rc == 0) {
+        pp.m = motion_thawed(pm);
         rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
                             &out, &segments);
-    if (rc == 0) {
-        rc = motion_to_json(&out, &q->aa->avatar.skel, q->aa->avatar.id, segments, &o);
-        motion_free(&out);
     }
-    if (rc == 0 && q->sen.words)
-        json_object_set(o, "words", q->sen.words);
-    if (pm.frames)
-        motion_free(&pm);
+    if (rc == 0) {
+        reply_motion(r, key, &out, q->aa, segments, q->sen.words, q->binary);
+        motion_free(&out);
+        json_decref(segments);
+    }
+    blob_unref(pm);
     store_sign_clear(&posture);
     if (rc < 0)
         http_reply_error(r->rep, 500, "internal", "the sentence could not be built", NULL);
-    else
-        reply_cached_json(r, q->key, o);
 }
 
-static struct seq_req *seq_new(struct route_args *r)
+/* A sentence to resolve with what ask says (large: made only on a miss). */
+static struct seq_req *seq_new(struct route_args *r, const struct seq_ask *ask)
 {
     struct seq_req *q = calloc(1, sizeof(*q));
 
@@ -1036,6 +1268,9 @@ static struct seq_req *seq_new(struct route_args *r)
         return NULL;
     }
     q->api = r->api;
+    q->aa = ask->aa;
+    q->opts = ask->opts;
+    q->binary = ask->binary;
     q->st = conn(r->api);
     if (!q->st) {
         free(q);
@@ -1051,14 +1286,14 @@ static struct seq_req *seq_new(struct route_args *r)
 static void get_sequence(struct route_args *r)
 {
     const char *list = http_query(r->req, "signs"), *text = http_query(r->req, "text");
-    struct seq_req *q = seq_new(r);
+    struct seq_req *q;
+    struct seq_ask ask;
+    struct cache_key key;
     char buf[4096], *save = NULL;
     size_t i = 0;
-    int rc;
+    int rc, keyed;
 
-    if (!q)
-        return;
-    rc = seq_options(r, q, http_query(r->req, "fps"), http_query(r->req, "speed"),
+    rc = seq_options(r, &ask, http_query(r->req, "fps"), http_query(r->req, "speed"),
                      http_query(r->req, "hand"), http_query(r->req, "transition"),
                      http_query(r->req, "avatar"));
     if (rc == 0 && !list == !text)
@@ -1066,17 +1301,20 @@ static void get_sequence(struct route_args *r)
     else if (rc == 0 && text && strlen(text) > SEQ_MAX_TEXT) {
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
-    } else if (rc == 0 && text) {
-        rc = seq_refused(r, q, sentence_text(&q->sen, text));
-        list = NULL;
-    } else if (rc == 0 && !*list) {
+    } else if (rc == 0 && list && !*list) {
         rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses");
-    }
-    if (rc == 0 && list && strlen(list) >= sizeof(buf)) {
+    } else if (rc == 0 && list && strlen(list) >= sizeof(buf)) {
         http_reply_error(r->rep, 413, "too_large", "the list of signs is too long", "signs");
         rc = -E2BIG;
     }
-    if (rc == 0 && list)
+    if (rc < 0)
+        return;
+    keyed = seq_key(r, &ask, list ? "list" : "text", list ? list : text, &key) == 0;
+    if ((keyed && seq_cached(r, &key)) || !(q = seq_new(r, &ask)))
+        return;
+    if (text)
+        rc = seq_refused(r, q, sentence_text(&q->sen, text));
+    else
         snprintf(buf, sizeof(buf), "%s", list);
     for (char *t = rc == 0 && list ? strtok_r(buf, ",", &save) : NULL; t && rc == 0;
          t = strtok_r(NULL, ",", &save), i++) {
@@ -1093,7 +1331,7 @@ static void get_sequence(struct route_args *r)
         json_decref(v);
     }
     if (rc == 0)
-        seq_answer(r, q);
+        seq_answer(r, q, keyed ? &key : NULL);
     seq_free(q);
     free(q);
 }
@@ -1111,27 +1349,28 @@ static const char *opt_string(const json_t *body, const char *key)
 static void post_sequence(struct route_args *r)
 {
     static const char *const known[] = {"signs", "text", "fps", "speed", "hand", "transition", "avatar"};
-    struct seq_req *q;
+    struct seq_req *q = NULL;
+    struct seq_ask ask;
+    struct cache_key key;
     size_t len, i;
-    const char *text = http_body(r->req, &len), *key;
+    const char *text = http_body(r->req, &len), *name;
     json_error_t jerr;
     json_t *body = json_loadb(text ? text : "", len, JSON_REJECT_DUPLICATES, &jerr), *signs, *v;
-    char fps[16] = "", speed[32] = "";
-    int rc = 0;
+    char fps[16] = "", speed[32] = "", *array = NULL;
+    int rc = 0, keyed;
 
     if (!json_is_object(body)) {
         json_decref(body);
         http_reply_error(r->rep, 400, "invalid_json", "the body must be a JSON object", NULL);
         return;
     }
-    q = seq_new(r);
-    json_object_foreach(body, key, v) {
+    json_object_foreach(body, name, v) {
         size_t k = 0;
 
-        while (k < sizeof(known) / sizeof(known[0]) && strcmp(known[k], key) != 0)
+        while (k < sizeof(known) / sizeof(known[0]) && strcmp(known[k], name) != 0)
             k++;
         if (rc == 0 && k == sizeof(known) / sizeof(known[0]))
-            rc = bad_input(r, key, "unknown field");
+            rc = bad_input(r, name, "unknown field");
     }
     if ((v = json_object_get(body, "fps")) && json_is_integer(v))
         snprintf(fps, sizeof(fps), "%lld", (long long)json_integer_value(v));
@@ -1141,38 +1380,45 @@ static void post_sequence(struct route_args *r)
         snprintf(speed, sizeof(speed), "%.17g", json_number_value(v));
     else if (v)
         snprintf(speed, sizeof(speed), "x");
-    if (rc == 0 && q)
-        rc = seq_options(r, q, fps[0] ? fps : NULL, speed[0] ? speed : NULL,
+    if (rc == 0)
+        rc = seq_options(r, &ask, fps[0] ? fps : NULL, speed[0] ? speed : NULL,
                          opt_string(body, "hand"), opt_string(body, "transition"),
                          opt_string(body, "avatar"));
     signs = json_object_get(body, "signs");
     text = json_string_value(json_object_get(body, "text"));
-    if (rc == 0 && q && !!signs == !!json_object_get(body, "text"))
+    if (rc == 0 && !!signs == !!json_object_get(body, "text"))
         rc = bad_input(r, "signs", "give either signs or text");
-    else if (rc == 0 && q && signs && (!json_is_array(signs) || json_array_size(signs) == 0))
+    else if (rc == 0 && signs && (!json_is_array(signs) || json_array_size(signs) == 0))
         rc = bad_input(r, "signs", "a non-empty array of sign ids, words or glosses");
-    else if (rc == 0 && q && signs && json_array_size(signs) > SEQ_MAX_SIGNS) {
+    else if (rc == 0 && signs && json_array_size(signs) > SEQ_MAX_SIGNS) {
         http_reply_error(r->rep, 413, "too_large", "at most 100 signs in a sequence", "signs");
         rc = -E2BIG;
-    } else if (rc == 0 && q && !signs && !text) {
+    } else if (rc == 0 && !signs && !text) {
         rc = bad_input(r, "text", "a string of Ukrainian text");
-    } else if (rc == 0 && q && !signs && strlen(text) > SEQ_MAX_TEXT) {
+    } else if (rc == 0 && !signs && strlen(text) > SEQ_MAX_TEXT) {
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
     }
+    /* The array compact, so that spacing in the body does not matter. */
+    if (rc == 0 && signs && !(array = json_dumps(signs, JSON_COMPACT)))
+        rc = -ENOMEM;
+    keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : "text", signs ? array : text, &key) == 0;
+    free(array);
+    if (rc < 0 || (keyed && seq_cached(r, &key)) || !(q = seq_new(r, &ask))) {
+        json_decref(body);
+        return;
+    }
     json_array_foreach(signs, i, v) {
-        if (rc < 0 || !q)
+        if (rc < 0)
             break;
         rc = seq_refused(r, q, sentence_sign(&q->sen, v, i));
     }
-    if (rc == 0 && q && !signs)
+    if (rc == 0 && !signs)
         rc = seq_refused(r, q, sentence_text(&q->sen, text));
-    if (rc == 0 && q)
-        seq_answer(r, q);
-    if (q) {
-        seq_free(q);
-        free(q);
-    }
+    if (rc == 0)
+        seq_answer(r, q, keyed ? &key : NULL);
+    seq_free(q);
+    free(q);
     json_decref(body);
 }
 
@@ -1200,6 +1446,7 @@ static const struct route routes[] = {
     {"POST", 1, {"synthesize"}, post_synthesize},
     {"GET", 1, {"sequence"}, get_sequence},
     {"POST", 1, {"sequence"}, post_sequence},
+    {"GET", 2, {"answers", "*"}, get_answer},
 };
 
 static int matches(const struct route *rt, const struct route_args *r)

@@ -79,6 +79,22 @@ static int add_segment(struct sentence *st, const struct seq_part *p, int start,
     return seg && json_array_append_new(st->segments, seg) == 0 ? 0 : -ENOMEM;
 }
 
+/* transition_plan, or the plan the memo kept of the same two poses. */
+static int plan(const struct collide_body *cb, const struct skel *s, const float *from,
+                const float *to, const struct seq_opts *o, float **frames, int *n, int *via)
+{
+    struct seq_plan_key k = {.from = from, .to = to, .nchan = s->n * 3, .koef = o->koef,
+                             .mode = o->mode};
+    int rc;
+
+    if (o->memo && o->memo->get(o->memo->ctx, &k, frames, n, via) == 0)
+        return 0;
+    rc = transition_plan(cb, s, from, to, o->koef, o->mode, frames, n, via);
+    if (rc == 0 && o->memo)
+        o->memo->put(o->memo->ctx, &k, *frames, *n, *via);
+    return rc;
+}
+
 /* The transition from the last frame to `to` (angles, morph weights). */
 static int add_transition(struct sentence *st, const struct collide_body *cb, const struct skel *s,
                           const float *to, const float *to_morphs, const struct seq_opts *o)
@@ -87,7 +103,7 @@ static int add_transition(struct sentence *st, const struct collide_body *cb, co
     const float *from_m = &st->morphs[(size_t)(st->nframes - 1) * (size_t)st->nmorphs];
     float *frames = NULL, *weights = NULL, zero[MOTION_MAX_MORPHS] = {0};
     int n = 0, via = 0, start = st->nframes;
-    int rc = transition_plan(cb, s, from, to, o->koef, o->mode, &frames, &n, &via);
+    int rc = plan(cb, s, from, to, o, &frames, &n, &via);
 
     if (rc == 0 && n > 0) {
         /* The face follows the same timing as the arms over the whole span. */

@@ -37,7 +37,27 @@ struct seq_part {
     int word;               /* index of the word of the text it renders, or -1 */
 };
 
+/* A transition to plan: between the last frame `from` and the first frame
+ * `to` (nchan angles each), with the sentence's koef and mode. */
+struct seq_plan_key {
+    const float *from, *to;
+    int nchan;
+    float koef;
+    int mode;
+};
+
+/* Where planned transitions are kept between sentences, so that a pair of
+ * poses planned once is not planned again. get returns 0 with a copy of
+ * the plan (*frames malloc'd, the caller's; as transition_plan gives it)
+ * or -ENOENT; put keeps a copy of a plan (or, out of room, does not). */
+struct seq_memo {
+    void *ctx;
+    int (*get)(void *ctx, const struct seq_plan_key *k, float **frames, int *nframes, int *via);
+    void (*put)(void *ctx, const struct seq_plan_key *k, const float *frames, int nframes, int via);
+};
+
 struct seq_opts {
+    const struct seq_memo *memo; /* NULL: every transition planned */
     int mode;        /* enum transition_mode */
     float koef;      /* frames per metre */
     int fps;         /* of the answer, 10..60 */

@@ -23,16 +23,17 @@ struct blob {
     size_t gz_len;
     char etag[ETAG_LEN];
     char etag_gz[ETAG_LEN];
+    char name[ETAG_HEX + 1];
     char type[]; /* content type */
 };
 
-/* Writes the quoted strong ETag of data into etag and its gzip twin into
- * etag_gz. Returns 0 or -ENOMEM. */
-static int etag_make(const void *data, size_t len, char etag[ETAG_LEN], char etag_gz[ETAG_LEN])
+/* Writes the hex digits of data's digest into digits, its quoted strong
+ * ETag into etag and its gzip twin into etag_gz. Returns 0 or -ENOMEM. */
+static int etag_make(const void *data, size_t len, char digits[ETAG_HEX + 1], char etag[ETAG_LEN],
+                     char etag_gz[ETAG_LEN])
 {
     static const char hex[] = "0123456789abcdef";
     unsigned char md[EVP_MAX_MD_SIZE];
-    char digits[ETAG_HEX + 1];
 
     if (!EVP_Digest(data, len, md, NULL, EVP_sha256(), NULL))
         return -ENOMEM;
@@ -99,7 +100,7 @@ int blob_new(const char *content_type, void *data, size_t len, int gzip, struct 
     b->data = data;
     b->len = len;
     atomic_init(&b->refs, 1);
-    rc = etag_make(data, len, b->etag, b->etag_gz);
+    rc = etag_make(data, len, b->name, b->etag, b->etag_gz);
     if (rc < 0)
         goto fail;
     rc = gzip ? gzip_make(data, len, gzip, &b->gz, &b->gz_len) : 0;
@@ -145,6 +146,11 @@ const char *blob_type(const struct blob *b)
 const char *blob_etag(const struct blob *b, int gz)
 {
     return gz ? b->etag_gz : b->etag;
+}
+
+const char *blob_name(const struct blob *b)
+{
+    return b->name;
 }
 
 const void *blob_bytes(const struct blob *b, int gz, size_t *len)

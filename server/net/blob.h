@@ -12,7 +12,7 @@ struct blob;
 /* Gzip levels for blob_new: the best for bodies that live long (the
  * GLB, the avatar), a quicker one for answers cached on first request. */
 #define BLOB_GZIP_BEST 9
-#define BLOB_GZIP_QUICK 6
+#define BLOB_GZIP_QUICK 3
 
 /* Creates a blob from `data`, taking ownership of it (freed with free()).
  * `gzip` is the level (1..9) of a gzip form kept beside it, 0 for none. On
@@ -26,6 +26,9 @@ size_t blob_gzip_size(const struct blob *b); /* 0 without gzip */
 const char *blob_type(const struct blob *b);
 /* The quoted ETag of the identity form (gz 0) or of the gzip form (gz 1). */
 const char *blob_etag(const struct blob *b, int gz);
+/* The identity form's content address: 32 hex digits of its SHA-256, the
+ * same for the same bytes in every run. */
+const char *blob_name(const struct blob *b);
 /* The bytes of the identity form (gz 0) or of the gzip form (gz 1, which
  * must exist); owned by the blob. */
 const void *blob_bytes(const struct blob *b, int gz, size_t *len);

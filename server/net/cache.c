@@ -5,10 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <openssl/evp.h>
+
 #define CACHE_BUCKETS 1024
 
 struct entry {
-    char *key;
+    struct cache_key key;
     struct blob *blob;
     size_t bytes;
     struct entry *next_in_bucket;
@@ -23,13 +25,74 @@ struct cache {
     struct cache_stats stats;
 };
 
-/* FNV-1a: short keys, no adversary choosing them beyond sign ids. */
-static size_t bucket_of(const char *key)
-{
-    uint64_t h = 1469598103934665603ull;
+/* SHA-256 fetched once: an implicit fetch on every key would take the
+ * provider store's lock on every request. */
+static pthread_once_t sha256_once = PTHREAD_ONCE_INIT;
+static EVP_MD *sha256;
 
-    for (const unsigned char *p = (const unsigned char *)key; *p; p++)
-        h = (h ^ *p) * 1099511628211ull;
+static void sha256_fetch(void)
+{
+    sha256 = EVP_MD_fetch(NULL, "SHA256", NULL);
+}
+
+int cache_key_begin(struct cache_keyer *k)
+{
+    pthread_once(&sha256_once, sha256_fetch);
+    k->failed = 0;
+    k->md = EVP_MD_CTX_new();
+    if (!k->md || !EVP_DigestInit_ex(k->md, sha256 ? sha256 : EVP_sha256(), NULL))
+        k->failed = 1;
+    return k->failed ? -ENOMEM : 0;
+}
+
+/* Adds n as 8 bytes, little-endian. */
+static void add_length(struct cache_keyer *k, uint64_t n)
+{
+    unsigned char le[8];
+
+    for (int i = 0; i < 8; i++)
+        le[i] = (unsigned char)(n >> (8 * i));
+    if (!k->failed && !EVP_DigestUpdate(k->md, le, sizeof le))
+        k->failed = 1;
+}
+
+void cache_key_bytes(struct cache_keyer *k, const void *data, size_t len)
+{
+    add_length(k, len);
+    if (!k->failed && !EVP_DigestUpdate(k->md, data, len))
+        k->failed = 1;
+}
+
+void cache_key_str(struct cache_keyer *k, const char *s)
+{
+    if (s)
+        cache_key_bytes(k, s, strlen(s));
+    else
+        add_length(k, UINT64_MAX); /* a length no string has */
+}
+
+void cache_key_int(struct cache_keyer *k, long long v)
+{
+    cache_key_bytes(k, &v, sizeof v);
+}
+
+int cache_key_end(struct cache_keyer *k, struct cache_key *out)
+{
+    unsigned int n = 0;
+
+    if (!k->failed && (!EVP_DigestFinal_ex(k->md, out->b, &n) || n != CACHE_KEY_BYTES))
+        k->failed = 1;
+    EVP_MD_CTX_free(k->md);
+    k->md = NULL;
+    return k->failed ? -ENOMEM : 0;
+}
+
+/* The key is a digest already: its first bytes are as good as any hash. */
+static size_t bucket_of(const struct cache_key *key)
+{
+    uint64_t h;
+
+    memcpy(&h, key->b, sizeof h);
     return (size_t)(h % CACHE_BUCKETS);
 }
 
@@ -72,11 +135,11 @@ static void lru_push(struct cache *c, struct entry *e)
         c->oldest = e;
 }
 
-static struct entry **find(struct cache *c, const char *key)
+static struct entry **find(struct cache *c, const struct cache_key *key)
 {
     struct entry **p = &c->buckets[bucket_of(key)];
 
-    while (*p && strcmp((*p)->key, key) != 0)
+    while (*p && memcmp((*p)->key.b, key->b, CACHE_KEY_BYTES) != 0)
         p = &(*p)->next_in_bucket;
     return p;
 }
@@ -91,11 +154,10 @@ static void drop(struct cache *c, struct entry **slot)
     c->stats.entries--;
     c->stats.bytes -= e->bytes;
     blob_unref(e->blob);
-    free(e->key);
     free(e);
 }
 
-struct blob *cache_get(struct cache *c, const char *key)
+struct blob *cache_get(struct cache *c, const struct cache_key *key)
 {
     struct blob *b = NULL;
     struct entry *e;
@@ -115,18 +177,17 @@ struct blob *cache_get(struct cache *c, const char *key)
     return b;
 }
 
-int cache_put(struct cache *c, const char *key, struct blob *b)
+int cache_put(struct cache *c, const struct cache_key *key, struct blob *b)
 {
-    size_t bytes = blob_size(b) + blob_gzip_size(b) + strlen(key) + sizeof(struct entry);
+    size_t bytes = blob_size(b) + blob_gzip_size(b) + sizeof(struct entry);
     struct entry *e, **slot;
 
     if (bytes > c->max_bytes)
         return 0;
     e = calloc(1, sizeof(*e));
-    if (!e || !(e->key = strdup(key))) {
-        free(e);
+    if (!e)
         return -ENOMEM;
-    }
+    e->key = *key;
     blob_ref(b);
     e->blob = b;
     e->bytes = bytes;
@@ -135,7 +196,7 @@ int cache_put(struct cache *c, const char *key, struct blob *b)
     if (*slot)
         drop(c, slot);
     while (c->oldest && c->stats.bytes + bytes > c->max_bytes) {
-        drop(c, find(c, c->oldest->key));
+        drop(c, find(c, &c->oldest->key));
         c->stats.evictions++;
     }
     e->next_in_bucket = c->buckets[bucket_of(key)];
@@ -159,7 +220,7 @@ void cache_free(struct cache *c)
     if (!c)
         return;
     while (c->oldest)
-        drop(c, find(c, c->oldest->key));
+        drop(c, find(c, &c->oldest->key));
     pthread_mutex_destroy(&c->lock);
     free(c);
 }

@@ -169,7 +169,8 @@ const char *http_body(const struct http_request *req, size_t *len)
 
 /* ---- header parsing --------------------------------------------------- */
 
-/* Whether the parameters in [p, end) of one Accept-Encoding item say q=0. */
+/* Whether the parameters in [p, end) of one Accept or Accept-Encoding item
+ * say q=0. */
 static int quality_zero(const char *p, const char *end)
 {
     for (; p < end; p++) {
@@ -179,20 +180,34 @@ static int quality_zero(const char *p, const char *end)
     return 0;
 }
 
+/* Whether the first item of a comma-separated header value (Accept,
+ * Accept-Encoding) that is `name`, or "*" when star, has q > 0. */
+static int list_allows(const char *list, const char *name, int star)
+{
+    size_t nlen = strlen(name);
+
+    while (list && *list) {
+        list += strspn(list, " \t,");
+        size_t n = strcspn(list, " \t;,");
+        const char *end = list + strcspn(list, ",");
+        int named = (n == nlen && strncasecmp(list, name, n) == 0) || (star && n == 1 && *list == '*');
+
+        if (named)
+            return !quality_zero(list + n, end);
+        list = end;
+    }
+    return 0;
+}
+
 /* Whether an Accept-Encoding value allows gzip ("gzip" or "*", q > 0). */
 static int accepts_gzip(const char *ae)
 {
-    while (ae && *ae) {
-        ae += strspn(ae, " \t,");
-        size_t n = strcspn(ae, " \t;,");
-        const char *end = ae + strcspn(ae, ",");
-        int named = (n == 4 && strncasecmp(ae, "gzip", 4) == 0) || (n == 1 && *ae == '*');
+    return list_allows(ae, "gzip", 1);
+}
 
-        if (named)
-            return !quality_zero(ae + n, end);
-        ae = end;
-    }
-    return 0;
+int http_accepts(const struct http_request *req, const char *type)
+{
+    return list_allows(http_header(req, MHD_HTTP_HEADER_ACCEPT), type, 0);
 }
 
 /* Whether an If-None-Match value is "*" or lists etag; W/ is ignored, as
@@ -230,7 +245,8 @@ static int declared_too_large(struct MHD_Connection *conn, size_t max)
 static int compressible(const char *type)
 {
     static const char *const kinds[] = {"text/", "application/json", "image/svg+xml",
-                                        "model/gltf", "application/wasm"};
+                                        "model/gltf", "application/wasm",
+                                        "application/vnd.zhest."};
 
     for (size_t i = 0; i < sizeof kinds / sizeof *kinds; i++)
         if (strncmp(type, kinds[i], strlen(kinds[i])) == 0)
@@ -323,14 +339,20 @@ static int add_headers(struct MHD_Response *r, const struct http_request *req,
     ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL,
                                   rep->cache_control ? rep->cache_control : "no-cache") == MHD_YES;
     ok &= MHD_add_response_header(r, "X-Content-Type-Options", "nosniff") == MHD_YES;
-    if (compressible(blob_type(b)))
-        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_VARY, "Accept-Encoding") == MHD_YES;
+    if (compressible(blob_type(b)) || rep->negotiated)
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_VARY,
+                                      !rep->negotiated ? "Accept-Encoding"
+                                      : compressible(blob_type(b)) ? "Accept, Accept-Encoding"
+                                                                   : "Accept") == MHD_YES;
     if (gz)
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_ENCODING, "gzip") == MHD_YES;
     if (rep->cors && safe) /* writes carry no CORS grant */
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_ACCESS_CONTROL_ALLOW_ORIGIN, "*") == MHD_YES;
     if (rep->location[0])
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_LOCATION, rep->location) == MHD_YES;
+    if (rep->content_location[0])
+        ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_LOCATION, rep->content_location) ==
+              MHD_YES;
     if (rep->allow)
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_ALLOW, rep->allow) == MHD_YES;
     return ok ? 0 : -ENOMEM;

@@ -38,8 +38,10 @@ struct http_reply {
     struct blob *blob;
     const char *cache_control; /* static string; NULL: "no-cache" */
     char location[256];        /* Location header when not empty */
+    char content_location[64]; /* Content-Location header when not empty */
     const char *allow;         /* Allow header for 405 */
     int cors;                  /* 1: Access-Control-Allow-Origin: * */
+    int negotiated;            /* 1: the form depends on Accept (Vary) */
 };
 
 typedef void (*http_handler)(void *ctx, const struct http_request *req, struct http_reply *rep);
@@ -50,6 +52,9 @@ const char *http_path(const struct http_request *req);   /* decoded path, no que
 const char *http_query(const struct http_request *req, const char *key); /* NULL if absent */
 const char *http_header(const struct http_request *req, const char *name);
 const char *http_body(const struct http_request *req, size_t *len); /* NUL-terminated */
+/* Whether the request's Accept header names media type `type` (exactly,
+ * case-insensitive, q > 0); wildcards do not count. */
+int http_accepts(const struct http_request *req, const char *type);
 
 /* Fills rep with `json` dumped compactly (JSON_REAL_PRECISION(7)) and status.
  * Steals the reference to json. Returns 0 or -ENOMEM. */

@@ -1,20 +1,30 @@
-// HTTP figures (printed, nothing asserted; run by `make bench`):
+// HTTP figures (printed, nothing asserted; run by `make bench`), every one
+// beside what it is compared with in the same run, and the machine's load
+// before and after (the box is shared: absolute numbers move, ratios less):
 // - the GLB's size, plain and gzip;
-// - requests per second with wrk for a sign's motion (identity, gzip, 304);
-// - a sentence: cached (one URL) against uncached (every request a new
-//   speed, so it is built each time), and nginx serving the same bytes
-//   precompressed with gzip_static, in the same run, with the ratios.
-// wrk and nginx come from `make deps-bench`; a part is skipped without them.
+// - a sign's motion and a cached five-word sentence (gzip), zhestd against
+//   nginx serving the very same gzip bytes with gzip_static;
+// - the sentence's content-addressed URL (immutable) against the same;
+// - uncached ten-word sentences, every request a different text: the JSON
+//   form against the binary one, with the planned transitions kept warm;
+// - with ZHESTD_OLD=path/to/an/older/zhestd, the cached sentence and the
+//   uncached JSON ones on that build too, new / old.
+// Both servers log every request to a file. wrk and nginx come from
+// `make deps-bench`; a part is skipped without them.
 import { execFile, execFileSync, spawn } from 'node:child_process';
-import { mkdtemp, rm, writeFile } from 'node:fs/promises';
+import { chmod, mkdtemp, readFile, rm, writeFile } from 'node:fs/promises';
+import { openSync, closeSync } from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
 import { promisify } from 'node:util';
 import { gunzipSync, gzipSync } from 'node:zlib';
-import { startServer, get } from '../api/lib.mjs';
+import { get, repoRoot, zhestd } from '../api/lib.mjs';
 
-const WRK_SECONDS = 5;
+const WRK_SECONDS = Number(process.env.WRK_SECONDS || 5);
+const WARM_SECONDS = Number(process.env.WARM_SECONDS || 8);
+const VOCABULARY = 30; // dictionary words the uncached texts are drawn from
+const BINARY = 'application/vnd.zhest.motion';
 const run = promisify(execFile);
 
 function has(cmd, args) {
@@ -26,19 +36,21 @@ function has(cmd, args) {
   }
 }
 
-// Runs wrk against url (asynchronously, so that this process keeps reading
-// the daemon's access log: a full pipe would stall the daemon).
-async function wrk(url, { headers = [], script } = {}) {
-  const args = ['-t2', '-c32', `-d${WRK_SECONDS}s`, '--latency'];
+const load = () => os.loadavg().map((x) => x.toFixed(2)).join(' ');
+
+async function wrk(url, { headers = [], script, connections = 32, seconds = WRK_SECONDS } = {}) {
+  const args = ['-t2', `-c${connections}`, `-d${seconds}s`, '--latency'];
   for (const h of headers) args.push('-H', h);
   if (script) args.push('-s', script);
   const { stdout } = await run('wrk', [...args, url], { encoding: 'utf8' });
   const rps = /Requests\/sec:\s+([\d.]+)/.exec(stdout);
   const p99 = /99%\s+([\d.]+\w+)/.exec(stdout);
-  return { rps: rps ? Number(rps[1]) : NaN, p99: p99 ? p99[1] : '?' };
+  const non2xx = /Non-2xx or 3xx responses:\s+(\d+)/.exec(stdout);
+  return { rps: rps ? Number(rps[1]) : NaN, p99: p99 ? p99[1] : '?', bad: non2xx ? Number(non2xx[1]) : 0 };
 }
 
-const fmt = (r) => `${r.rps.toFixed(0)} req/s (p99 ${r.p99})`;
+const fmt = (r) => `${r.rps.toFixed(0)} req/s (p99 ${r.p99}${r.bad ? `, ${r.bad} non-2xx` : ''})`;
+const ratio = (a, b) => (a.rps / b.rps).toFixed(2);
 
 function freePort() {
   return new Promise((resolve) => {
@@ -49,76 +61,152 @@ function freePort() {
   });
 }
 
+async function waitPort(port) {
+  for (let i = 0; i < 600; i++) {
+    const up = await new Promise((r) => net.connect(port, '127.0.0.1')
+      .on('connect', function () { this.end(); r(true); }).on('error', () => r(false)));
+    if (up) return;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`nothing listens on ${port}`);
+}
+
+// zhestd `bin` on a fresh database in dir, its log in a file (as nginx's).
+async function startDaemon(bin, dir) {
+  const port = await freePort();
+  const log = openSync(path.join(dir, 'zhestd.log'), 'w');
+  const child = spawn(bin, ['--port', String(port), '--bind', '127.0.0.1', '--db', path.join(dir, 'zhest.db'),
+    '--web', path.join(repoRoot, 'web'), '--schema', path.join(repoRoot, 'schema'), '--max-conns-per-ip', '512'],
+  { stdio: ['ignore', 'ignore', log] });
+  closeSync(log);
+  await waitPort(port);
+  const exited = new Promise((r) => child.on('exit', r));
+  return { url: `http://127.0.0.1:${port}`, stop: () => { child.kill('SIGTERM'); return exited; } };
+}
+
 // nginx on loopback serving dir with gzip_static; resolves to stop().
 async function startNginx(dir, port) {
   const conf = path.join(dir, 'nginx.conf');
   await writeFile(conf, `worker_processes 2; daemon off; pid ${dir}/nginx.pid; error_log ${dir}/error.log;
 events { worker_connections 1024; }
-http { access_log off; gzip_static on; default_type application/json;
+http { access_log ${dir}/access.log; gzip_static on; default_type application/json;
   server { listen 127.0.0.1:${port}; root ${dir}; location / { etag on; } } }\n`);
   const child = spawn('nginx', ['-c', conf, '-p', dir], { stdio: 'ignore' });
-  for (let i = 0; i < 50; i++) {
-    if (await new Promise((r) => net.connect(port, '127.0.0.1').on('connect', function () { this.end(); r(true); }).on('error', () => r(false)))) break;
-    await new Promise((r) => setTimeout(r, 100));
-  }
+  await waitPort(port);
   return () => new Promise((r) => { child.on('exit', r); child.kill('SIGQUIT'); });
 }
 
-const srv = await startServer({ args: ['--max-conns-per-ip', '512'] });
+// A wrk script asking for a new ten-word text every request.
+async function textScript(dir, words, accept) {
+  const file = path.join(dir, `texts-${accept ? 'bin' : 'json'}.lua`);
+  await writeFile(file, `local words = {${words.map((w) => `"${encodeURIComponent(w)}"`).join(',')}}
+math.randomseed(${Date.now() % 100000})
+request = function()
+  local t = {}
+  for i = 1, 10 do t[i] = words[math.random(#words)] end
+  return wrk.format(nil, "/api/v1/sequence?text=" .. table.concat(t, "%20"))
+end\n`);
+  return file;
+}
+
+const gz = ['Accept-Encoding: gzip'];
+const SENTENCE = `/api/v1/sequence?text=${encodeURIComponent('Дякую мама тато друг привіт')}`;
+
+// The figures of one build; `nginx` (a folder) gets the bytes nginx serves.
+async function measure(bin, tmp, { nginx, label }) {
+  const dir = await mkdtemp(path.join(tmp, `${label}-`));
+  const srv = await startDaemon(bin, dir);
+  const out = {};
+  try {
+    const signs = JSON.parse((await get(`${srv.url}/api/v1/signs?limit=200`)).body).signs;
+    const words = signs.filter((s) => s.kind === 'sign' && !/\s/.test(s.words[0])).map((s) => s.words[0]).slice(0, VOCABULARY);
+    const id = signs.find((s) => s.gloss === 'ДЯКУЮ').id;
+    const motionUrl = `${srv.url}/api/v1/signs/${id}/motion`;
+    const motion = await get(motionUrl);
+    const seq = await get(srv.url + SENTENCE);
+    const seqGz = await get(srv.url + SENTENCE, { 'accept-encoding': 'gzip' });
+    out.sizes = `motion ${motion.body.length} B; sentence ${seq.body.length} B, ${seqGz.body.length} B gzip` +
+      ` (${JSON.parse(seq.body).frames.length} frames)`;
+    if (label === 'new') {
+      const glb = await get(`${srv.url}/api/v1/avatars/default/model.glb`);
+      const glbGz = await get(`${srv.url}/api/v1/avatars/default/model.glb`, { 'accept-encoding': 'gzip' });
+      out.glb = `glb ${glb.body.length} B, ${glbGz.body.length} B gzip (${(glb.body.length / glbGz.body.length).toFixed(1)}x smaller, ` +
+        `${gunzipSync(glbGz.body).equals(glb.body) ? 'same bytes unzipped' : 'DIFFERENT bytes unzipped'})`;
+      const bin = await get(srv.url + SENTENCE, { accept: BINARY, 'accept-encoding': 'gzip' });
+      out.sizes += `; binary ${gunzipSync(bin.body).length} B, ${bin.body.length} B gzip`;
+      out.contentLocation = seq.headers['content-location'];
+    }
+    if (nginx) {
+      const motionGz = await get(motionUrl, { 'accept-encoding': 'gzip' });
+      await writeFile(path.join(nginx, `${label}-motion.json`), motion.body);
+      await writeFile(path.join(nginx, `${label}-motion.json.gz`),
+        motionGz.headers['content-encoding'] === 'gzip' ? motionGz.body : gzipSync(motion.body));
+      await writeFile(path.join(nginx, `${label}-seq.json`), seq.body);
+      await writeFile(path.join(nginx, `${label}-seq.json.gz`), seqGz.body);
+    }
+    out.motion = await wrk(motionUrl, { headers: gz });
+    out.cached = await wrk(srv.url + SENTENCE, { headers: gz });
+    if (out.contentLocation) out.named = await wrk(srv.url + out.contentLocation, { headers: gz });
+    const jsonScript = await textScript(dir, words, false);
+    out.uncachedCold = await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16 });
+    await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16, seconds: WARM_SECONDS });
+    out.uncached = await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16 });
+    if (label === 'new') {
+      const binScript = await textScript(dir, words, true);
+      out.uncachedBinary = await wrk(srv.url, { headers: [...gz, `Accept: ${BINARY}`], script: binScript, connections: 16 });
+    }
+  } finally {
+    await srv.stop();
+  }
+  return out;
+}
+
+if (!has('wrk', ['--version'])) {
+  console.log('wrk: not installed; requests per second skipped (make deps-bench)');
+  process.exit(0);
+}
+console.log(`load average before: ${load()} (${os.cpus().length} CPUs)`);
 const tmp = await mkdtemp(path.join(os.tmpdir(), 'zhest-bench-'));
 try {
-  const glbUrl = `${srv.url}/api/v1/avatars/default/model.glb`;
-  const plain = await get(glbUrl);
-  const gz = await get(glbUrl, { 'accept-encoding': 'gzip' });
-  console.log(`glb_bytes ${plain.body.length}`);
-  console.log(`glb_gzip_bytes ${gz.body.length} (${(plain.body.length / gz.body.length).toFixed(1)}x smaller, ` +
-    `${gunzipSync(gz.body).equals(plain.body) ? 'same bytes unzipped' : 'DIFFERENT bytes unzipped'})`);
-
-  const found = JSON.parse((await get(`${srv.url}/api/v1/signs?q=${encodeURIComponent('дякую')}`)).body);
-  const id = found.signs[0].id;
-  const motionUrl = `${srv.url}/api/v1/signs/${id}/motion`;
-  const motion = await get(motionUrl);
-  console.log(`motion_bytes ${motion.body.length} (${JSON.parse(motion.body).frames.length} frames)`);
-  const seqPath = `/api/v1/sequence?text=${encodeURIComponent('Дякую мама тато друг')}`;
-  const seq = await get(srv.url + seqPath);
-  console.log(`sequence_bytes ${seq.body.length} (${JSON.parse(seq.body).frames.length} frames)`);
-
-  if (!has('wrk', ['--version'])) {
-    console.log('wrk: not installed; requests per second skipped (make deps-bench)');
-  } else {
-    const a = await wrk(motionUrl);
-    const b = await wrk(motionUrl, { headers: ['Accept-Encoding: gzip'] });
-    const c = await wrk(motionUrl, { headers: [`If-None-Match: ${motion.headers.etag}`] });
-    console.log(`motion_rps_identity ${fmt(a)}`);
-    console.log(`motion_rps_gzip ${fmt(b)}, ratio to identity ${(b.rps / a.rps).toFixed(2)}`);
-    console.log(`motion_rps_304 ${fmt(c)}, ratio to identity ${(c.rps / a.rps).toFixed(2)}`);
-
-    const gzHeader = ['Accept-Encoding: gzip'];
-    const cached = await wrk(srv.url + seqPath, { headers: gzHeader });
-    const script = path.join(tmp, 'uncached.lua');
-    await writeFile(script, `request = function()
-  return wrk.format(nil, "${seqPath}&speed=" .. string.format("%.4f", 0.25 + math.random() * 3.7))
-end\n`);
-    const uncached = await wrk(srv.url + seqPath, { headers: gzHeader, script });
-    console.log(`sequence_rps_cached_gzip ${fmt(cached)}`);
-    console.log(`sequence_rps_uncached_gzip ${fmt(uncached)}, cached/uncached ${(cached.rps / uncached.rps).toFixed(1)}x`);
-
-    if (!has('nginx', ['-v'])) {
-      console.log('nginx: not installed; the comparison is skipped (make deps-bench)');
-    } else {
-      await writeFile(path.join(tmp, 'seq.json'), seq.body);
-      await writeFile(path.join(tmp, 'seq.json.gz'), gzipSync(seq.body, { level: 9 }));
-      const port = await freePort();
-      const stop = await startNginx(tmp, port);
-      try {
-        const ng = await wrk(`http://127.0.0.1:${port}/seq.json`, { headers: gzHeader });
-        console.log(`nginx_gzip_static_rps ${fmt(ng)}; zhestd cached / nginx ${(cached.rps / ng.rps).toFixed(2)}`);
-      } finally {
-        await stop();
-      }
+  const withNginx = has('nginx', ['-v']);
+  const nginxDir = withNginx ? await mkdtemp(path.join(tmp, 'nginx-')) : null;
+  // nginx's workers drop root for nobody, who must be able to read the files.
+  if (nginxDir) await Promise.all([chmod(tmp, 0o755), chmod(nginxDir, 0o755)]);
+  const now = await measure(zhestd, tmp, { nginx: nginxDir, label: 'new' });
+  console.log(now.glb);
+  console.log(`sizes: ${now.sizes}`);
+  console.log(`motion_gzip ${fmt(now.motion)}`);
+  console.log(`sentence_cached_gzip ${fmt(now.cached)}`);
+  console.log(`sentence_content_addressed_gzip ${fmt(now.named)} (${now.contentLocation})`);
+  console.log(`uncached_10_words_json_cold ${fmt(now.uncachedCold)}`);
+  console.log(`uncached_10_words_json_warm ${fmt(now.uncached)}; warm / cold ${ratio(now.uncached, now.uncachedCold)}`);
+  console.log(`uncached_10_words_binary_warm ${fmt(now.uncachedBinary)}; binary / json ${ratio(now.uncachedBinary, now.uncached)}`);
+  if (withNginx) {
+    const port = await freePort();
+    const stop = await startNginx(nginxDir, port);
+    try {
+      const ngMotion = await wrk(`http://127.0.0.1:${port}/new-motion.json`, { headers: gz });
+      const ngSeq = await wrk(`http://127.0.0.1:${port}/new-seq.json`, { headers: gz });
+      console.log(`nginx_motion_gzip_static ${fmt(ngMotion)}; zhestd / nginx ${ratio(now.motion, ngMotion)}`);
+      console.log(`nginx_sentence_gzip_static ${fmt(ngSeq)}; zhestd cached / nginx ${ratio(now.cached, ngSeq)}, ` +
+        `content-addressed / nginx ${ratio(now.named, ngSeq)}`);
+      const bytes = async (f) => (await readFile(path.join(nginxDir, f))).length;
+      console.log(`nginx serves the same bytes: motion ${await bytes('new-motion.json.gz')} B gzip, sentence ${await bytes('new-seq.json.gz')} B gzip`);
+    } finally {
+      await stop();
     }
+  } else {
+    console.log('nginx: not installed; the comparison is skipped (make deps-bench)');
+  }
+  if (process.env.ZHESTD_OLD) {
+    const old = await measure(process.env.ZHESTD_OLD, tmp, { label: 'old' });
+    console.log(`old build (${process.env.ZHESTD_OLD}): sizes ${old.sizes}`);
+    console.log(`old_sentence_cached_gzip ${fmt(old.cached)}; new / old ${ratio(now.cached, old.cached)}`);
+    console.log(`old_motion_gzip ${fmt(old.motion)}; new / old ${ratio(now.motion, old.motion)}`);
+    console.log(`old_uncached_10_words_json_warm ${fmt(old.uncached)}; new / old ${ratio(now.uncached, old.uncached)}, ` +
+      `new binary / old ${ratio(now.uncachedBinary, old.uncached)}`);
   }
 } finally {
-  await srv.stop();
   await rm(tmp, { recursive: true, force: true });
+  console.log(`load average after: ${load()}`);
 }

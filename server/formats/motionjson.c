@@ -1,0 +1,193 @@
+/* motionjson: Motion JSON streamed into one buffer (see motionjson.h). */
+#include "formats/motionjson.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The widest number written: "-9223372036854775808" with a point, a comma. */
+#define NUM_MAX 24
+
+struct out {
+    char *p;
+    size_t len, cap;
+    int failed;
+};
+
+/* Makes room for n more bytes. Returns 0 or -ENOMEM (then o->failed). */
+static int reserve(struct out *o, size_t n)
+{
+    size_t cap = o->cap ? o->cap : 4096;
+    char *p;
+
+    if (o->failed)
+        return -ENOMEM;
+    if (o->len + n <= o->cap)
+        return 0;
+    while (cap < o->len + n)
+        cap *= 2;
+    p = realloc(o->p, cap);
+    if (!p) {
+        o->failed = 1;
+        return -ENOMEM;
+    }
+    o->p = p;
+    o->cap = cap;
+    return 0;
+}
+
+static void put(struct out *o, const char *s, size_t n)
+{
+    if (reserve(o, n) == 0) {
+        memcpy(o->p + o->len, s, n);
+        o->len += n;
+    }
+}
+
+static void puts_(struct out *o, const char *s)
+{
+    put(o, s, strlen(s));
+}
+
+/* A JSON string: quotes, and \", \\ and \u00XX for control bytes; UTF-8
+ * passes through as it is. */
+static void put_string(struct out *o, const char *s)
+{
+    static const char hex[] = "0123456789abcdef";
+
+    put(o, "\"", 1);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        char esc[6] = {'\\', 'u', '0', '0', hex[c >> 4], hex[c & 15]};
+
+        if (c == '"' || c == '\\')
+            put(o, (const char[]){'\\', (char)c}, 2);
+        else if (c < 0x20)
+            put(o, esc, sizeof esc);
+        else
+            put(o, (const char *)&c, 1);
+    }
+    put(o, "\"", 1);
+}
+
+/* Writes v / 10^decimals as the shortest decimal (no trailing zeros, no
+ * point for a whole number) at p, which has NUM_MAX bytes. Returns the
+ * length. */
+static size_t fixed(long long v, int decimals, char *p)
+{
+    char digits[NUM_MAX];
+    unsigned long long u = v < 0 ? 0ull - (unsigned long long)v : (unsigned long long)v;
+    int n = 0, point, k = 0;
+    size_t len = 0;
+
+    do {
+        digits[n++] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u);
+    while (n <= decimals)
+        digits[n++] = '0';
+    /* digits[] is reversed; drop the fraction's trailing zeros. */
+    while (k < decimals && digits[k] == '0')
+        k++;
+    point = decimals - k; /* fraction digits kept */
+    if (v < 0)
+        p[len++] = '-';
+    for (int i = n - 1; i >= k; i--) {
+        if (i == decimals - 1 && point > 0)
+            p[len++] = '.';
+        p[len++] = digits[i];
+    }
+    return len;
+}
+
+/* A row of n numbers, each round(x[i] * scale) / 10^decimals: the same
+ * rounding as motion_to_json's. */
+static void put_row(struct out *o, const float *x, int n, int degrees, double scale, int decimals)
+{
+    if (reserve(o, (size_t)n * NUM_MAX + 2) < 0)
+        return;
+    o->p[o->len++] = '[';
+    for (int i = 0; i < n; i++) {
+        double v = degrees ? (double)glm_deg(x[i]) * scale : (double)x[i] * scale;
+
+        if (i)
+            o->p[o->len++] = ',';
+        /* Non-finite or beyond what a long long holds: never from a motion
+         * that rendered, and written as 0 rather than as invalid JSON. */
+        o->len += fixed(isfinite(v) && fabs(v) < 9e18 ? (long long)round(v) : 0, decimals,
+                        o->p + o->len);
+    }
+    o->p[o->len++] = ']';
+}
+
+/* A small JSON value as jansson writes it compactly, into the buffer. */
+static void put_json(struct out *o, const json_t *j)
+{
+    size_t n = json_dumpb(j, NULL, 0, JSON_COMPACT | JSON_REAL_PRECISION(7));
+
+    if (n == 0) {
+        o->failed = 1;
+        return;
+    }
+    if (reserve(o, n) == 0)
+        o->len += json_dumpb(j, o->p + o->len, n, JSON_COMPACT | JSON_REAL_PRECISION(7));
+}
+
+int motionjson_write(const struct motion *m, const struct skel *s, const char *avatar_id,
+                     const json_t *segments, const json_t *words, char **out, size_t *len)
+{
+    struct out o = {0};
+    int nchan = m->nbones * 3;
+    char num[NUM_MAX];
+
+    if (m->nbones != s->n || m->nframes < 0 || m->nmorphs < 0)
+        return -EINVAL;
+    puts_(&o, "{\"fps\":");
+    put(&o, num, fixed(m->fps, 0, num));
+    puts_(&o, ",\"avatar\":");
+    put_string(&o, avatar_id);
+    puts_(&o, ",\"bones\":[");
+    for (int b = 0; b < s->n; b++) {
+        if (b)
+            put(&o, ",", 1);
+        put_string(&o, s->bones[b].name);
+    }
+    puts_(&o, "],\"frames\":[");
+    for (int f = 0; f < m->nframes; f++) {
+        if (f)
+            put(&o, ",", 1);
+        /* Two decimals of a degree are far below what the eye can see. */
+        put_row(&o, &m->frames[(size_t)f * (size_t)nchan], nchan, 1, 100.0, 2);
+    }
+    puts_(&o, "],\"morphs\":{\"names\":[");
+    for (int i = 0; i < m->nmorphs; i++) {
+        if (i)
+            put(&o, ",", 1);
+        put_string(&o, m->morph_names[i]);
+    }
+    puts_(&o, "],\"frames\":[");
+    for (int f = 0; f < m->nframes; f++) {
+        if (f)
+            put(&o, ",", 1);
+        put_row(&o, &m->morphs[(size_t)f * (size_t)m->nmorphs], m->nmorphs, 0, 1000.0, 3);
+    }
+    puts_(&o, "]},\"segments\":");
+    if (segments)
+        put_json(&o, segments);
+    else
+        puts_(&o, "[]");
+    if (words) {
+        puts_(&o, ",\"words\":");
+        put_json(&o, words);
+    }
+    put(&o, "}", 2); /* with the NUL */
+    if (o.failed) {
+        free(o.p);
+        return -ENOMEM;
+    }
+    *out = o.p;
+    *len = o.len - 1;
+    return 0;
+}

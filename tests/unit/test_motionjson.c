@@ -1,0 +1,255 @@
+/* Unit tests of the streamed Motion JSON (formats/motionjson) and the
+ * binary form (formats/motionbin) against the jansson tree of
+ * motion_to_json, the path they replace: the same document, number for
+ * number, once parsed; and the binary's layout read byte by byte. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "formats/motionbin.h"
+#include "formats/motionjson.h"
+#include "model/motion.h"
+#include "model/skeleton.h"
+
+#define FRAMES 7
+#define MORPHS 3
+
+static struct skel skel;
+
+static int setup(void **state)
+{
+    (void)state;
+    return skel_default(&skel);
+}
+
+/* A motion with angles of every kind: zero, tiny, negative, whole and
+ * half hundredths, near +-180 and past a turn; weights from 0 to 1. */
+static void make_motion(struct motion *m)
+{
+    int nchan = skel.n * 3;
+
+    memset(m, 0, sizeof(*m));
+    m->fps = 30;
+    m->nbones = skel.n;
+    m->nframes = FRAMES;
+    m->nmorphs = MORPHS;
+    m->frames = calloc((size_t)FRAMES * (size_t)nchan, sizeof(float));
+    m->morphs = calloc((size_t)FRAMES * MORPHS, sizeof(float));
+    m->morph_names = calloc(MORPHS, sizeof(*m->morph_names));
+    assert_non_null(m->frames);
+    assert_non_null(m->morphs);
+    assert_non_null(m->morph_names);
+    strcpy(m->morph_names[0], "jawOpen");
+    strcpy(m->morph_names[1], "browInnerUp");
+    strcpy(m->morph_names[2], "mouth\"Smile\\Left");
+    for (int f = 0; f < FRAMES; f++) {
+        for (int c = 0; c < nchan; c++) {
+            float deg = (c % 5 == 0) ? 0.0f : (float)((f * 37 + c * 11) % 3600 - 1800) / 9.7f;
+
+            m->frames[(size_t)f * (size_t)nchan + (size_t)c] = glm_rad(deg);
+        }
+        for (int i = 0; i < MORPHS; i++)
+            m->morphs[f * MORPHS + i] = (float)((f * 3 + i) % 8) / 7.0f;
+    }
+    m->frames[0 * nchan + 1] = glm_rad(179.996f);
+    m->frames[0 * nchan + 2] = glm_rad(-179.996f);
+    m->frames[0 * nchan + 3] = glm_rad(-0.004f); /* rounds to -0 */
+    m->frames[0 * nchan + 4] = glm_rad(400.0f);  /* past a turn */
+    m->frames[1 * nchan + 1] = glm_rad(0.006f); /* rounds to 0.01 */
+    m->morphs[0] = 1.0f;
+    m->morphs[1] = 0.0004f;
+}
+
+static json_t *segments(void)
+{
+    return json_pack("[{s:s, s:I, s:s, s:i, s:i}, {s:s, s:i, s:i, s:i}]", "kind", "sign", "sign",
+                     (json_int_t)12, "gloss", "ДЯКУЮ", "start", 0, "end", 3, "kind", "transition",
+                     "start", 4, "end", FRAMES - 1, "via", 1);
+}
+
+/* Whether two parsed documents are equal, numbers compared as numbers
+ * (the streamed form writes 12 where jansson writes 12.0). */
+static int same(const json_t *a, const json_t *b)
+{
+    const char *key;
+    json_t *v;
+    size_t i;
+
+    if (json_is_number(a) && json_is_number(b))
+        return json_number_value(a) == json_number_value(b);
+    if (json_typeof(a) != json_typeof(b))
+        return 0;
+    if (json_is_array(a)) {
+        if (json_array_size(a) != json_array_size(b))
+            return 0;
+        json_array_foreach(a, i, v) if (!same(v, json_array_get(b, i))) return 0;
+        return 1;
+    }
+    if (json_is_object(a)) {
+        if (json_object_size(a) != json_object_size(b))
+            return 0;
+        json_object_foreach((json_t *)a, key, v) if (!same(v, json_object_get(b, key))) return 0;
+        return 1;
+    }
+    return json_equal(a, b);
+}
+
+static void test_json_matches_the_tree(void **state)
+{
+    struct motion m;
+    json_t *segs = segments(), *words = json_pack("[{s:s, s:b}]", "text", "дякую", "fingerspelled", 0);
+    json_t *tree = NULL, *parsed;
+    char *text = NULL;
+    size_t len = 0;
+
+    (void)state;
+    make_motion(&m);
+    assert_int_equal(motionjson_write(&m, &skel, "default", segs, words, &text, &len), 0);
+    assert_int_equal(strlen(text), len);
+    parsed = json_loadb(text, len, JSON_REJECT_DUPLICATES, NULL);
+    assert_non_null(parsed);
+    json_incref(segs);
+    assert_int_equal(motion_to_json(&m, &skel, "default", segs, &tree), 0);
+    json_object_set(tree, "words", words);
+    assert_true(same(tree, parsed));
+    /* Spot checks of the rounding, by hand. */
+    assert_true(json_number_value(json_array_get(json_array_get(json_object_get(parsed, "frames"), 0), 1)) == 180.0);
+    assert_true(json_number_value(json_array_get(json_array_get(json_object_get(parsed, "frames"), 1), 1)) == 0.01);
+    assert_non_null(strstr(text, "\"mouth\\\"Smile\\\\Left\""));
+    assert_null(strstr(text, "-0,"));
+    assert_null(strstr(text, "-0]"));
+    json_decref(parsed);
+    json_decref(tree);
+    json_decref(words);
+    json_decref(segs);
+    free(text);
+    motion_free(&m);
+}
+
+static void test_json_without_words_or_segments(void **state)
+{
+    struct motion m;
+    json_t *parsed, *tree = NULL;
+    char *text = NULL;
+    size_t len;
+
+    (void)state;
+    make_motion(&m);
+    assert_int_equal(motionjson_write(&m, &skel, "a", NULL, NULL, &text, &len), 0);
+    parsed = json_loads(text, 0, NULL);
+    assert_non_null(parsed);
+    assert_null(json_object_get(parsed, "words"));
+    assert_int_equal(motion_to_json(&m, &skel, "a", NULL, &tree), 0);
+    assert_true(same(tree, parsed));
+    json_decref(parsed);
+    json_decref(tree);
+    free(text);
+    motion_free(&m);
+}
+
+static unsigned u16(const unsigned char *p)
+{
+    return p[0] | (unsigned)p[1] << 8;
+}
+
+static uint32_t u32(const unsigned char *p)
+{
+    return u16(p) | (uint32_t)u16(p + 2) << 16;
+}
+
+/* The binary form holds the JSON form's numbers: angles x 100, weights x
+ * 1000, the angle past a turn brought back by 360 degrees. */
+static void test_binary_layout(void **state)
+{
+    struct motion m;
+    json_t *segs = segments(), *tree = NULL, *meta;
+    unsigned char *bin = NULL;
+    size_t len = 0, at;
+    int nchan = skel.n * 3;
+
+    (void)state;
+    make_motion(&m);
+    assert_int_equal(motionbin_write(&m, &skel, "default", segs, NULL, &bin, &len), 0);
+    assert_memory_equal(bin, "ZHM1", 4);
+    assert_int_equal(u16(bin + 4), 1);
+    assert_int_equal(u16(bin + 6), 30);
+    assert_int_equal(u16(bin + 8), skel.n);
+    assert_int_equal(u16(bin + 10), MORPHS);
+    assert_int_equal(u32(bin + 12), FRAMES);
+    meta = json_loadb((const char *)bin + 20, u32(bin + 16), 0, NULL);
+    assert_non_null(meta);
+    assert_string_equal(json_string_value(json_object_get(meta, "avatar")), "default");
+    assert_int_equal(json_array_size(json_object_get(meta, "bones")), skel.n);
+    assert_string_equal(json_string_value(json_array_get(json_object_get(meta, "morphs"), 2)),
+                        "mouth\"Smile\\Left");
+    assert_true(json_equal(json_object_get(meta, "segments"), segs));
+    assert_null(json_object_get(meta, "words"));
+    at = 20 + u32(bin + 16);
+    at += at & 1;
+    assert_int_equal(len, at + 2 * (size_t)FRAMES * (size_t)nchan + 2 * FRAMES * MORPHS);
+    json_incref(segs);
+    assert_int_equal(motion_to_json(&m, &skel, "default", segs, &tree), 0);
+    for (int f = 0; f < FRAMES; f++) {
+        json_t *row = json_array_get(json_object_get(tree, "frames"), (size_t)f);
+        json_t *wrow = json_array_get(json_object_get(json_object_get(tree, "morphs"), "frames"), (size_t)f);
+
+        for (int c = 0; c < nchan; c++) {
+            double want = json_number_value(json_array_get(row, (size_t)c)) * 100.0;
+            int16_t got = (int16_t)u16(bin + at + 2 * ((size_t)f * (size_t)nchan + (size_t)c));
+
+            if (f == 0 && c == 4)
+                want -= 36000.0;
+            assert_true(fabs(got - want) < 0.5);
+        }
+        for (int i = 0; i < MORPHS; i++) {
+            double want = json_number_value(json_array_get(wrow, (size_t)i)) * 1000.0;
+            unsigned got = u16(bin + at + 2 * (size_t)FRAMES * (size_t)nchan + 2 * (size_t)(f * MORPHS + i));
+
+            assert_true(fabs(got - want) < 0.5);
+        }
+    }
+    json_decref(meta);
+    json_decref(tree);
+    json_decref(segs);
+    free(bin);
+    motion_free(&m);
+}
+
+static void test_refuses_a_motion_of_another_skeleton(void **state)
+{
+    struct motion m;
+    unsigned char *bin = NULL;
+    char *text = NULL;
+    size_t len;
+
+    (void)state;
+    make_motion(&m);
+    m.nbones = skel.n - 1;
+    assert_int_equal(motionjson_write(&m, &skel, "a", NULL, NULL, &text, &len), -EINVAL);
+    assert_int_equal(motionbin_write(&m, &skel, "a", NULL, NULL, &bin, &len), -EINVAL);
+    assert_null(text);
+    assert_null(bin);
+    motion_free(&m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_json_matches_the_tree),
+        cmocka_unit_test(test_json_without_words_or_segments),
+        cmocka_unit_test(test_binary_layout),
+        cmocka_unit_test(test_refuses_a_motion_of_another_skeleton),
+    };
+
+    return cmocka_run_group_tests_name("motionjson", tests, setup, NULL);
+}
