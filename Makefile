@@ -1,7 +1,7 @@
 # zhest: every task. `make run` and `make test` work on a fresh Debian 12
 # machine: `deps` installs what is missing first.
 CC      ?= cc
-PKGS     = libmicrohttpd jansson sqlite3 zlib libcrypto cglm hunspell
+PKGS     = libmicrohttpd jansson sqlite3 zlib libcrypto cglm hunspell expat
 CFLAGS  ?= -O2 -g
 VERSION  = 0.1.0
 CFLAGS  += -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -Iserver -DZHEST_VERSION=\"$(VERSION)\"
@@ -16,7 +16,7 @@ DB      ?= var/zhest.db
 # Debian packages: what the daemon builds with, what the tests add, and the
 # optional load tools of the benchmarks.
 APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlite3-dev \
-            zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk
+            zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk libexpat1-dev
 APT_TEST  = libcmocka-dev chromium
 APT_BENCH = wrk nginx-light
 

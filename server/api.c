@@ -15,8 +15,10 @@
 #include "formats/glb.h"
 #include "formats/motionbin.h"
 #include "formats/motionjson.h"
+#include "notation/hamnosys_map.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
+#include "notation/sigml.h"
 #include "store/seed.h"
 #include "store/sentence.h"
 #include "engine/sequence.h"
@@ -499,31 +501,97 @@ static int load_sign(struct route_args *r, struct store *st, struct store_sign *
     return rc;
 }
 
-/* A sign as GET /api/v1/signs/{id} answers it. */
-static json_t *sign_detail(const struct store_sign *s)
+/* The HamNoSys of a description (NULL: none) into buf, with its face. */
+static int sign_hamnosys(const struct api *api, const json_t *d, char *buf, size_t len,
+                         struct hnsmap_face *face)
 {
-    json_t *o = sign_summary(s);
+    return d ? hnsmap_write(d, &api->inv, buf, len, face, NULL) : -ENOENT;
+}
+
+/* A sign as GET /api/v1/signs/{id} answers it: with its description in
+ * HamNoSys too (null for hand-keyed signs). */
+static json_t *sign_detail(const struct api *api, const struct store_sign *s)
+{
+    json_t *o = sign_summary(s), *d = s->description ? json_loads(s->description, 0, NULL) : NULL;
+    char hns[HNSMAP_MAX];
 
     if (o) {
         json_object_set_new(o, "provenance", json_string(s->provenance));
         json_object_set_new(o, "provenance_uk", s->provenance_uk && s->provenance_uk[0]
                                                     ? json_string(s->provenance_uk)
                                                     : json_null());
-        json_object_set_new(o, "description",
-                            s->description ? json_loads(s->description, 0, NULL) : json_null());
+        json_object_set_new(o, "description", d ? json_incref(d) : json_null());
+        json_object_set_new(o, "hamnosys", sign_hamnosys(api, d, hns, sizeof(hns), NULL) == 0
+                                               ? json_string(hns) : json_null());
         json_object_set_new(o, "hand_keyed", json_boolean(s->keys != NULL));
     }
+    json_decref(d);
     return o;
+}
+
+/* A reply that may carry HamNoSys: jansson 2.14 leaves out the code points
+ * U+E000..U+F8FF when it writes them as UTF-8, so these are written as
+ * ASCII with \u escapes. */
+static void reply_json_escaped(struct route_args *r, int status, json_t *j)
+{
+    char *text = j ? json_dumps(j, JSON_COMPACT | JSON_ENSURE_ASCII | JSON_REAL_PRECISION(7)) : NULL;
+
+    json_decref(j);
+    if (!text) {
+        http_reply_error(r->rep, 503, "unavailable", "out of memory", NULL);
+        return;
+    }
+    r->rep->status = status;
+    r->rep->content_type = JSON_TYPE;
+    r->rep->len = strlen(text);
+    r->rep->body = text;
+}
+
+/* GET /api/v1/signs/{id}.sigml: the sign in SiGML, for SiGML players. */
+static void get_sign_sigml(struct route_args *r, struct store_sign *s)
+{
+    json_t *d = s->description ? json_loads(s->description, 0, NULL) : NULL;
+    struct hnsmap_face face;
+    char hns[HNSMAP_MAX], *xml = NULL;
+    int rc = sign_hamnosys(r->api, d, hns, sizeof(hns), &face);
+
+    if (rc == 0)
+        rc = sigml_append_sign(&xml, s->gloss, hns, &face);
+    if (rc == 0)
+        rc = sigml_wrap(&xml);
+    if (rc == -ENOENT) {
+        http_reply_error(r->rep, 404, "no_notation", "a hand-keyed sign has no notation", "id");
+    } else if (rc < 0) {
+        http_reply_error(r->rep, 500, "internal", "the sign could not be written in SiGML", NULL);
+    } else {
+        r->rep->status = 200;
+        r->rep->content_type = "application/xml; charset=utf-8";
+        r->rep->len = strlen(xml);
+        r->rep->body = xml;
+        xml = NULL;
+    }
+    free(xml);
+    json_decref(d);
 }
 
 static void get_sign(struct route_args *r)
 {
     struct store *st = conn(r->api);
     struct store_sign s;
+    char id[32];
+    size_t n = strlen(r->seg[1]);
+    int sigml = n > 6 && n < sizeof(id) && strcmp(r->seg[1] + n - 6, ".sigml") == 0;
 
+    if (sigml) { /* {id}.sigml */
+        snprintf(id, sizeof(id), "%.*s", (int)(n - 6), r->seg[1]);
+        r->seg[1] = id;
+    }
     if (load_sign(r, st, &s) < 0)
         return;
-    http_reply_json(r->rep, 200, sign_detail(&s));
+    if (sigml)
+        get_sign_sigml(r, &s);
+    else
+        reply_json_escaped(r, 200, sign_detail(r->api, &s));
     store_sign_clear(&s);
 }
 
@@ -571,6 +639,70 @@ static int bad_input(struct route_args *r, const char *field, const char *msg)
     return -EINVAL;
 }
 
+/* Answers 400 for a HamNoSys string or SiGML sign that cannot be read. */
+static int bad_notation(struct route_args *r, const char *field, int sign, const char *gloss,
+                        const struct hns_error *e)
+{
+    char msg[512], where[SIGML_GLOSS_MAX + 32] = "";
+
+    if (sign >= 0)
+        snprintf(where, sizeof(where), "sign %d%s%s%s: ", sign + 1, gloss[0] ? " (" : "", gloss,
+                 gloss[0] ? ")" : "");
+    snprintf(msg, sizeof(msg), "%ssymbol %d%s%s%s: %s", where, e->pos, e->name[0] ? " (" : "",
+             e->name, e->name[0] ? ")" : "", e->message);
+    return bad_input(r, field, msg);
+}
+
+/* A body that gives the sign as "hamnosys" (a string) or "sigml" (a
+ * document of one hns_sign) instead of "description": sets its
+ * "description" (and "gloss" from the SiGML when it has none) and *notes
+ * (new reference) to what was approximated; *notes NULL for a native
+ * description. Answers 400 and returns -EINVAL on bad input. */
+static int notation_input(struct route_args *r, json_t *body, json_t **notes)
+{
+    const json_t *h = json_object_get(body, "hamnosys"), *x = json_object_get(body, "sigml");
+    struct sigml_doc doc;
+    struct hns_error e;
+    json_t *d = NULL;
+    char err[256];
+    int rc;
+
+    *notes = NULL;
+    if (!h && !x)
+        return 0;
+    if (!!h + !!x + !!json_object_get(body, "description") > 1)
+        return bad_input(r, h ? "hamnosys" : "sigml", "give one of description, hamnosys and sigml");
+    if (!json_is_string(h ? h : x))
+        return bad_input(r, h ? "hamnosys" : "sigml", h ? "a HamNoSys 4 string" : "a SiGML document");
+    *notes = json_array();
+    if (h) {
+        rc = hnsmap_read_string(json_string_value(h), json_string_length(h), NULL, &r->api->inv, &d,
+                                *notes, &e);
+        if (rc == -EINVAL)
+            bad_notation(r, "hamnosys", -1, "", &e);
+    } else {
+        rc = sigml_parse(json_string_value(x), json_string_length(x), &doc, err, sizeof(err));
+        if (rc == -EINVAL)
+            bad_input(r, "sigml", err);
+        else if (rc == 0 && doc.nsigns != 1)
+            rc = bad_input(r, "sigml", "one <hns_sign> here");
+        else if (rc == 0 && (rc = sigml_sign_description(&doc.signs[0], &r->api->inv, &d, *notes, &e)) == -EINVAL)
+            bad_notation(r, "sigml", 0, doc.signs[0].gloss, &e);
+        if (rc == 0 && !json_object_get(body, "gloss") && doc.signs[0].gloss[0])
+            json_object_set_new(body, "gloss", json_string(doc.signs[0].gloss));
+        sigml_free(&doc);
+    }
+    if (rc == -ENOMEM)
+        http_reply_error(r->rep, 503, "unavailable", "out of memory", NULL);
+    if (rc == 0)
+        json_object_set_new(body, "description", d);
+    else {
+        json_decref(*notes);
+        *notes = NULL;
+    }
+    return rc;
+}
+
 static int parse_words(struct route_args *r, const json_t *words, struct store_sign *sign)
 {
     const json_t *w;
@@ -593,7 +725,7 @@ static int parse_words(struct route_args *r, const json_t *words, struct store_s
 static int parse_sign_input(struct route_args *r, const json_t *body, struct sign_input *in)
 {
     static const char *const known[] = {"gloss", "words", "kind", "description", "provenance",
-                                        "provenance_uk", "verified"};
+                                        "provenance_uk", "verified", "hamnosys", "sigml"};
     const json_t *prov_uk = json_object_get(body, "provenance_uk");
     const json_t *kind = json_object_get(body, "kind"), *verified = json_object_get(body, "verified");
     const char *key;
@@ -702,7 +834,7 @@ static void put_sign(struct route_args *r)
     struct sign_input in;
     struct store_sign old, saved;
     json_error_t jerr;
-    json_t *body = NULL;
+    json_t *body = NULL, *notes = NULL, *detail;
     size_t len;
     const char *text = http_body(r->req, &len);
     int64_t id = 0;
@@ -730,7 +862,9 @@ static void put_sign(struct route_args *r)
         http_reply_error(r->rep, 400, "invalid_json", msg, NULL);
         return;
     }
-    if (parse_sign_input(r, body, &in) < 0 || synth_all(r, st, &in, m) < 0) {
+    if (notation_input(r, body, &notes) < 0 || parse_sign_input(r, body, &in) < 0 ||
+        synth_all(r, st, &in, m) < 0) {
+        json_decref(notes);
         json_decref(body);
         return;
     }
@@ -743,13 +877,19 @@ static void put_sign(struct route_args *r)
     free(in.sign.description);
     json_decref(body);
     if (rc < 0 || store_sign_get(st, id, &saved) < 0) {
+        json_decref(notes);
         http_reply_error(r->rep, rc == -EBUSY ? 503 : 500, "unavailable",
                          "the sign could not be saved; nothing was written", NULL);
         return;
     }
     if (r->nseg == 1)
         snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
-    http_reply_json(r->rep, r->nseg == 1 ? 201 : 200, sign_detail(&saved));
+    detail = sign_detail(r->api, &saved);
+    if (detail && notes)
+        json_object_set_new(detail, "approximations", notes);
+    else
+        json_decref(notes);
+    reply_json_escaped(r, r->nseg == 1 ? 201 : 200, detail);
     store_sign_clear(&saved);
 }
 
@@ -1033,6 +1173,7 @@ static void post_synthesize(struct route_args *r)
     const char *text = http_body(r->req, &len);
     json_error_t jerr;
     json_t *body = json_loadb(text ? text : "", len, JSON_REJECT_DUPLICATES, &jerr), *o = NULL, *seg;
+    json_t *notes = NULL;
     const json_t *av = json_object_get(body, "avatar"), *hand = json_object_get(body, "hand");
     const struct api_avatar *aa;
     struct store *st = conn(r->api);
@@ -1050,7 +1191,9 @@ static void post_synthesize(struct route_args *r)
         return;
     }
     aa = find_avatar(r->api, av ? (json_string_value(av) ? json_string_value(av) : "") : "default");
-    if (!aa)
+    if (notation_input(r, body, &notes) < 0)
+        rc = -EINVAL;
+    else if (!aa)
         rc = bad_input(r, "avatar", "no avatar has this id");
     else if (hand && (!json_is_string(hand) || (strcmp(json_string_value(hand), "left") != 0 &&
                                                 strcmp(json_string_value(hand), "right") != 0)))
@@ -1074,8 +1217,13 @@ static void post_synthesize(struct route_args *r)
         if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
             o = NULL;
         motion_free(&m);
+        if (o && notes) { /* read from HamNoSys or SiGML: what it became */
+            json_object_set(o, "description", json_object_get(body, "description"));
+            json_object_set(o, "approximations", notes);
+        }
         http_reply_json(r->rep, 200, o);
     }
+    json_decref(notes);
     json_decref(body);
 }
 

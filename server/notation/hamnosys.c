@@ -929,37 +929,44 @@ static long utf8_next(const unsigned char *s, size_t len, size_t *at)
     return cp;
 }
 
-int hns_parse(const char *s, size_t len, struct hns_ast *ast, struct hns_error *err)
+int hns_tokenize(const char *s, size_t len, int *syms, int *n, struct hns_error *err)
 {
-    int syms[HNS_MAX_SYMBOLS];
     size_t at = 0;
-    int n = 0;
 
     memset(err, 0, sizeof(*err));
-    ast->n = 0;
+    *n = 0;
     while (at < len) {
         long cp = utf8_next((const unsigned char *)s, len, &at);
         int sym;
 
-        if (n >= HNS_MAX_SYMBOLS) {
-            err->pos = n;
+        err->pos = *n;
+        if (*n >= HNS_MAX_SYMBOLS) {
             snprintf(err->message, sizeof(err->message), "longer than %d symbols", HNS_MAX_SYMBOLS);
             return -EINVAL;
         }
         if (cp < 0) {
-            err->pos = n;
             snprintf(err->message, sizeof(err->message), "not UTF-8");
             return -EINVAL;
         }
         sym = hns_symbol_of_code((uint32_t)cp);
         if (sym < 0) {
-            err->pos = n;
             snprintf(err->name, sizeof(err->name), "U+%04lX", (unsigned long)cp);
             snprintf(err->message, sizeof(err->message), "U+%04lX is not a HamNoSys 4 symbol",
                      (unsigned long)cp);
             return -EINVAL;
         }
-        syms[n++] = sym;
+        syms[(*n)++] = sym;
     }
+    err->pos = 0;
+    return 0;
+}
+
+int hns_parse(const char *s, size_t len, struct hns_ast *ast, struct hns_error *err)
+{
+    int syms[HNS_MAX_SYMBOLS], n;
+
+    ast->n = 0;
+    if (hns_tokenize(s, len, syms, &n, err) < 0)
+        return -EINVAL;
     return hns_parse_symbols(syms, n, ast, err);
 }

@@ -92,6 +92,11 @@ int hns_symbol_of_code(uint32_t cp);
  * was expected. Returns 0, or -EINVAL. Safe on any bytes (a fuzz entry). */
 int hns_parse(const char *s, size_t len, struct hns_ast *ast, struct hns_error *err);
 
+/* The symbols of s (len bytes of UTF-8) into syms (HNS_MAX_SYMBOLS of
+ * them), *n their number. Returns 0, or -EINVAL with err at the code point
+ * that is not UTF-8 or not a symbol. */
+int hns_tokenize(const char *s, size_t len, int *syms, int *n, struct hns_error *err);
+
 /* The same for a sequence of symbol indices (SiGML gives names). */
 int hns_parse_symbols(const int *syms, int n, struct hns_ast *ast, struct hns_error *err);
 
