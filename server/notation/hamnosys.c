@@ -293,6 +293,7 @@ struct parser {
     const int *sym;   /* symbols, spaces left out */
     const int *pos;   /* their positions in code points */
     int n, i, depth;
+    int end; /* the number of code points, spaces included */
     struct hns_ast *ast;
     struct hns_error *err;
 };
@@ -304,7 +305,7 @@ static int fail(struct parser *p, int at, const char *fmt, ...)
 {
     va_list ap;
 
-    p->err->pos = at < p->n ? p->pos[at] : (p->n ? p->pos[p->n - 1] + 1 : 0);
+    p->err->pos = at < p->n ? p->pos[at] : p->end;
     snprintf(p->err->name, sizeof(p->err->name), "%s", at < p->n ? hns_symbol_name(p->sym[at]) : "");
     va_start(ap, fmt);
     vsnprintf(p->err->message, sizeof(p->err->message), fmt, ap);
@@ -884,7 +885,7 @@ static int parse_sign(struct parser *p)
 int hns_parse_symbols(const int *syms, int n, struct hns_ast *ast, struct hns_error *err)
 {
     int pos[HNS_MAX_SYMBOLS], kept[HNS_MAX_SYMBOLS];
-    struct parser p = {.sym = kept, .pos = pos, .ast = ast, .err = err};
+    struct parser p = {.sym = kept, .pos = pos, .end = n, .ast = ast, .err = err};
 
     memset(err, 0, sizeof(*err));
     ast->n = 0;
