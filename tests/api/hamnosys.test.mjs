@@ -1,0 +1,163 @@
+// HamNoSys and SiGML over the API: POST /api/v1/synthesize and /signs with
+// {"hamnosys"} or {"sigml"}, POST /api/v1/sequence with a SiGML document,
+// GET /api/v1/signs/{id} with its HamNoSys and /signs/{id}.sigml, against a
+// real zhestd with a fresh database.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import path from 'node:path';
+import { startServer, zhestd, repoRoot } from './lib.mjs';
+
+let srv;
+let token;
+
+// The symbols by name, as the HamNoSys 4 font's code points (the shared
+// reference list, tests/hamnosys/symbols.tsv).
+const code = {
+  hamfist: 0xE000, hamflathand: 0xE001, hamfinger2: 0xE002, hamextfingeru: 0xE020, hamextfingero: 0xE029,
+  hamextfingerur: 0xE021, hampalmu: 0xE038, hampalmd: 0xE03C, hampalml: 0xE03E, hamchest: 0xE052,
+  hamnose: 0xE045, hamtouch: 0xE0D1, hammoveo: 0xE089, hammoved: 0xE084, hamsmallmod: 0xE0C6,
+  hamrepeatfromstart: 0xE0D8, hamcirclei: 0xE093, hamseqbegin: 0xE0E0, hamlrat: 0xE059,
+  hamshoulders: 0xE051,
+};
+const ham = (...names) => String.fromCodePoint(...names.map((n) => code[n]));
+const sign = (gloss, manual, nonmanual = '') =>
+  `<hns_sign gloss="${gloss}">${nonmanual ? `<hamnosys_nonmanual>${nonmanual}</hamnosys_nonmanual>` : ''}` +
+  `<hamnosys_manual>${manual.map((n) => `<${n}/>`).join('')}</hamnosys_manual></hns_sign>`;
+
+const call = async (method, p, { body, auth } = {}) => {
+  const headers = { 'content-type': 'application/json' };
+  if (auth) headers.authorization = `Bearer ${auth}`;
+  const res = await fetch(srv.url + p, { method, headers, body: body && JSON.stringify(body) });
+  const text = await res.text();
+  const json = (res.headers.get('content-type') || '').includes('json');
+  return { status: res.status, headers: res.headers, body: json && text ? JSON.parse(text) : text };
+};
+
+before(async () => {
+  srv = await startServer();
+  token = execFileSync(zhestd, ['token', 'create', 'hamnosys-test', '--db', path.join(srv.tmp, 'zhest.db'),
+    '--schema', path.join(repoRoot, 'schema')], { encoding: 'utf8' }).trim();
+});
+after(async () => { await srv.stop(); });
+
+test('synthesize takes HamNoSys and says what it read', async () => {
+  // flat hand, fingers up, palm away (the glyph seen from above), chest touched; away, small, twice
+  const r = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingeru', 'hampalmu', 'hamchest', 'hamtouch', 'hammoveo',
+      'hamsmallmod', 'hamrepeatfromstart') },
+  });
+  assert.equal(r.status, 200);
+  assert.ok(r.body.frames.length > 10);
+  const p = r.body.description.phases[0];
+  assert.equal(p.dominant.handshape, 'flat');
+  assert.equal(p.dominant.fingers, 'up');
+  assert.equal(p.dominant.palm, 'away');
+  assert.deepEqual(p.dominant.location, { level: 'chest', side: 'centre', contact: true });
+  assert.equal(p.movement.direction, 'away');
+  assert.equal(p.movement.repeat, 2);
+  assert.deepEqual(r.body.approximations, []);
+});
+
+test('synthesize lists each approximated symbol by position', async () => {
+  const r = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamfinger2', 'hamextfingerur', 'hampalml', 'hamnose') },
+  });
+  assert.equal(r.status, 200);
+  assert.deepEqual(r.body.approximations.map((a) => [a.position, a.symbol]),
+    [[1, 'hamextfingerur'], [3, 'hamnose']]);
+  assert.equal(r.body.description.phases[0].dominant.fingers, 'up');
+});
+
+test('a string it cannot read is a 400 naming the position and the symbol', async () => {
+  let r = await call('POST', '/api/v1/synthesize', { body: { hamnosys: ham('hamflathand', 'hampalmu', 'hamextfingeru') } });
+  assert.equal(r.status, 400);
+  assert.equal(r.body.error.field, 'hamnosys');
+  assert.match(r.body.error.message, /symbol 1 \(hampalmu\)/);
+  r = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamseqbegin', 'hammoved') },
+  });
+  assert.equal(r.status, 400);
+  assert.match(r.body.error.message, /symbol 4 \(hamseqbegin\).*not closed/);
+  r = await call('POST', '/api/v1/synthesize', { body: { hamnosys: `${ham('hamflathand')}\u{E0FF}` } });
+  assert.equal(r.status, 400);
+  assert.match(r.body.error.message, /symbol 1 \(U\+E0FF\)/);
+  r = await call('POST', '/api/v1/synthesize', { body: { hamnosys: ham('hamflathand'), description: {} } });
+  assert.equal(r.status, 400);
+  r = await call('POST', '/api/v1/synthesize', { body: { hamnosys: 12 } });
+  assert.equal(r.status, 400);
+  assert.equal(r.body.error.field, 'hamnosys');
+});
+
+test('synthesize takes SiGML with its non-manual tier', async () => {
+  const sigml = `<sigml>${sign('ТАК', ['hamfist', 'hamextfingero', 'hampalmd', 'hamchest', 'hammoved'],
+    '<hnm_eyebrows tag="RB"/><hnm_head tag="NO"/><hnm_mouthpicture picture="tak"/>')}</sigml>`;
+  const r = await call('POST', '/api/v1/synthesize', { body: { sigml } });
+  assert.equal(r.status, 200);
+  const p = r.body.description.phases[0];
+  assert.equal(p.dominant.handshape, 'fist');
+  assert.equal(p.face.brows, 'raised');
+  assert.equal(p.head, 'nod');
+  assert.deepEqual(r.body.approximations.map((a) => a.symbol), ['hnm_mouthpicture']);
+  const bad = await call('POST', '/api/v1/synthesize', { body: { sigml: '<sigml><hns_sign>\n<hamnosys_manual><hamfoo/>' } });
+  assert.equal(bad.status, 400);
+  assert.equal(bad.body.error.field, 'sigml');
+  assert.match(bad.body.error.message, /line 2.*hamfoo/);
+});
+
+test('a SiGML document of several signs is a sequence', async () => {
+  const sigml = `<sigml>${sign('ОДИН', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
+    `${sign('ДВА', ['hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcirclei'])}</sigml>`;
+  const r = await call('POST', '/api/v1/sequence', { body: { sigml } });
+  assert.equal(r.status, 200);
+  const signs = r.body.segments.filter((s) => s.kind === 'sign').map((s) => s.gloss);
+  assert.deepEqual(signs, ['ОДИН', 'ДВА']);
+  assert.equal(r.body.approximations.length, 2);
+  const bad = await call('POST', '/api/v1/sequence', {
+    body: { sigml: `<sigml>${sign('ОДИН', ['hamfinger2'])}</sigml>` },
+  });
+  assert.equal(bad.status, 400);
+  assert.match(bad.body.error.message, /sign 1 \(ОДИН\)/);
+  const both = await call('POST', '/api/v1/sequence', { body: { sigml, text: 'так' } });
+  assert.equal(both.status, 400);
+});
+
+test('a sign stored from SiGML keeps its notation and reads back in HamNoSys and SiGML', async () => {
+  const sigml = `<sigml>${sign('ТЕСТ-Х', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamlrat', 'hamshoulders',
+    'hammoved'], '<hnm_eyebrows tag="FU"/>')}</sigml>`;
+  const r = await call('POST', '/api/v1/signs', {
+    auth: token,
+    body: { sigml, words: ['тест-х'], provenance: 'written by the HamNoSys API test' },
+  });
+  assert.equal(r.status, 201, JSON.stringify(r.body));
+  assert.equal(r.body.gloss, 'ТЕСТ-Х');
+  assert.equal(r.body.description.phases[0].dominant.handshape, 'index');
+  assert.equal(r.body.hamnosys, ham('hamfinger2', 'hamextfingeru', 'hampalml', 'hamlrat', 'hamshoulders', 'hammoved'));
+  assert.deepEqual(r.body.approximations, []);
+  const x = await call('GET', `/api/v1/signs/${r.body.id}.sigml`);
+  assert.equal(x.status, 200);
+  assert.match(x.headers.get('content-type'), /xml/);
+  assert.match(x.body, /<hns_sign gloss="ТЕСТ-Х">/);
+  assert.match(x.body, /<hnm_eyebrows tag="FU"\/>/);
+  assert.match(x.body, /<hamfinger2\/>\s*<hamextfingeru\/>\s*<hampalml\/>\s*<hamlrat\/>\s*<hamshoulders\/>\s*<hammoved\/>/);
+  const h = await call('POST', '/api/v1/signs', {
+    auth: token,
+    body: { gloss: 'ТЕСТ-Г', hamnosys: ham('hamfist', 'hamextfingero', 'hampalmd', 'hamchest'), words: ['тест-г'],
+      provenance: 'written by the HamNoSys API test' },
+  });
+  assert.equal(h.status, 201, JSON.stringify(h.body));
+  assert.equal(h.body.description.phases[0].dominant.handshape, 'fist');
+});
+
+test('every seed sign with a description has its HamNoSys; hand-keyed ones have none', async () => {
+  const list = await call('GET', '/api/v1/signs?limit=200');
+  for (const s of list.body.signs) {
+    const d = await call('GET', `/api/v1/signs/${s.id}`);
+    if (d.body.description) assert.ok(d.body.hamnosys.length >= 4, `${s.gloss}: ${d.body.hamnosys}`);
+    else assert.equal(d.body.hamnosys, null);
+  }
+  const posture = list.body.signs.find((s) => s.kind === 'posture');
+  const x = await call('GET', `/api/v1/signs/${posture.id}.sigml`);
+  assert.equal(x.status, 404);
+  assert.equal((await call('GET', '/api/v1/signs/99999.sigml')).status, 404);
+});
