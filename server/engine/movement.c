@@ -117,6 +117,31 @@ static void circle(float s, vec3 arg, vec3 out)
     out[2] = 0.0f;
 }
 
+/* A circle of diameter 1 in the horizontal plane from its point nearest the
+ * body (its centre 0.5 away, so that it never reaches into the body);
+ * arg[0] = +1 sets off towards +X, which is clockwise as seen from above,
+ * -1 counter-clockwise. */
+static void circle_horizontal(float s, vec3 arg, vec3 out)
+{
+    float a = 2.0f * GLM_PIf * s;
+
+    out[0] = arg[0] * 0.5f * sinf(a);
+    out[1] = 0.0f;
+    out[2] = 0.5f * (1.0f - cosf(a));
+}
+
+/* A circle of diameter 1 in the sagittal plane hanging from the start (its
+ * centre 0.5 below); arg[2] = +1 sets off away from the body (+Z), -1
+ * towards it. */
+static void circle_sagittal(float s, vec3 arg, vec3 out)
+{
+    float a = 2.0f * GLM_PIf * s;
+
+    out[0] = 0.0f;
+    out[1] = 0.5f * (cosf(a) - 1.0f);
+    out[2] = arg[2] * 0.5f * sinf(a);
+}
+
 /* A diamond in the frontal plane, vertical diagonal 1 hanging from the start
  * (its top corner), then the +X corner, the bottom, the -X corner and back
  * (clockwise as seen by the viewer); arg[0]: half the horizontal diagonal.
@@ -201,6 +226,10 @@ static const struct kind paths[PATH_N] = {
     [PATH_WAVE_DEEP] = {wave, {0.35f, 0, 0}, minjerk, 0, 0},
     [PATH_CURVE] = {curve, {DIAG, DIAG, 0}, minjerk, 0, 0},
     [PATH_STEPPED] = {stepped, {DIAG, -DIAG, 0}, linear, 0, 0},
+    [PATH_CIRCLE_H_CW] = {circle_horizontal, {1, 0, 0}, minjerk, 1, 0},
+    [PATH_CIRCLE_H_CCW] = {circle_horizontal, {-1, 0, 0}, minjerk, 1, 0},
+    [PATH_CIRCLE_FORWARD] = {circle_sagittal, {0, 0, 1}, minjerk, 1, 0},
+    [PATH_CIRCLE_BACKWARD] = {circle_sagittal, {0, 0, -1}, minjerk, 1, 0},
 };
 
 /* How each speed stretches the movement and into how many pieces it

@@ -792,15 +792,24 @@ static void read_straight(struct reader *r, int nd, json_t *mv)
     json_object_set_new(mv, "direction", json_string(dir));
 }
 
+/* Circles by the axis HamNoSys names, turning by the right-hand rule: o
+ * (away) anticlockwise as the viewer sees it, u anticlockwise seen from
+ * above, l (the signer's left) with its top moving away. An oblique axis
+ * takes the plane of its first letter. */
+static const char *const circles[][2] = {
+    {"o", "circle_ccw"}, {"i", "circle_cw"}, {"u", "circle_horizontal_ccw"},
+    {"d", "circle_horizontal_cw"}, {"l", "circle_forward"}, {"r", "circle_backward"},
+};
+
 static void read_circle(struct reader *r, int nd, json_t *mv)
 {
     const char *d = dir_suffix(name_of(r, nd), "hamcircle");
 
-    /* circles in the frontal plane: the axis away (o) turns anticlockwise as
-     * the viewer sees it, towards the body (i) clockwise */
-    json_object_set_new(mv, "path", json_string(!strcmp(d, "i") ? "circle_cw" : "circle_ccw"));
-    if (strcmp(d, "i") && strcmp(d, "o"))
-        note(r, nd, "a circle in the frontal plane");
+    for (int i = 0; i < 6; i++)
+        if (d[0] == circles[i][0][0])
+            json_object_set_new(mv, "path", json_string(circles[i][1]));
+    if (d[1])
+        note(r, nd, "%s", json_string_value(json_object_get(mv, "path")));
     for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next)
         if (cls_of(r, c) == HC_CLOCK && strcmp(name_of(r, c), "hamclocku"))
             note(r, c, "the circle starts at its top");
@@ -1463,6 +1472,10 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
     static const char *const paths[][2] = {
         {"circle_cw", "hamcirclei"},
         {"circle_ccw", "hamcircleo"},
+        {"circle_horizontal_cw", "hamcircled"},
+        {"circle_horizontal_ccw", "hamcircleu"},
+        {"circle_forward", "hamcirclel"},
+        {"circle_backward", "hamcircler"},
         {"semicircle_up", "hammovel hamarcu"},
         {"semicircle_down", "hammovel hamarcd"},
         {"semicircle_away", "hamseqbegin hammoveol hammoveil hamseqend"},

@@ -250,7 +250,7 @@ static void test_closed(void **state)
     for (int i = 0; i < NKINDS; i++) {
         struct desc_movement m = kind(i, 3, SPEED_NORMAL);
         int want = i == MOVE_N + PATH_CIRCLE_CW || i == MOVE_N + PATH_CIRCLE_CCW ||
-                   i == MOVE_N + PATH_RHOMBUS;
+                   i == MOVE_N + PATH_RHOMBUS || i >= MOVE_N + PATH_CIRCLE_H_CW;
 
         assert_int_equal(movement_closed(&m), want);
         if (!want)
@@ -322,6 +322,52 @@ static void test_circle_winding(void **state)
         at(&cw, 1, 0.1f, q);
         assert_true(glm_vec3_dot(q, right) > 0);
     }
+}
+
+/* The circles of the other two planes: the horizontal one from its point
+ * nearest the body, its centre SIZE/2 away (never behind the start), turning
+ * clockwise or not as seen from above (about -Y or +Y by the right-hand
+ * rule; the mirrored left hand the other way); the sagittal one hanging
+ * from its top, moving away (forward) or towards the body there, the same
+ * for both hands. */
+static void test_circle_planes(void **state)
+{
+    static const struct {
+        int path;
+        vec3 centre, axis; /* the turn of the right hand, right-hand rule */
+        int mirrored;      /* the left hand turns the other way */
+    } c[] = {
+        {PATH_CIRCLE_H_CW, {0, 0, SIZE / 2}, {0, -1, 0}, 1},
+        {PATH_CIRCLE_H_CCW, {0, 0, SIZE / 2}, {0, 1, 0}, 1},
+        {PATH_CIRCLE_FORWARD, {0, -SIZE / 2, 0}, {1, 0, 0}, 0},
+        {PATH_CIRCLE_BACKWARD, {0, -SIZE / 2, 0}, {-1, 0, 0}, 0},
+    };
+    static vec3 p[N + 1];
+
+    (void)state;
+    for (size_t k = 0; k < sizeof(c) / sizeof(c[0]); k++)
+        for (int h = 0; h < 2; h++) {
+            struct desc_movement m = mv(-1, c[k].path, SIZE, 1, SPEED_NORMAL);
+            vec3 turn = {0, 0, 0}, a, b, x;
+            float sense = c[k].mirrored ? (float)hands[h] : 1.0f;
+
+            trace(&m, hands[h], N, p);
+            for (int i = 0; i <= N; i++) {
+                assert_float_equal(glm_vec3_distance(p[i], (float *)c[k].centre), SIZE / 2, 0.01f * SIZE / 2);
+                assert_float_equal(glm_vec3_dot(p[i], (float *)c[k].axis), 0.0f, 1e-6f); /* in its plane */
+                if (c[k].centre[2] > 0)
+                    assert_true(p[i][2] > -1e-6f);
+            }
+            for (int i = 0; i < N; i++) {
+                glm_vec3_sub(p[i], (float *)c[k].centre, a);
+                glm_vec3_sub(p[i + 1], (float *)c[k].centre, b);
+                glm_vec3_cross(a, b, x);
+                glm_vec3_add(turn, x, turn);
+            }
+            /* twice the area swept, along the axis of the turn */
+            assert_float_equal(glm_vec3_dot(turn, (float *)c[k].axis) / 2,
+                               sense * GLM_PIf * SIZE * SIZE / 4, 0.02f * GLM_PIf * SIZE * SIZE / 4);
+        }
 }
 
 /* Semicircles: diameter SIZE from the start to SIZE sideways (towards the
@@ -756,6 +802,7 @@ int main(void)
         cmocka_unit_test(test_closed),
         cmocka_unit_test(test_circle_radius),
         cmocka_unit_test(test_circle_winding),
+        cmocka_unit_test(test_circle_planes),
         cmocka_unit_test(test_semicircles),
         cmocka_unit_test(test_rhombus),
         cmocka_unit_test(test_waves),
