@@ -1635,6 +1635,8 @@ static void write_phase(struct writer *w, const json_t *ph, const json_t *prev, 
         }
         write_relation(w, rel);
     }
+    if (json_object_get(ph, "finger_relation"))
+        wnote(w, "finger_relation", "not written: the fingers of the dominant hand, the other its mirror");
     if (mv)
         write_movement(w, mv, "movement");
     if (hold > 0) {

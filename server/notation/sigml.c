@@ -106,10 +106,14 @@ static void XMLCALL on_start(void *ud, const XML_Char *el, const XML_Char **a)
     } else if (r->depth == 2) {
         const char *gloss = attr(a, "gloss");
 
-        if (strcmp(el, "hns_sign"))
-            return rfail(r, "<%s> in <sigml>: only <hns_sign> signs are read", el);
-        if (d->nsigns == SIGML_MAX_SIGNS)
-            return rfail(r, "more than %d signs", SIGML_MAX_SIGNS);
+        if (strcmp(el, "hns_sign")) {
+            rfail(r, "<%s> in <sigml>: only <hns_sign> signs are read", el);
+            return;
+        }
+        if (d->nsigns == SIGML_MAX_SIGNS) {
+            rfail(r, "more than %d signs", SIGML_MAX_SIGNS);
+            return;
+        }
         r->sign = &d->signs[d->nsigns++];
         memset(r->sign, 0, sizeof(*r->sign));
         r->sign->notes = json_array();
@@ -122,10 +126,14 @@ static void XMLCALL on_start(void *ud, const XML_Char *el, const XML_Char **a)
     } else if (r->depth == 4 && r->in == IN_MANUAL) {
         int sym = hns_symbol_find(el);
 
-        if (sym < 0)
-            return rfail(r, "<%s> (symbol %d of the sign) is not a HamNoSys 4 symbol", el, r->sign->nsyms);
-        if (r->sign->nsyms == HNS_MAX_SYMBOLS)
-            return rfail(r, "a sign of more than %d symbols", HNS_MAX_SYMBOLS);
+        if (sym < 0) {
+            rfail(r, "<%s> (symbol %d of the sign) is not a HamNoSys 4 symbol", el, r->sign->nsyms);
+            return;
+        }
+        if (r->sign->nsyms == HNS_MAX_SYMBOLS) {
+            rfail(r, "a sign of more than %d symbols", HNS_MAX_SYMBOLS);
+            return;
+        }
         r->sign->syms[r->sign->nsyms++] = sym;
     } else if (r->depth == 4) {
         nonmanual(r, el, attr(a, "tag"));
