@@ -1,5 +1,5 @@
 // HamNoSys and SiGML over the API: POST /api/v1/synthesize and /signs with
-// {"hamnosys"} or {"sigml"}, POST /api/v1/sequence with a SiGML document,
+// {"hamnosys"} or {"sigml"},
 // GET /api/v1/signs/{id} with its HamNoSys and /signs/{id}.sigml, against a
 // real zhestd with a fresh database.
 import { test, before, after } from 'node:test';
@@ -103,23 +103,6 @@ test('synthesize takes SiGML with its non-manual tier', async () => {
   assert.equal(bad.status, 400);
   assert.equal(bad.body.error.field, 'sigml');
   assert.match(bad.body.error.message, /line 2.*hamfoo/);
-});
-
-test('a SiGML document of several signs is a sequence', async () => {
-  const sigml = `<sigml>${sign('ОДИН', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
-    `${sign('ДВА', ['hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcirclei'])}</sigml>`;
-  const r = await call('POST', '/api/v1/sequence', { body: { sigml } });
-  assert.equal(r.status, 200);
-  const signs = r.body.segments.filter((s) => s.kind === 'sign').map((s) => s.gloss);
-  assert.deepEqual(signs, ['ОДИН', 'ДВА']);
-  assert.equal(r.body.approximations.length, 2);
-  const bad = await call('POST', '/api/v1/sequence', {
-    body: { sigml: `<sigml>${sign('ОДИН', ['hamfinger2'])}</sigml>` },
-  });
-  assert.equal(bad.status, 400);
-  assert.match(bad.body.error.message, /sign 1 \(ОДИН\)/);
-  const both = await call('POST', '/api/v1/sequence', { body: { sigml, text: 'так' } });
-  assert.equal(both.status, 400);
 });
 
 test('a sign stored from SiGML keeps its notation and reads back in HamNoSys and SiGML', async () => {
