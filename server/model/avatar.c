@@ -17,7 +17,7 @@
 
 enum part { PART_BODY, PART_HEAD, PART_EYE, PART_LID_UP, PART_LID_LO };
 
-enum colour { SKIN, SHIRT, TROUSERS, SHOE, HAIR, LIPS, MOUTH, SCLERA, IRIS, PUPIL, LASH };
+enum colour { SKIN, SHIRT, TROUSERS, SHOE, HAIR, LIPS, MOUTH, SCLERA, IRIS, PUPIL, LASH, NAIL };
 
 /* Linear RGB. A dark plain shirt against light skin makes the hands read. */
 static const float palette[][3] = {
@@ -26,7 +26,7 @@ static const float palette[][3] = {
     [HAIR] = {0.05f, 0.025f, 0.012f},   [LIPS] = {0.50f, 0.14f, 0.13f},
     [MOUTH] = {0.10f, 0.01f, 0.01f},    [SCLERA] = {0.82f, 0.80f, 0.76f},
     [IRIS] = {0.07f, 0.16f, 0.30f},     [PUPIL] = {0.004f, 0.004f, 0.004f},
-    [LASH] = {0.02f, 0.012f, 0.008f},
+    [LASH] = {0.02f, 0.012f, 0.008f},   [NAIL] = {0.95f, 0.62f, 0.55f},
 };
 
 #define CHAIN_MAX 6
@@ -52,6 +52,15 @@ struct band {
     enum colour colour;
 };
 
+struct loft_ctx;
+
+/* Shapes one ring point of a hand part: the station at arc s (its dome
+ * factor r, 1 on the sides), angle th round it (0 on the back of the hand,
+ * +pi/2 towards the ring's b axis). Writes the point's offsets along the
+ * ring's axes a and b and may recolour it. */
+typedef void (*relief_fn)(const struct loft_ctx *x, const struct loft_station *st, float s, float r, float th,
+                          float *u, float *w, vec3 color);
+
 /* A lofted part along a chain of bones. The loft's path runs through the
  * rest starts of bones 1..n-1 (and the last bone's tail if `to_tail`), so
  * the profile follows the skeleton; arc 0 is the start of bone 1. */
@@ -66,6 +75,9 @@ struct limb_def {
     int nbands;
     float step, expo, dome;
     int cols;
+    relief_fn relief;           /* NULL: plain superellipse rings */
+    float knuckle[CHAIN_MAX];   /* dorsal bump at the start of each bone (digits) */
+    float roll;                 /* digits: the back turned from a towards b */
 };
 
 /* --- profiles (metres; arcs along each path) ------------------------------ */
@@ -90,23 +102,31 @@ static const struct key arm_keys[] = {
 };
 static const struct band arm_bands[] = {{0.505f, SHIRT}, {1, SKIN}};
 
+/* The palm ends at the knuckles (the fingers' bases, arc 0.088) with a
+ * short dome, so bent fingers leave no mitten behind; its relief adds the
+ * ball of the thumb and the heel of the hand. */
 static const struct key palm_keys[] = {
-    {-0.01f, 0.020f, 0.028f, 0, 0.000f}, {0.02f, 0.019f, 0.036f, 0, 0.002f},
-    {0.05f, 0.017f, 0.042f, 0, 0.002f},  {0.08f, 0.015f, 0.043f, 0, 0.001f},
-    {0.095f, 0.013f, 0.041f, 0, 0.001f},
+    {-0.01f, 0.020f, 0.028f, 0, 0.000f}, {0.02f, 0.018f, 0.036f, 0, 0.002f},
+    {0.05f, 0.0155f, 0.042f, 0, 0.002f}, {0.072f, 0.0130f, 0.042f, 0, 0.001f},
+    {0.080f, 0.0120f, 0.040f, 0, 0.001f},
 };
 
+/* The thumb narrows over each bone and swells a little at the knuckles
+ * (its joints are at arcs 0.043 and 0.074, its tip at 0.100). */
 static const struct key thumb_keys[] = {
-    {-0.012f, 0.015f, 0.018f, 0, 0}, {0.015f, 0.014f, 0.015f, 0, 0}, {0.043f, 0.0105f, 0.0112f, 0, 0},
-    {0.072f, 0.0095f, 0.0102f, 0, 0}, {0.092f, 0.0085f, 0.0092f, 0, 0},
+    {-0.012f, 0.015f, 0.018f, 0, 0},  {0.015f, 0.0135f, 0.0145f, 0, 0}, {0.036f, 0.0098f, 0.0106f, 0, 0},
+    {0.044f, 0.0100f, 0.0110f, 0, 0}, {0.062f, 0.0088f, 0.0097f, 0, 0}, {0.074f, 0.0090f, 0.0098f, 0, 0},
+    {0.093f, 0.0080f, 0.0088f, 0, 0},
 };
 
 /* Fingers share one taper with arcs as fractions of the finger's length
- * (the dome closes the last 9%); each finger scales it to its bones. */
+ * (joints near 0.47 and 0.76; the dome closes the last 7%); each phalanx
+ * narrows towards its tip and the next joint swells a little. ra is the
+ * height (back to palm), rb the half width. */
 static const struct key finger_keys[] = {
-    {-0.13f, 0.0085f, 0.0092f, 0, 0}, {0.00f, 0.0085f, 0.0092f, 0, 0},
-    {0.48f, 0.0078f, 0.0085f, 0, 0},  {0.77f, 0.0072f, 0.0078f, 0, 0},
-    {0.91f, 0.0066f, 0.0072f, 0, 0},
+    {-0.13f, 0.0080f, 0.0092f, 0, 0}, {0.00f, 0.0083f, 0.0094f, 0, 0}, {0.30f, 0.0071f, 0.0082f, 0, 0},
+    {0.47f, 0.0074f, 0.0085f, 0, 0},  {0.62f, 0.0065f, 0.0076f, 0, 0}, {0.76f, 0.0066f, 0.0077f, 0, 0},
+    {0.86f, 0.0061f, 0.0071f, 0, 0},  {0.93f, 0.0056f, 0.0066f, 0, 0},
 };
 
 static const struct key leg_keys[] = {
@@ -131,30 +151,36 @@ static const struct band skin_bands[] = {{1, SKIN}};
 static const struct limb_def torso_def = {
     {"hips", "spine", "chest", "upperChest", "neck", "head"},
     {0, 0.05f, 0.05f, 0.05f, 0.03f, 0.03f}, {0, 0.05f, 0.05f, 0.05f, 0.03f, 0.03f}, 0,
-    {0, 0, 1}, torso_keys, N(torso_keys), torso_bands, N(torso_bands), 0.01f, 2.3f, 0.3f, 48};
+    {0, 0, 1}, torso_keys, N(torso_keys), torso_bands, N(torso_bands), 0.01f, 2.3f, 0.3f, 48, NULL, {0}, 0};
 
 static const struct limb_def arm_def = {
     {"Shoulder", "UpperArm", "LowerArm", "Hand"},
     {0, 0.06f, 0.035f, 0.07f}, {0, 0.04f, 0.035f, 0.015f}, 0,
-    {0, 1, 0}, arm_keys, N(arm_keys), arm_bands, N(arm_bands), 0.008f, 2.0f, 0.6f, 32};
+    {0, 1, 0}, arm_keys, N(arm_keys), arm_bands, N(arm_bands), 0.008f, 2.0f, 0.6f, 32, NULL, {0}, 0};
+
+static void palm_relief(const struct loft_ctx *x, const struct loft_station *st, float s, float r, float th,
+                        float *u, float *w, vec3 color);
+static void digit_relief(const struct loft_ctx *x, const struct loft_station *st, float s, float r, float th,
+                         float *u, float *w, vec3 color);
 
 static const struct limb_def palm_def = {
     {"LowerArm", "Hand"}, {0, 0.07f}, {0, 0.015f}, 1,
-    {0, 1, 0}, palm_keys, N(palm_keys), skin_bands, 1, 0.004f, 3.0f, 0.9f, 32};
+    {0, 1, 0}, palm_keys, N(palm_keys), skin_bands, 1, 0.004f, 3.0f, 0.3f, 32, palm_relief, {0}, 0};
 
 static const struct limb_def thumb_def = {
     {"Hand", "ThumbMetacarpal", "ThumbProximal", "ThumbDistal"},
     {0, 0.012f, 0.006f, 0.005f}, {0, 0.006f, 0.006f, 0.005f}, 1,
-    {0, 1, 0}, thumb_keys, N(thumb_keys), skin_bands, 1, 0.0025f, 2.0f, 1.0f, 14};
+    {0, 1, 0}, thumb_keys, N(thumb_keys), skin_bands, 1, 0.002f, 2.0f, 1.0f, 16, digit_relief,
+    {0, 0, 0.0020f, 0.0010f}, 0.5f};
 
 static const struct limb_def leg_def = {
     {"hips", "UpperLeg", "LowerLeg", "Foot"},
     {0, 0.05f, 0.045f, 0.03f}, {0, 0.04f, 0.045f, 0.03f}, 0,
-    {0, 0, 1}, leg_keys, N(leg_keys), leg_bands, N(leg_bands), 0.018f, 2.0f, 0.6f, 32};
+    {0, 0, 1}, leg_keys, N(leg_keys), leg_bands, N(leg_bands), 0.018f, 2.0f, 0.6f, 32, NULL, {0}, 0};
 
 static const struct limb_def shoe_def = {
     {"Foot", "Toes"}, {0, 0.02f}, {0, 0.02f}, 1,
-    {0, 1, 0}, shoe_keys, N(shoe_keys), shoe_bands, N(shoe_bands), 0.008f, 3.0f, 0.7f, 32};
+    {0, 1, 0}, shoe_keys, N(shoe_keys), shoe_bands, N(shoe_bands), 0.008f, 3.0f, 0.7f, 32, NULL, {0}, 0};
 
 /* The four fingers: name, thickness scale, length scale of the taper. */
 static const struct finger {
@@ -273,6 +299,7 @@ struct loft_ctx {
     struct chain chain;
     vec3 pts[CHAIN_MAX + 1];
     int npts;
+    float end;    /* the path's length: a digit's tip */
     float thick;  /* radius scale (fingers) */
     float kscale; /* key arcs are in units of this (a finger's length) */
 };
@@ -302,6 +329,7 @@ static int loft_setup(const struct skel *s, const struct limb_def *d, const vec3
     if (x->npts < 2)
         return -EINVAL;
     path_arcs(x->pts, x->npts, arc);
+    x->end = arc[x->npts - 1];
     if (d->keys == finger_keys)
         x->kscale = arc[x->npts - 1];
     for (int k = 1; k < x->chain.n; k++) {
@@ -338,18 +366,140 @@ static void make_station(const struct loft_ctx *x, float s, float r, float ext, 
     chain_skin(&x->chain, s, st->joints, st->weights);
 }
 
+/* Where a station lies for a relief: its arc (past the ends on a dome) and
+ * its dome factor (1 along the sides, falling to 0 at the pole). */
+struct ring_at {
+    float s, r;
+};
+
 /* Dome ring j of DOME_RINGS at one end (sign -1 start, +1 end): a quarter
  * ellipse so the cap meets the side smoothly. */
 static void dome_station(const struct loft_ctx *x, float s_end, float sign, int j,
-                         struct loft_station *st)
+                         struct loft_station *st, struct ring_at *at)
 {
     const struct key *k = sign < 0 ? &x->d->keys[0] : &x->d->keys[x->d->nkeys - 1];
     float a = 0.5f * GLM_PIf * (float)j / DOME_RINGS;
     float len = x->d->dome * 0.5f * (k->ra + k->rb) * x->thick;
 
     make_station(x, s_end, cosf(a), sign * len * sinf(a), st);
+    at->s = s_end + sign * len * sinf(a);
+    at->r = cosf(a);
     if (j == DOME_RINGS)
         st->ra = st->rb = 0;
+}
+
+/* --- hands: relief -------------------------------------------------------- */
+
+/* A bell of half-width `w` around 0: the profile of bumps and creases. */
+static float bell(float d, float w)
+{
+    return expf(-(d / w) * (d / w));
+}
+
+/* |c|^e with the sign of c: superellipse coordinates. */
+static float spow(float c, float e)
+{
+    return copysignf(powf(fabsf(c), e), c);
+}
+
+/* How much of angle th lies within `width` of `centre` (1 there, 0 from
+ * `width` on), for features that wrap partway round a ring. */
+static float lobe(float th, float centre, float width)
+{
+    float d = remainderf(th - centre, 2 * GLM_PIf) / width;
+
+    return d * d < 1 ? (1 - d * d) * (1 - d * d) : 0.0f;
+}
+
+/* The palm: a rounded box (superellipse 3) whose palm side carries the ball
+ * of the thumb (thenar, on the thumb's side +b, near the wrist), the heel
+ * of the hand on the little finger's side (hypothenar), the hollow between
+ * them and the pads under the fingers' bases; the back stays smooth. */
+static void palm_relief(const struct loft_ctx *x, const struct loft_station *st, float s, float r, float th,
+                        float *u, float *w, vec3 color)
+{
+    float c = cosf(th), sn = sinf(th), e = 2.0f / x->d->expo, out;
+
+    (void)color;
+    out = 0.0045f * bell(s - 0.022f, 0.022f) * lobe(th, 0.74f * GLM_PIf, 0.38f * GLM_PIf) +
+          0.0030f * bell(s - 0.035f, 0.030f) * lobe(th, -0.74f * GLM_PIf, 0.34f * GLM_PIf) -
+          0.0015f * bell(s - 0.045f, 0.018f) * lobe(th, GLM_PIf, 0.25f * GLM_PIf) +
+          0.0012f * bell(s - 0.074f, 0.008f) * lobe(th, GLM_PIf, 0.45f * GLM_PIf);
+    *u = st->ra * spow(c, e) + r * out * c;
+    *w = st->rb * spow(sn, e) + r * out * sn;
+}
+
+/* A finger or the thumb: flatter on the back (superellipse 2.8) than on the
+ * palm side (an ellipse a little deeper), a knuckle bump on the back at
+ * each joint, a pad under each phalanx (the fingertip's the fullest) with
+ * creases between them, and a nail on the back of the last phalanx from a
+ * little short of its middle to the tip, lighter and pinker than the skin. */
+static void digit_relief(const struct loft_ctx *x, const struct loft_station *st, float s, float r, float th,
+                         float *u, float *w, vec3 color)
+{
+    const struct limb_def *d = x->d;
+    const struct chain *ch = &x->chain;
+    float c = cosf(th - d->roll), sn = sinf(th - d->roll);
+    float back = fmaxf(c, 0), front = fmaxf(-c, 0);
+    float e = c >= 0 ? 2.0f / 2.8f : 1.0f, h = c >= 0 ? 0.88f : 1.08f;
+    float bumps = 0, pads = 0, last = ch->at[ch->n - 1], nail0 = last + 0.45f * (x->end - last), nail;
+    float pu, pw, out;
+
+    for (int k = 1; k < ch->n; k++) {
+        float from = ch->at[k], to = k + 1 < ch->n ? ch->at[k + 1] : x->end, len = to - from;
+
+        bumps += d->knuckle[k] * bell(s - from, 0.0045f);
+        pads += (k + 1 == ch->n ? 0.0013f : 0.0007f) * bell(s - from - 0.55f * len, 0.3f * len);
+        if (k > 1)
+            pads -= 0.0005f * bell(s - from, 0.0012f);
+    }
+    bumps -= 0.0004f * bell(s - nail0, 0.0009f) * glm_smoothstep(0.5f, 0.8f, c); /* the cuticle's groove */
+    /* Ring point in the rolled frame, then turned back to a and b. */
+    out = bumps * powf(back, 4) + pads * front * front;
+    pu = h * st->ra * spow(c, e) + r * out * c;
+    pw = st->rb * spow(sn, e) + r * out * sn;
+    *u = pu * cosf(d->roll) - pw * sinf(d->roll);
+    *w = pu * sinf(d->roll) + pw * cosf(d->roll);
+    nail = glm_smoothstep(nail0, nail0 + 0.0015f, s) *
+           (1 - glm_smoothstep(x->end - 0.001f, x->end + 0.002f, s)) * glm_smoothstep(0.55f, 0.75f, c);
+    glm_vec3_lerp(color, (float *)palette[NAIL], nail, color);
+}
+
+/* The rings of a hand part placed and coloured by its relief; otherwise as
+ * loft_rings (a pole closes each end). Returns 0, -ENOMEM or -EINVAL. */
+static int relief_rings(struct loft *m, const struct loft_ctx *x, const struct loft_station *st,
+                        const struct ring_at *at, int n)
+{
+    int cols = x->d->cols, rc = 0;
+    uint32_t first = m->out.nverts, id;
+    struct loft_vtx v;
+
+    if (n < 3 || st[0].ra > 0 || st[n - 1].ra > 0)
+        return -EINVAL;
+    for (int i = 0; i < n && rc == 0; i++) {
+        bool pole = i == 0 || i == n - 1;
+
+        memset(&v, 0, sizeof(v));
+        memcpy(v.joints, st[i].joints, sizeof(v.joints));
+        memcpy(v.weights, st[i].weights, sizeof(v.weights));
+        v.uv[1] = st[i].v;
+        for (int c = 0; c <= (pole ? 0 : cols) && rc == 0; c++) {
+            float u = 0, w = 0;
+
+            glm_vec3_copy((float *)st[i].color, v.color);
+            if (!pole)
+                x->d->relief(x, &st[i], at[i].s, at[i].r, 2.0f * GLM_PIf * (float)(c % cols) / (float)cols, &u,
+                             &w, v.color);
+            glm_vec3_copy((float *)st[i].c, v.pos);
+            glm_vec3_muladds((float *)st[i].a, u, v.pos);
+            glm_vec3_muladds((float *)st[i].b, w, v.pos);
+            v.uv[0] = pole ? 0.5f : (float)c / (float)cols;
+            rc = loft_push(m, &v, &id);
+        }
+    }
+    if (rc == 0)
+        rc = loft_grid(m, first, n - 2, cols, true, true, true);
+    return rc;
 }
 
 /* Builds one lofted limb: start dome, rings every `step`, end dome.
@@ -359,6 +509,7 @@ static int build_limb(struct loft *m, const struct skel *s, const vec3 *rest, co
 {
     struct loft_ctx x;
     struct loft_station *st = NULL;
+    struct ring_at *at = NULL;
     float s0, s1;
     int rows, n = 0;
     int rc = loft_setup(s, d, rest, thick, &x);
@@ -369,18 +520,22 @@ static int build_limb(struct loft *m, const struct skel *s, const vec3 *rest, co
     s1 = d->keys[d->nkeys - 1].s * x.kscale;
     rows = (int)ceilf((s1 - s0) / d->step);
     st = malloc(sizeof(*st) * (size_t)(rows + 1 + 2 * DOME_RINGS));
-    if (!st) {
+    at = malloc(sizeof(*at) * (size_t)(rows + 1 + 2 * DOME_RINGS));
+    if (!st || !at) {
         rc = -ENOMEM;
         goto fail;
     }
     for (int j = DOME_RINGS; j > 0; j--)
-        dome_station(&x, s0, -1, j, &st[n++]);
-    for (int i = 0; i <= rows; i++)
-        make_station(&x, s0 + (s1 - s0) * (float)i / (float)rows, 1, 0, &st[n++]);
+        dome_station(&x, s0, -1, j, &st[n], &at[n]), n++;
+    for (int i = 0; i <= rows; i++, n++) {
+        at[n] = (struct ring_at){s0 + (s1 - s0) * (float)i / (float)rows, 1};
+        make_station(&x, at[n].s, 1, 0, &st[n]);
+    }
     for (int j = 1; j <= DOME_RINGS; j++)
-        dome_station(&x, s1, 1, j, &st[n++]);
-    rc = loft_rings(m, st, n, d->cols);
+        dome_station(&x, s1, 1, j, &st[n], &at[n]), n++;
+    rc = d->relief ? relief_rings(m, &x, st, at, n) : loft_rings(m, st, n, d->cols);
 fail:
+    free(at);
     free(st);
     return rc;
 }
@@ -394,7 +549,7 @@ static int build_fingers(struct loft *m, const struct skel *s, const vec3 *rest)
     struct limb_def d = {
         {"Hand", names[0], names[1], names[2]}, {0, 0.008f, 0.0045f, 0.004f},
         {0, 0.004f, 0.0045f, 0.004f}, 1, {0, 1, 0}, finger_keys, N(finger_keys), skin_bands, 1,
-        0.0025f, 2.0f, 1.0f, 12};
+        0.0018f, 2.0f, 1.0f, 16, digit_relief, {0, 0.0035f, 0.0018f, 0.0009f}, 0};
     int rc = 0;
 
     for (int f = 0; f < N(fingers) && rc == 0; f++) {
