@@ -17,9 +17,11 @@
 
 enum part { PART_BODY, PART_HEAD, PART_EYE, PART_LID_UP, PART_LID_LO };
 
-enum colour { SKIN, SHIRT, TROUSERS, SHOE, HAIR, LIPS, MOUTH, SCLERA, IRIS, PUPIL, LASH, NAIL };
+enum colour { SKIN, SHIRT, TROUSERS, SHOE, HAIR, LIPS, MOUTH, SCLERA, IRIS, PUPIL, LASH, NAIL, HAND };
 
-/* Linear RGB. A dark plain shirt against light skin makes the hands read. */
+/* Linear RGB. A dark plain shirt against light skin makes the hands read;
+ * the hands' skin is a little lighter and rosier than the face's so that a
+ * hand held before the face stands apart from it. */
 static const float palette[][3] = {
     [SKIN] = {0.73f, 0.42f, 0.28f},     [SHIRT] = {0.03f, 0.07f, 0.16f},
     [TROUSERS] = {0.04f, 0.04f, 0.05f}, [SHOE] = {0.025f, 0.015f, 0.01f},
@@ -27,6 +29,7 @@ static const float palette[][3] = {
     [MOUTH] = {0.10f, 0.01f, 0.01f},    [SCLERA] = {0.82f, 0.80f, 0.76f},
     [IRIS] = {0.07f, 0.16f, 0.30f},     [PUPIL] = {0.004f, 0.004f, 0.004f},
     [LASH] = {0.02f, 0.012f, 0.008f},   [NAIL] = {0.95f, 0.62f, 0.55f},
+    [HAND] = {0.84f, 0.48f, 0.35f},
 };
 
 #define CHAIN_MAX 6
@@ -100,7 +103,7 @@ static const struct key arm_keys[] = {
     {0.34f, 0.036f, 0.040f, 0, 0},  {0.42f, 0.031f, 0.035f, 0, 0}, {0.50f, 0.024f, 0.030f, 0, 0},
     {0.53f, 0.021f, 0.028f, 0, 0},
 };
-static const struct band arm_bands[] = {{0.505f, SHIRT}, {1, SKIN}};
+static const struct band arm_bands[] = {{0.505f, SHIRT}, {1, HAND}};
 
 /* The palm ends at the knuckles (the fingers' bases, arc 0.088) with a
  * short dome, so bent fingers leave no mitten behind; its relief adds the
@@ -144,7 +147,7 @@ static const struct key shoe_keys[] = {
     {0.05f, 0.026f, 0.044f, -0.004f, 0},  {0.075f, 0.022f, 0.036f, -0.007f, 0},
 };
 static const struct band shoe_bands[] = {{1, SHOE}};
-static const struct band skin_bands[] = {{1, SKIN}};
+static const struct band hand_bands[] = {{1, HAND}};
 
 #define N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
@@ -165,12 +168,12 @@ static void digit_relief(const struct loft_ctx *x, const struct loft_station *st
 
 static const struct limb_def palm_def = {
     {"LowerArm", "Hand"}, {0, 0.07f}, {0, 0.015f}, 1,
-    {0, 1, 0}, palm_keys, N(palm_keys), skin_bands, 1, 0.004f, 3.0f, 0.3f, 32, palm_relief, {0}, 0};
+    {0, 1, 0}, palm_keys, N(palm_keys), hand_bands, 1, 0.004f, 3.0f, 0.3f, 32, palm_relief, {0}, 0};
 
 static const struct limb_def thumb_def = {
     {"Hand", "ThumbMetacarpal", "ThumbProximal", "ThumbDistal"},
     {0, 0.012f, 0.006f, 0.005f}, {0, 0.006f, 0.006f, 0.005f}, 1,
-    {0, 1, 0}, thumb_keys, N(thumb_keys), skin_bands, 1, 0.002f, 2.0f, 1.0f, 16, digit_relief,
+    {0, 1, 0}, thumb_keys, N(thumb_keys), hand_bands, 1, 0.002f, 2.0f, 1.0f, 16, digit_relief,
     {0, 0, 0.0020f, 0.0010f}, 0.5f};
 
 static const struct limb_def leg_def = {
@@ -548,7 +551,7 @@ static int build_fingers(struct loft *m, const struct skel *s, const vec3 *rest)
     char names[3][SKEL_NAME_MAX];
     struct limb_def d = {
         {"Hand", names[0], names[1], names[2]}, {0, 0.008f, 0.0045f, 0.004f},
-        {0, 0.004f, 0.0045f, 0.004f}, 1, {0, 1, 0}, finger_keys, N(finger_keys), skin_bands, 1,
+        {0, 0.004f, 0.0045f, 0.004f}, 1, {0, 1, 0}, finger_keys, N(finger_keys), hand_bands, 1,
         0.0018f, 2.0f, 1.0f, 16, digit_relief, {0, 0.0035f, 0.0018f, 0.0009f}, 0};
     int rc = 0;
 

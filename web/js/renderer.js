@@ -45,6 +45,7 @@ uniform mat4 uViewProj;
 out vec3 vNormal;
 out vec3 vColor;
 out vec2 vUv;
+out vec3 vWorld;
 void main() {
 ${gpu ? `  mat4 s = aWeights.x * joint(aJoints.x) + aWeights.y * joint(aJoints.y)
          + aWeights.z * joint(aJoints.z) + aWeights.w * joint(aJoints.w);
@@ -53,6 +54,7 @@ ${gpu ? `  mat4 s = aWeights.x * joint(aJoints.x) + aWeights.y * joint(aJoints.y
   vNormal = aNormal;`}
   vColor = aColor;
   vUv = aUv;
+  vWorld = position.xyz;
   gl_Position = uViewProj * position;
 }`;
 
@@ -61,9 +63,13 @@ precision highp float;
 in vec3 vNormal;
 in vec3 vColor;
 in vec2 vUv;
+in vec3 vWorld;
 uniform sampler2D uBaseColor;
+uniform vec3 uEye;
 out vec4 outColor;
 ${SRGB}
+const float EDGE_DARK = 0.3;
+const float EDGE_WIDTH = 0.7;
 const vec3 KEY_DIR = normalize(vec3(0.45, 0.75, 0.6));
 const vec3 FILL_DIR = normalize(vec3(-0.6, 0.2, 0.4));
 void main() {
@@ -72,6 +78,11 @@ void main() {
   float key = max((dot(n, KEY_DIR) + 0.25) / 1.25, 0.0); // wrapped: a soft terminator
   float fill = max(dot(n, FILL_DIR), 0.0);
   vec3 light = hemisphere(n) + key * vec3(1.05, 1.0, 0.92) + fill * vec3(0.12, 0.14, 0.18);
+  // Silhouette darkening: surfaces turning away from the eye fade towards a
+  // third of their light, so a hand's (and each finger's) outline shows as a
+  // soft dark line over the face or chest behind it, skin on skin.
+  float facing = clamp(dot(n, normalize(uEye - vWorld)), 0.0, 1.0);
+  light *= mix(EDGE_DARK, 1.0, smoothstep(0.0, EDGE_WIDTH, facing));
   outColor = vec4(toSrgb(albedo * light), 1.0);
 }`;
 
@@ -252,6 +263,7 @@ export class Renderer {
       const mesh = this.meshProgram;
       gl.useProgram(mesh.program);
       gl.uniformMatrix4fv(mesh.uniforms.uViewProj, false, viewProj);
+      gl.uniform3fv(mesh.uniforms.uEye, camera.eye());
       gl.activeTexture(gl.TEXTURE0);
       gl.bindTexture(gl.TEXTURE_2D, this.mesh.texture);
       gl.uniform1i(mesh.uniforms.uBaseColor, 0);
