@@ -29,7 +29,7 @@ static const float palette[][3] = {
     [MOUTH] = {0.10f, 0.01f, 0.01f},    [SCLERA] = {0.82f, 0.80f, 0.76f},
     [IRIS] = {0.07f, 0.16f, 0.30f},     [PUPIL] = {0.004f, 0.004f, 0.004f},
     [LASH] = {0.02f, 0.012f, 0.008f},   [NAIL] = {0.95f, 0.62f, 0.55f},
-    [HAND] = {0.84f, 0.48f, 0.35f},
+    [HAND] = {0.88f, 0.50f, 0.37f},
 };
 
 #define CHAIN_MAX 6

@@ -68,8 +68,8 @@ uniform sampler2D uBaseColor;
 uniform vec3 uEye;
 out vec4 outColor;
 ${SRGB}
-const float EDGE_DARK = 0.3;
-const float EDGE_WIDTH = 0.7;
+const float EDGE_DARK = 0.25;
+const float EDGE_WIDTH = 0.8;
 const vec3 KEY_DIR = normalize(vec3(0.45, 0.75, 0.6));
 const vec3 FILL_DIR = normalize(vec3(-0.6, 0.2, 0.4));
 void main() {
