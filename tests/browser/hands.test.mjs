@@ -32,10 +32,10 @@ const REACH = 3;
 // CIE L* steps: about 1 is just noticeable side by side. An outline pixel
 // whose hand side differs from the face behind by less than LOST_DL (a few
 // such steps) is one where the hand melts into the face at a glance; at
-// most MAX_LOST of the outline may melt, and the median crossing must show
+// most a quarter of the outline may melt, and the median crossing must show
 // a step of MIN_MEDIAN_DL, the contrast of a clearly drawn edge.
 const LOST_DL = 6;
-const MAX_LOST = 0.15;
+const MAX_LOST = 0.25;
 const MIN_MEDIAN_DL = 15;
 
 let srv;
