@@ -101,7 +101,7 @@ test: deps node-deps build/zhestd node-test unit
 # API tests against a real daemon, the web modules against the shared test
 # vectors, and the page in headless Chromium.
 node-test: build/zhestd node-deps
-	node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/browser/*.test.mjs
+	node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
 
 # Every suite runs, even after one fails; the run fails if any did.
 unit: $(UNIT)

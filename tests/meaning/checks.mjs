@@ -1,0 +1,306 @@
+// The meaning check of one synthesised motion against its description:
+// at each phase's key frame and at the end hold, palm, finger direction,
+// place at the named site, finger flexion and thumb; over every frame, the
+// naturalness rules. Returns a list of failures {entry, phase, hand,
+// check, measured, wanted}.
+import { angleDeg, apply, forward, frameAngles, len, makeSkinner, mainBone, rotationDeg, sub } from './kin.mjs';
+import { cm, flexClass, measureHand, thumbCheck, wristBend, boneIndex, tailPoint, FINGERS } from './hand.mjs';
+import { DIRS, expectations } from './expect.mjs';
+import { findSites } from './sites.mjs';
+
+export const ANGLE_TOL = 30;
+const STEP_LIMIT = 20;          // degrees per frame at 30 fps
+const CONTACT_GAP = 0.015;      // metres: a contact touches the skin within this
+const IDLE_LIMIT = 2;           // degrees an idle arm's channel may drift
+// Wrist ranges of reference/anatomy.md, the generous end where it gives two.
+const WRIST = { flexion: 80, extension: 70, radial: 20, ulnar: 35 };
+const WRIST_SHARE = 0.8;
+const ARM = /^(left|right)(Shoulder|UpperArm|LowerArm|Hand|Thumb|Index|Middle|Ring|Little)/;
+const HAND = /^(left|right)(Hand|Thumb|Index|Middle|Ring|Little)/;
+
+// Everything measured once per avatar: skeleton, mesh, sites, vertex sets.
+export function makeContext(skeleton, mesh, inventory) {
+  const mb = mainBone(mesh, skeleton);
+  const handVerts = { left: [], right: [] };
+  const body = [];
+  for (let v = 0; v < mesh.count; v++) {
+    const n = skeleton[mb[v]].name;
+    const m = HAND.exec(n);
+    if (m) handVerts[m[1]].push(v);
+    else if (!ARM.test(n)) body.push(v);
+  }
+  const rest = forward(skeleton, []);
+  return {
+    skeleton, mesh, rest,
+    at: boneIndex(skeleton),
+    skin: makeSkinner(mesh, skeleton),
+    sites: findSites(mesh, skeleton),
+    handVerts, body,
+    handshapes: new Map(inventory.handshapes.map((h) => [h.id, h])),
+  };
+}
+
+// A rest-pose point carried by bone `name` into `pose`.
+function carry(ctx, pose, name, p) {
+  const i = ctx.at.get(name);
+  return apply(pose[i].R, sub(p, ctx.rest[i].t)).map((x, k) => x + pose[i].t[k]);
+}
+
+// A spatial hash of points (Float64Array xyz) for nearest-point queries.
+function grid(points, cell = 0.03) {
+  const map = new Map();
+  const key = (x, y, z) => `${Math.floor(x / cell)},${Math.floor(y / cell)},${Math.floor(z / cell)}`;
+  for (let i = 0; i < points.length; i += 3) {
+    const k = key(points[i], points[i + 1], points[i + 2]);
+    if (!map.has(k)) map.set(k, []);
+    map.get(k).push(i);
+  }
+  return { map, cell, points };
+}
+function nearestIn(g, p, reach = 1) {
+  let best = Infinity;
+  const c = [0, 1, 2].map((k) => Math.floor(p[k] / g.cell));
+  for (let dx = -reach; dx <= reach; dx++) for (let dy = -reach; dy <= reach; dy++) for (let dz = -reach; dz <= reach; dz++) {
+    const list = g.map.get(`${c[0] + dx},${c[1] + dy},${c[2] + dz}`);
+    if (!list) continue;
+    for (const i of list) best = Math.min(best, Math.hypot(g.points[i] - p[0], g.points[i + 1] - p[1], g.points[i + 2] - p[2]));
+  }
+  return best;
+}
+
+const fmtDir = (v) => `(${v.map((x) => x.toFixed(2)).join(', ')})`;
+const best = (v, ids) => Math.min(...ids.map((id) => angleDeg(v, DIRS[id])));
+
+// The checks of one hand at one frame.
+function checkHand(ctx, pose, h, out, where, endHold) {
+  const m = measureHand(ctx.skeleton, pose, h.bones);
+  const fail = (check, measured, wanted) => out.push({ ...where, hand: h.role, check, measured, wanted });
+  const palmErr = best(m.palm, h.palm);
+  if (palmErr > ANGLE_TOL) fail('palm', `${fmtDir(m.palm)}, ${palmErr.toFixed(0)}° off`, `${h.palm.join('|')} within ${ANGLE_TOL}°`);
+  const straight = FINGERS.filter((f) => h.shape.fingers[f] === 'straight');
+  let dir = m.axis;
+  if (straight.length) {
+    dir = straight.map((f) => m.fingerDir[f]).reduce((p, d) => p.map((x, k) => x + d[k]), [0, 0, 0]);
+  }
+  const fingErr = best(dir, h.fingers);
+  if (fingErr > ANGLE_TOL) {
+    fail('fingers', `${fmtDir(dir.map((x) => x / len(dir)))} (${straight.length ? straight.join('+') : 'hand axis'}), ${fingErr.toFixed(0)}° off`,
+      `${h.fingers.join('|')} within ${ANGLE_TOL}°`);
+  }
+  for (const f of FINGERS) {
+    const got = flexClass(m.flex[f]);
+    if (got !== h.shape.fingers[f]) {
+      fail('finger_flexion', `${f} ${got} (${m.flex[f].map((a) => a.toFixed(0)).join('/')}°)`, `${f} ${h.shape.fingers[f]} (${h.shape.id})`);
+    }
+  }
+  const th = thumbCheck(m, h.shape.thumb);
+  if (!th.ok) fail('thumb', th.measured, `thumb ${h.shape.thumb} (${h.shape.id})`);
+  if (h.location && !endHold?.skipLocation) checkPlace(ctx, pose, h, fail);
+}
+
+// The hand's place at its site: with contact the hand's vertex nearest to
+// the body's skin, without it the hand's vertex nearest to the site point;
+// its height within the level's interval and its x on the named side.
+function checkPlace(ctx, pose, h, fail) {
+  const { level, side, contact } = h.location;
+  const L = ctx.sites.levels[level];
+  if (!L) { fail('location', `unknown level ${level}`, 'an inventory level'); return; }
+  const hand = ctx.skin(pose, ctx.handVerts[h.bones]);
+  const sx = side === 'left' ? L.sideX : side === 'right' ? -L.sideX : 0;
+  const site = carry(ctx, pose, L.bone, [sx, Number.isFinite(L.y) ? L.y : L.lo, 0.1]);
+  const lift = site[1] - (Number.isFinite(L.y) ? L.y : L.lo);
+  let p;
+  if (contact) {
+    // The contact point: the middle of the hand's vertices that touch (lie
+    // within the gap of the nearest plus 5 mm), so that a flat palm on the
+    // face counts where it lies, not at the nose tip that it meets first.
+    const body = ctx.skin(pose, ctx.body);
+    const g = grid(body);
+    const gaps = [];
+    let gap = Infinity;
+    for (let i = 0; i < hand.length; i += 3) {
+      const d = nearestIn(g, [hand[i], hand[i + 1], hand[i + 2]]);
+      gaps.push(d);
+      gap = Math.min(gap, d);
+    }
+    if (gap > CONTACT_GAP) fail('contact', gap === Infinity ? 'no skin within 6 cm' : `${cm(gap)} cm from the skin`, `touching (≤ ${cm(CONTACT_GAP)} cm)`);
+    const c = [0, 0, 0];
+    let n = 0;
+    gaps.forEach((d, k) => {
+      if (d > gap + 0.005) return;
+      n++;
+      for (let j = 0; j < 3; j++) c[j] += hand[k * 3 + j];
+    });
+    p = c.map((x) => x / n);
+  } else {
+    let dmin = Infinity;
+    let pick = 0;
+    for (let i = 0; i < hand.length; i += 3) {
+      const d = Math.hypot(hand[i] - site[0], hand[i + 1] - site[1], hand[i + 2] - site[2]);
+      if (d < dmin) { dmin = d; pick = i; }
+    }
+    p = [hand[pick], hand[pick + 1], hand[pick + 2]];
+  }
+  const lo = L.lo + lift;
+  const hi = L.hi + lift;
+  if (p[1] < lo || p[1] > hi) {
+    fail('height', `${contact ? 'contact' : 'nearest'} point at y ${cm(p[1])} cm (${cm(p[1] - (Number.isFinite(L.y) ? L.y + lift : lo))} cm off)`,
+      `${level}: y ${cm(lo)}..${Number.isFinite(hi) ? cm(hi) : '∞'} cm`);
+  }
+  const x = p[0];
+  const inBand = side === 'centre' ? Math.abs(x) <= L.centreHalf + 0.02
+    : side === 'left' ? x >= L.centreHalf && x <= L.outer : x <= -L.centreHalf && x >= -L.outer;
+  if (!inBand) {
+    const band = side === 'centre' ? `|x| ≤ ${cm(L.centreHalf + 0.02)}` : side === 'left' ? `x ${cm(L.centreHalf)}..${cm(L.outer)}` : `x ${cm(-L.outer)}..${cm(-L.centreHalf)}`;
+    fail('side', `x ${cm(x)} cm`, `${side} at ${level}: ${band} cm`);
+  }
+}
+
+const unwrap = (d) => ((d + 540) % 360) - 180;
+
+// Checks over every frame: steps, elbow height, face crossing, wrist range,
+// the idle arm. Pushes failures (one per check and entry, the worst frame).
+function checkFrames(ctx, motion, poses, exp, two, push) {
+  const sk = ctx.skeleton;
+  const fpsScale = (motion.fps ?? 30) / 30;
+  const L = ctx.sites.levels;
+  const lm = ctx.sites.landmarks;
+  const worst = {};
+  const note = (check, value, frame, measured, wanted) => {
+    if (!worst[check] || value > worst[check].value) worst[check] = { value, frame, measured, wanted };
+  };
+  const atFace = exp.some((ph) => ph.hands.some((h) => h.location && L[h.location.level]?.face));
+  const extremeWrist = exp.some((ph) => ph.wristMove === 'nod' || ph.wristMove === 'wag');
+  const arms = two ? ['right', 'left'] : ['right'];
+  const nb = motion.bones.length;
+  for (let f = 0; f < poses.length; f++) {
+    const pose = poses[f];
+    if (f > 0) {
+      const a = motion.frames[f - 1];
+      const b = motion.frames[f];
+      for (let c = 0; c < nb * 3; c++) {
+        const d = Math.abs(unwrap(b[c] - a[c])) * fpsScale;
+        if (d > STEP_LIMIT) note('channel_step', d, f, `${motion.bones[Math.floor(c / 3)]}.${'xyz'[c % 3]} ${d.toFixed(0)}° in one frame`, `≤ ${STEP_LIMIT}° per frame at 30 fps`);
+      }
+      for (let i = 0; i < sk.length; i++) {
+        const d = rotationDeg(poses[f - 1][i].R, pose[i].R) * fpsScale;
+        if (d > STEP_LIMIT) note('rotation_step', d, f, `${sk[i].name} turns ${d.toFixed(0)}° in one frame`, `≤ ${STEP_LIMIT}° per frame at 30 fps`);
+      }
+    }
+    const chinY = carry(ctx, pose, 'head', lm.chin)[1];
+    for (const side of arms) {
+      const sh = pose[ctx.at.get(side + 'UpperArm')].t;
+      const el = pose[ctx.at.get(side + 'LowerArm')].t;
+      const wr = pose[ctx.at.get(side + 'Hand')].t;
+      if (wr[1] < chinY && el[1] > sh[1] + 0.01) {
+        note('elbow_high', el[1] - sh[1], f, `${side} elbow ${cm(el[1] - sh[1])} cm above the shoulder, wrist ${cm(chinY - wr[1])} cm below the chin`, 'elbow not above the shoulder while the hand is below the chin');
+      }
+      if (!atFace) {
+        const pts = [];
+        for (let k = 0; k <= 4; k++) pts.push(el.map((x, j) => x + (wr[j] - x) * k / 4));
+        for (const fn of FINGERS) pts.push(tailPoint(sk, pose, ctx.at.get(side + fn[0].toUpperCase() + fn.slice(1) + 'Distal')));
+        const head = pose[ctx.at.get('head')];
+        for (const p of pts) {
+          // The face's front: between the ears' x less a fifth, from the chin
+          // to the brows, in front of the chin's depth (head-carried).
+          const q = apply([head.R[0], head.R[3], head.R[6], head.R[1], head.R[4], head.R[7], head.R[2], head.R[5], head.R[8]], sub(p, head.t));
+          const rest = q.map((x, k) => x + ctx.rest[ctx.at.get('head')].t[k]);
+          if (Math.abs(rest[0]) < lm.earX * 0.8 && rest[1] > lm.chin[1] && rest[1] < lm.brows[1] + 0.02 && rest[2] > lm.chin[2]) {
+            note('face_cross', rest[2] - lm.chin[2], f, `${side} forearm/hand in front of the face at y ${cm(p[1])} cm, x ${cm(p[0])} cm`, 'no forearm or hand across the face (the site is not at the face)');
+            break;
+          }
+        }
+      }
+      if (!extremeWrist) {
+        const w = wristBend(sk, pose, side);
+        const shares = [
+          ['flexion', w.flexion > 0 ? w.flexion / WRIST.flexion : -w.flexion / WRIST.extension, w.flexion > 0 ? 'flexion' : 'extension', Math.abs(w.flexion)],
+          ['deviation', w.radial > 0 ? w.radial / WRIST.radial : -w.radial / WRIST.ulnar, w.radial > 0 ? 'radial' : 'ulnar', Math.abs(w.radial)],
+        ];
+        for (const [, share, kind, deg] of shares) {
+          if (share > WRIST_SHARE) note('wrist_range', share, f, `${side} wrist ${kind} ${deg.toFixed(0)}° (${(share * 100).toFixed(0)}% of ${WRIST[kind]}°)`, `inside ${WRIST_SHARE * 100}% of the range`);
+        }
+      }
+    }
+  }
+  if (!two) {
+    let drift = 0;
+    let what = '';
+    motion.bones.forEach((n, i) => {
+      if (!/^left(Shoulder|UpperArm|LowerArm|Hand)$/.test(n)) return;
+      for (let c = 0; c < 3; c++) {
+        const v = motion.frames.map((row) => row[i * 3 + c]);
+        const d = Math.max(...v) - Math.min(...v);
+        if (d > drift) { drift = d; what = `${n}.${'xyz'[c]}`; }
+      }
+    });
+    if (drift > IDLE_LIMIT) note('idle_arm', drift, 0, `${what} moves ${drift.toFixed(1)}°`, `the idle left arm still (≤ ${IDLE_LIMIT}°)`);
+  }
+  for (const [check, w] of Object.entries(worst)) push({ phase: 'all', frame: w.frame, hand: '-', check, measured: w.measured, wanted: w.wanted });
+}
+
+// Movement: the dominant wrist's displacement over the last phase's
+// movement (repeat 1), its direction within the tolerance for a
+// direction; paths that close end where they started.
+const CLOSED = new Set(['circle_cw', 'circle_ccw', 'rhombus']);
+const PATH_TRAVEL = {
+  semicircle_down: [1, 0, 0], semicircle_up: [1, 0, 0], semicircle_away: [1, 0, 0], semicircle_self: [1, 0, 0],
+  wave_shallow: [1, 0, 0], wave_deep: [1, 0, 0], curve: [1, 1, 0], stepped: [1, -1, 0],
+};
+const MOVE_DIRS = {
+  ...Object.fromEntries(Object.entries(DIRS)),
+  up_left: [1, 1, 0], up_right: [-1, 1, 0], down_left: [1, -1, 0], down_right: [-1, -1, 0],
+  together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0], together_vertical: null, apart_vertical: null, alternate_up_down: null,
+};
+function checkMovement(ctx, poses, from, to, mv, push) {
+  if (!mv || mv.wrist || (mv.repeat ?? 1) !== 1 || to <= from) return;
+  const wr = (f) => poses[f][ctx.at.get('rightHand')].t;
+  const d = sub(wr(to), wr(from));
+  if (mv.path && CLOSED.has(mv.path)) {
+    let ext = 0;
+    for (let f = from; f <= to; f++) ext = Math.max(ext, len(sub(wr(f), wr(from))));
+    const size = mv.size ?? 0.1;
+    if (len(d) > 0.03 || ext < size * 0.5) {
+      push({ phase: 'movement', hand: 'dominant', check: 'movement', measured: `${mv.path}: ends ${cm(len(d))} cm from its start, reaches ${cm(ext)} cm`, wanted: `closed (≤ 3 cm), reaching ≥ ${cm(size * 0.5)} cm` });
+    }
+    return;
+  }
+  const want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];
+  if (!want) return;
+  const err = angleDeg(d, want);
+  const size = mv.size ?? 0.1;
+  if (err > ANGLE_TOL || len(d) < size * 0.5) {
+    push({ phase: 'movement', hand: 'dominant', check: 'movement', measured: `${mv.path ?? mv.direction}: wrist moved ${fmtDir(d.map((x) => x / (len(d) || 1)))} by ${cm(len(d))} cm, ${err.toFixed(0)}° off`, wanted: `${fmtDir(want)} within ${ANGLE_TOL}°, ≥ ${cm(size * 0.5)} cm` });
+  }
+}
+
+// Evaluates one motion (the sign segment of it) against a description.
+export function evaluate(ctx, entry, desc, motion) {
+  const out = [];
+  const push = (r) => out.push({ entry, ...r });
+  const exp = expectations(desc, ctx.handshapes);
+  const seg = motion.segments.find((s) => s.kind === 'sign') ?? { start: 0, end: motion.frames.length - 1 };
+  const poses = motion.frames.map((_, f) => forward(ctx.skeleton, frameAngles(ctx.skeleton, motion, f)));
+  const two = (desc.hands ?? 1) === 2;
+  const keys = seg.keys;
+  if (!Array.isArray(keys) || keys.length !== exp.length) {
+    push({ phase: '-', hand: '-', check: 'keys', measured: JSON.stringify(keys ?? null), wanted: `${exp.length} key frames in the sign's segment` });
+  }
+  exp.forEach((ph, i) => {
+    const f = Array.isArray(keys) && Number.isInteger(keys[i]) ? keys[i] : (i === 0 ? seg.start : null);
+    if (f === null || f < 0 || f >= poses.length) return;
+    for (const h of ph.hands) checkHand(ctx, poses[f], h, out, { entry, phase: String(i), frame: f });
+  });
+  // The end hold: the last phase's key state, its place unless its
+  // movement carried the hand away on purpose.
+  const last = exp[exp.length - 1];
+  const endF = Math.min(seg.end, poses.length - 1);
+  const mv = last.movement;
+  const moved = mv && !mv.wrist && !(mv.path && CLOSED.has(mv.path));
+  for (const h of last.hands) checkHand(ctx, poses[endF], h, out, { entry, phase: 'end', frame: endF }, { skipLocation: moved });
+  const lastKey = Array.isArray(keys) ? keys[exp.length - 1] : null;
+  if (Number.isInteger(lastKey)) checkMovement(ctx, poses, lastKey, endF, mv, push);
+  const held = { ...motion, frames: motion.frames.slice(seg.start, endF + 1) };
+  checkFrames(ctx, held, poses.slice(seg.start, endF + 1), exp, two, (r) => push({ ...r, frame: r.frame + seg.start }));
+  return out;
+}

@@ -1,0 +1,139 @@
+// The meaning run: starts a real zhestd, measures every seed sign and a
+// sweep of the inventory through /synthesize, prints every failure and
+// writes tests/artifacts/meaning-report.txt with a count per check.
+//   node tests/meaning/report.mjs               print, compare with known-failures.json
+//   node tests/meaning/report.mjs --write-known  rewrite known-failures.json from today's run
+import { mkdir, readFile, writeFile } from 'node:fs/promises';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { startServer, repoRoot } from '../api/lib.mjs';
+import { parseGlb } from './glb.mjs';
+import { evaluate, makeContext } from './checks.mjs';
+import { sweepCases } from './sweep.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+export const KNOWN_PATH = path.join(here, 'known-failures.json');
+export const REPORT_PATH = path.join(repoRoot, 'tests', 'artifacts', 'meaning-report.txt');
+
+async function getJson(url, init) {
+  const r = await fetch(url, init);
+  const body = await r.json();
+  return { status: r.status, body };
+}
+
+// Runs everything. Returns { failures, errors, skipped, entries }.
+export async function runMeaning() {
+  const server = await startServer();
+  try {
+    const base = `${server.url}/api/v1`;
+    const avatar = (await getJson(`${base}/avatars/default`)).body;
+    const glb = Buffer.from(await (await fetch(`${base}/avatars/default/model.glb`)).arrayBuffer());
+    const inventory = (await getJson(`${base}/inventory`)).body;
+    const ctx = makeContext(avatar.skeleton.bones, parseGlb(glb), inventory);
+    const failures = [];
+    const errors = [];
+    const skipped = [];
+    let entries = 0;
+    const list = [];
+    for (let offset = 0; ; ) {
+      const page = (await getJson(`${base}/signs?limit=50&offset=${offset}`)).body;
+      list.push(...page.signs);
+      offset += page.signs.length;
+      if (!page.signs.length || offset >= page.total) break;
+    }
+    for (const s of list) {
+      const sign = (await getJson(`${base}/signs/${s.id}`)).body;
+      if (!sign.description) { skipped.push(`${s.gloss}: no description (hand-keyed)`); continue; }
+      const motion = (await getJson(`${base}/signs/${s.id}/motion`)).body;
+      entries++;
+      try {
+        failures.push(...evaluate(ctx, s.gloss, sign.description, motion));
+      } catch (err) {
+        errors.push(`${s.gloss}: ${err.stack}`);
+      }
+    }
+    for (const c of sweepCases(inventory)) {
+      const r = await getJson(`${base}/synthesize`, {
+        method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ description: c.description }),
+      });
+      if (r.status !== 200) {
+        if (c.mayRefuse) skipped.push(`${c.name}: refused (${r.body.error?.message})`);
+        else failures.push({ entry: c.name, phase: '-', hand: '-', check: 'synthesize', measured: `${r.status} ${JSON.stringify(r.body.error)}`, wanted: '200 and a motion' });
+        continue;
+      }
+      entries++;
+      try {
+        failures.push(...evaluate(ctx, c.name, c.description, r.body));
+      } catch (err) {
+        errors.push(`${c.name}: ${err.stack}`);
+      }
+    }
+    return { failures, errors, skipped, entries, landmarks: ctx.sites.landmarks };
+  } finally {
+    await server.stop();
+  }
+}
+
+// The key of a failure in known-failures.json: entry and check.
+export const pairKey = (f) => `${f.entry} | ${f.check}`;
+
+export function formatReport(run, known) {
+  const lines = [];
+  const byCheck = {};
+  const byEntry = {};
+  for (const f of run.failures) {
+    byCheck[f.check] = (byCheck[f.check] ?? 0) + 1;
+    byEntry[f.entry] = (byEntry[f.entry] ?? 0) + 1;
+  }
+  const pairs = [...new Set(run.failures.map(pairKey))];
+  const knownSet = new Set(known);
+  const fresh = pairs.filter((p) => !knownSet.has(p));
+  const passing = known.filter((p) => !pairs.includes(p));
+  lines.push(`meaning check: ${run.entries} entries measured, ${run.failures.length} failures in ${pairs.length} entry+check pairs`);
+  lines.push(`KNOWN FAILURES listed: ${known.length} (new: ${fresh.length}, listed but now passing: ${passing.length})`);
+  lines.push('', 'failures per check:');
+  for (const [c, n] of Object.entries(byCheck).sort((a, b) => b[1] - a[1])) lines.push(`  ${c.padEnd(16)} ${n}`);
+  lines.push('', 'worst entries (failures):');
+  for (const [e, n] of Object.entries(byEntry).sort((a, b) => b[1] - a[1]).slice(0, 20)) lines.push(`  ${String(n).padStart(3)}  ${e}`);
+  if (fresh.length) lines.push('', 'NEW failures (not in known-failures.json):', ...fresh.map((p) => `  ${p}`));
+  if (passing.length) lines.push('', 'listed in known-failures.json but passing now (remove them):', ...passing.map((p) => `  ${p}`));
+  if (run.errors.length) lines.push('', 'ERRORS (the check itself failed):', ...run.errors.map((e) => `  ${e}`));
+  lines.push('', 'landmarks (rest pose, metres):', `  ${JSON.stringify(run.landmarks)}`);
+  lines.push('', 'skipped:', ...run.skipped.map((s) => `  ${s}`));
+  lines.push('', 'every failure (entry | phase @frame | hand | check: measured; wanted):');
+  for (const f of run.failures) {
+    lines.push(`  ${f.entry} | ${f.phase}${f.frame !== undefined ? ` @${f.frame}` : ''} | ${f.hand} | ${f.check}: ${f.measured}; wanted ${f.wanted}`);
+  }
+  return { text: lines.join('\n') + '\n', fresh, passing, pairs };
+}
+
+export async function readKnown() {
+  try {
+    return JSON.parse(await readFile(KNOWN_PATH, 'utf8')).failures;
+  } catch (err) {
+    if (err.code === 'ENOENT') return [];
+    throw err;
+  }
+}
+
+export async function writeReport(text) {
+  await mkdir(path.dirname(REPORT_PATH), { recursive: true });
+  await writeFile(REPORT_PATH, text);
+}
+
+if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  const run = await runMeaning();
+  const known = await readKnown();
+  const rep = formatReport(run, known);
+  await writeReport(rep.text);
+  process.stdout.write(rep.text);
+  if (process.argv.includes('--write-known')) {
+    const body = {
+      about: 'entry | check pairs that fail the meaning check today (tests/meaning). The test fails on a pair not listed and on a listed pair that passes. Regenerate: node tests/meaning/report.mjs --write-known',
+      failures: rep.pairs.sort(),
+    };
+    await writeFile(KNOWN_PATH, JSON.stringify(body, null, 1) + '\n');
+    console.log(`wrote ${rep.pairs.length} pairs to ${KNOWN_PATH}`);
+  }
+  if (run.errors.length) process.exitCode = 1;
+}

@@ -1,0 +1,44 @@
+// The inventory sweep through /synthesize: every palm x fingers pair at a
+// neutral site (chest centre, no contact; pairs with the palm facing along
+// the fingers are refused by the notation and left out), every level x side
+// x contact with a flat hand, every movement direction and path.
+const FLAT = 'flat';
+const PARALLEL = { up: 'down', down: 'up', left: 'right', right: 'left', self: 'away', away: 'self' };
+
+export function sweepCases(inventory) {
+  const ids = (set) => inventory.sets[set].map((x) => x.id);
+  const cases = [];
+  const one = (hand, extra = {}) => ({ hands: 1, phases: [{ dominant: hand, ...extra }] });
+  for (const palm of ids('palm_orientations')) {
+    for (const fingers of ids('finger_directions')) {
+      if (fingers === palm || PARALLEL[palm] === fingers) continue;
+      cases.push({ name: `sweep palm=${palm} fingers=${fingers}`, description: one({ handshape: FLAT, palm, fingers, location: { level: 'chest', side: 'centre', contact: false } }) });
+    }
+  }
+  for (const level of ids('location_levels')) {
+    for (const side of ids('location_sides')) {
+      for (const contact of [false, true]) {
+        // A flat hand, palm to the body, fingers up (down at the thigh).
+        const fingers = level === 'below_waist' ? 'down' : 'up';
+        cases.push({
+          name: `sweep ${level} ${side}${contact ? ' contact' : ''}`,
+          // Contact above the head is refused by the notation.
+          mayRefuse: contact && level === 'above_head',
+          description: one({ handshape: FLAT, palm: 'self', fingers, location: { level, side, contact } }),
+        });
+      }
+    }
+  }
+  const at = { handshape: FLAT, palm: 'down', fingers: 'away', location: { level: 'chest', side: 'right', contact: false } };
+  for (const m of inventory.sets.movement_directions) {
+    const two = m.hands === 2;
+    cases.push({
+      name: `sweep movement ${m.id}`,
+      description: { hands: two ? 2 : 1, phases: [{ dominant: at, movement: { direction: m.id, size: 0.15 } }] },
+    });
+  }
+  for (const p of inventory.sets.movement_paths) {
+    cases.push({ name: `sweep path ${p.id}`, description: one(at, { movement: { path: p.id, size: 0.15 } }) });
+  }
+  return cases;
+}
