@@ -21,57 +21,57 @@ async function getJson(url, init) {
   return { status: r.status, body };
 }
 
-// Runs everything. Returns { failures, errors, skipped, entries }.
-export async function runMeaning() {
-  const server = await startServer();
-  try {
-    const base = `${server.url}/api/v1`;
-    const avatar = (await getJson(`${base}/avatars/default`)).body;
-    const glb = Buffer.from(await (await fetch(`${base}/avatars/default/model.glb`)).arrayBuffer());
-    const inventory = (await getJson(`${base}/inventory`)).body;
-    const ctx = makeContext(avatar.skeleton.bones, parseGlb(glb), inventory);
-    const failures = [];
-    const errors = [];
-    const skipped = [];
-    let entries = 0;
-    const list = [];
-    for (let offset = 0; ; ) {
-      const page = (await getJson(`${base}/signs?limit=50&offset=${offset}`)).body;
-      list.push(...page.signs);
-      offset += page.signs.length;
-      if (!page.signs.length || offset >= page.total) break;
-    }
-    for (const s of list) {
-      const sign = (await getJson(`${base}/signs/${s.id}`)).body;
-      if (!sign.description) { skipped.push(`${s.gloss}: no description (hand-keyed)`); continue; }
-      const motion = (await getJson(`${base}/signs/${s.id}/motion`)).body;
-      entries++;
-      try {
-        failures.push(...evaluate(ctx, s.gloss, sign.description, motion));
-      } catch (err) {
-        errors.push(`${s.gloss}: ${err.stack}`);
-      }
-    }
-    for (const c of sweepCases(inventory)) {
-      const r = await getJson(`${base}/synthesize`, {
-        method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ description: c.description }),
-      });
-      if (r.status !== 200) {
-        if (c.mayRefuse) skipped.push(`${c.name}: refused (${r.body.error?.message})`);
-        else failures.push({ entry: c.name, phase: '-', hand: '-', check: 'synthesize', measured: `${r.status} ${JSON.stringify(r.body.error)}`, wanted: '200 and a motion' });
-        continue;
-      }
-      entries++;
-      try {
-        failures.push(...evaluate(ctx, c.name, c.description, r.body));
-      } catch (err) {
-        errors.push(`${c.name}: ${err.stack}`);
-      }
-    }
-    return { failures, errors, skipped, entries, landmarks: ctx.sites.landmarks };
-  } finally {
-    await server.stop();
+// The measuring context of the server's default avatar.
+export async function avatarContext(base) {
+  const avatar = (await getJson(`${base}/avatars/default`)).body;
+  const glb = Buffer.from(await (await fetch(`${base}/avatars/default/model.glb`)).arrayBuffer());
+  const inventory = (await getJson(`${base}/inventory`)).body;
+  return { ctx: makeContext(avatar.skeleton.bones, parseGlb(glb), inventory), inventory };
+}
+
+// Runs everything against a zhestd at `base` (.../api/v1). Returns
+// { failures, errors, skipped, entries, landmarks }.
+export async function runMeaning(base) {
+  const { ctx, inventory } = await avatarContext(base);
+  const failures = [];
+  const errors = [];
+  const skipped = [];
+  let entries = 0;
+  const list = [];
+  for (let offset = 0; ; ) {
+    const page = (await getJson(`${base}/signs?limit=50&offset=${offset}`)).body;
+    list.push(...page.signs);
+    offset += page.signs.length;
+    if (!page.signs.length || offset >= page.total) break;
   }
+  for (const s of list) {
+    const sign = (await getJson(`${base}/signs/${s.id}`)).body;
+    if (!sign.description) { skipped.push(`${s.gloss}: no description (hand-keyed)`); continue; }
+    const motion = (await getJson(`${base}/signs/${s.id}/motion`)).body;
+    entries++;
+    try {
+      failures.push(...evaluate(ctx, s.gloss, sign.description, motion));
+    } catch (err) {
+      errors.push(`${s.gloss}: ${err.stack}`);
+    }
+  }
+  for (const c of sweepCases(inventory)) {
+    const r = await getJson(`${base}/synthesize`, {
+      method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ description: c.description }),
+    });
+    if (r.status !== 200) {
+      if (c.mayRefuse) skipped.push(`${c.name}: refused (${r.body.error?.message})`);
+      else failures.push({ entry: c.name, phase: '-', hand: '-', check: 'synthesize', measured: `${r.status} ${JSON.stringify(r.body.error)}`, wanted: '200 and a motion' });
+      continue;
+    }
+    entries++;
+    try {
+      failures.push(...evaluate(ctx, c.name, c.description, r.body));
+    } catch (err) {
+      errors.push(`${c.name}: ${err.stack}`);
+    }
+  }
+  return { failures, errors, skipped, entries, landmarks: ctx.sites.landmarks };
 }
 
 // The key of a failure in known-failures.json: entry and check.
@@ -122,7 +122,13 @@ export async function writeReport(text) {
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
-  const run = await runMeaning();
+  const server = await startServer();
+  let run;
+  try {
+    run = await runMeaning(`${server.url}/api/v1`);
+  } finally {
+    await server.stop();
+  }
   const known = await readKnown();
   const rep = formatReport(run, known);
   await writeReport(rep.text);
