@@ -156,6 +156,20 @@ function checkPlace(ctx, pose, h, fail) {
   }
 }
 
+// The two hands touch (within the contact gap) or stay apart (1 cm or
+// more) as the phase's relation says.
+const APART_GAP = 0.01;
+function checkTouch(ctx, pose, ph, out, where) {
+  if (ph.touch === null || ph.hands.length < 2) return;
+  const right = ctx.skin(pose, ctx.handVerts.right);
+  const g = grid(ctx.skin(pose, ctx.handVerts.left));
+  let gap = Infinity;
+  for (let i = 0; i < right.length; i += 3) gap = Math.min(gap, nearestIn(g, [right[i], right[i + 1], right[i + 2]]));
+  const shown = gap === Infinity ? 'more than 6 cm apart' : `${cm(gap)} cm apart`;
+  if (ph.touch && gap > CONTACT_GAP) out.push({ ...where, hand: 'both', check: 'hands_touch', measured: shown, wanted: `touching (≤ ${cm(CONTACT_GAP)} cm)` });
+  if (!ph.touch && gap < APART_GAP) out.push({ ...where, hand: 'both', check: 'hands_touch', measured: shown, wanted: `apart (≥ ${cm(APART_GAP)} cm)` });
+}
+
 const unwrap = (d) => ((d + 540) % 360) - 180;
 
 // Checks over every frame: steps, elbow height, face crossing, wrist range,
@@ -290,6 +304,7 @@ export function evaluate(ctx, entry, desc, motion) {
     const f = Array.isArray(keys) && Number.isInteger(keys[i]) ? keys[i] : (i === 0 ? seg.start : null);
     if (f === null || f < 0 || f >= poses.length) return;
     for (const h of ph.hands) checkHand(ctx, poses[f], h, out, { entry, phase: String(i), frame: f });
+    checkTouch(ctx, poses[f], ph, out, { entry, phase: String(i), frame: f });
   });
   // The end hold: the last phase's key state, its place unless its
   // movement carried the hand away on purpose.
@@ -298,6 +313,7 @@ export function evaluate(ctx, entry, desc, motion) {
   const mv = last.movement;
   const moved = mv && !mv.wrist && !(mv.path && CLOSED.has(mv.path));
   for (const h of last.hands) checkHand(ctx, poses[endF], h, out, { entry, phase: 'end', frame: endF }, { skipLocation: moved });
+  if (!moved) checkTouch(ctx, poses[endF], last, out, { entry, phase: 'end', frame: endF });
   const lastKey = Array.isArray(keys) ? keys[exp.length - 1] : null;
   if (Number.isInteger(lastKey)) checkMovement(ctx, poses, lastKey, endF, mv, push);
   const held = { ...motion, frames: motion.frames.slice(seg.start, endF + 1) };

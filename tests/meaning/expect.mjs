@@ -35,6 +35,20 @@ const FINGER_RELATIONS = {
   opposite_horizontal_apart: [['right'], ['left']],
 };
 
+// Whether a phase's relations say the two hands touch (true), are apart
+// (false) or say nothing (null); from the inventory's words.
+const TOUCHING = new Set(['facing_vertical_pads', 'up_backs_touching', 'facing_touching', 'up_down_touching',
+  'down_index_sides', 'away_index_sides', 'towards_horizontal_touching', 'towards_vertical_touching',
+  'opposite_horizontal_touching']);
+const APART = new Set(['facing_horizontal', 'up_down_stacked', 'both_self_apart', 'towards_horizontal_apart',
+  'towards_vertical_apart', 'opposite_horizontal_apart']);
+function handsTouch(ph) {
+  const ids = [ph.relation, ph.finger_relation].filter(Boolean);
+  if (ids.some((id) => TOUCHING.has(id))) return true;
+  if (ids.some((id) => APART.has(id))) return false;
+  return null;
+}
+
 // The finger states and thumb of a handshape (an inventory id or an
 // explicit shape; fingers left out are pressed, the thumb is side).
 export function resolveHandshape(hs, handshapes) {
@@ -72,6 +86,6 @@ export function expectations(desc, handshapes) {
       hands.push({ role, bones, shape, shapeId: h.handshape, palm, fingers, location: h.location, distance: h.distance });
     });
     lastShape = hands.map((h) => h.shapeId);
-    return { hands, movement: ph.movement, wristMove: ph.movement?.wrist };
+    return { hands, movement: ph.movement, wristMove: ph.movement?.wrist, touch: handsTouch(ph) };
   });
 }
