@@ -148,10 +148,10 @@ function checkPlace(ctx, pose, h, fail) {
       `${level}: y ${cm(lo)}..${Number.isFinite(hi) ? cm(hi) : '∞'} cm`);
   }
   const x = p[0];
-  const inBand = side === 'centre' ? Math.abs(x) <= L.centreHalf + 0.02
-    : side === 'left' ? x >= L.centreHalf && x <= L.outer : x <= -L.centreHalf && x >= -L.outer;
+  const inBand = side === 'centre' ? Math.abs(x) <= L.centreHalf
+    : side === 'left' ? x >= L.sideMin && x <= L.outer : x <= -L.sideMin && x >= -L.outer;
   if (!inBand) {
-    const band = side === 'centre' ? `|x| ≤ ${cm(L.centreHalf + 0.02)}` : side === 'left' ? `x ${cm(L.centreHalf)}..${cm(L.outer)}` : `x ${cm(-L.outer)}..${cm(-L.centreHalf)}`;
+    const band = side === 'centre' ? `|x| ≤ ${cm(L.centreHalf)}` : side === 'left' ? `x ${cm(L.sideMin)}..${cm(L.outer)}` : `x ${cm(-L.outer)}..${cm(-L.sideMin)}`;
     fail('side', `x ${cm(x)} cm`, `${side} at ${level}: ${band} cm`);
   }
 }

@@ -3,6 +3,8 @@
 // writes tests/artifacts/meaning-report.txt with a count per check.
 //   node tests/meaning/report.mjs               print, compare with known-failures.json
 //   node tests/meaning/report.mjs --write-known  rewrite known-failures.json from today's run
+//   node tests/meaning/report.mjs --only ДЯКУЮ   only the entries whose name contains the text
+//                                                (prints them; the report file is left alone)
 import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -30,8 +32,9 @@ export async function avatarContext(base) {
 }
 
 // Runs everything against a zhestd at `base` (.../api/v1). Returns
-// { failures, errors, skipped, entries, landmarks }.
-export async function runMeaning(base) {
+// { failures, errors, skipped, entries, sites }. `only` keeps the
+// entries whose name contains it.
+export async function runMeaning(base, only = '') {
   const { ctx, inventory } = await avatarContext(base);
   const failures = [];
   const errors = [];
@@ -45,6 +48,7 @@ export async function runMeaning(base) {
     if (!page.signs.length || offset >= page.total) break;
   }
   for (const s of list) {
+    if (!s.gloss.includes(only)) continue;
     const sign = (await getJson(`${base}/signs/${s.id}`)).body;
     if (!sign.description) { skipped.push(`${s.gloss}: no description (hand-keyed)`); continue; }
     const motion = (await getJson(`${base}/signs/${s.id}/motion`)).body;
@@ -56,6 +60,7 @@ export async function runMeaning(base) {
     }
   }
   for (const c of sweepCases(inventory)) {
+    if (!c.name.includes(only)) continue;
     const r = await getJson(`${base}/synthesize`, {
       method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ description: c.description }),
     });
@@ -71,7 +76,7 @@ export async function runMeaning(base) {
       errors.push(`${c.name}: ${err.stack}`);
     }
   }
-  return { failures, errors, skipped, entries, landmarks: ctx.sites.landmarks };
+  return { failures, errors, skipped, entries, sites: ctx.sites };
 }
 
 // The key of a failure in known-failures.json: entry and check.
@@ -98,7 +103,13 @@ export function formatReport(run, known) {
   if (fresh.length) lines.push('', 'NEW failures (not in known-failures.json):', ...fresh.map((p) => `  ${p}`));
   if (passing.length) lines.push('', 'listed in known-failures.json but passing now (remove them):', ...passing.map((p) => `  ${p}`));
   if (run.errors.length) lines.push('', 'ERRORS (the check itself failed):', ...run.errors.map((e) => `  ${e}`));
-  lines.push('', 'landmarks (rest pose, metres):', `  ${JSON.stringify(run.landmarks)}`);
+  const r = (v) => (Array.isArray(v) ? `(${v.map((x) => x.toFixed(3)).join(', ')})` : typeof v === 'number' ? v.toFixed(3) : v);
+  lines.push('', 'landmarks (rest pose, metres; tests/meaning/sites.mjs says how each is found):');
+  for (const [k, v] of Object.entries(run.sites.landmarks)) lines.push(`  ${k.padEnd(12)} ${r(v)}`);
+  lines.push('', 'sites: level, wanted height, accepted heights, left site x, centre band, side band (metres)');
+  for (const [k, L] of Object.entries(run.sites.levels)) {
+    lines.push(`  ${k.padEnd(15)} y ${r(L.y)}  ${r(L.lo)}..${Number.isFinite(L.hi) ? r(L.hi) : 'up'}  x ${r(L.sideX)}  centre |x| ≤ ${r(L.centreHalf)}  side |x| ${r(L.sideMin)}..${r(L.outer)}`);
+  }
   lines.push('', 'skipped:', ...run.skipped.map((s) => `  ${s}`));
   lines.push('', 'every failure (entry | phase @frame | hand | check: measured; wanted):');
   for (const f of run.failures) {
@@ -122,18 +133,20 @@ export async function writeReport(text) {
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  const at = process.argv.indexOf('--only');
+  const only = at > 0 ? process.argv[at + 1] ?? '' : '';
   const server = await startServer();
   let run;
   try {
-    run = await runMeaning(`${server.url}/api/v1`);
+    run = await runMeaning(`${server.url}/api/v1`, only);
   } finally {
     await server.stop();
   }
   const known = await readKnown();
-  const rep = formatReport(run, known);
-  await writeReport(rep.text);
+  const rep = formatReport(run, only ? known.filter((p) => p.split(' | ')[0].includes(only)) : known);
+  if (!only) await writeReport(rep.text);
   process.stdout.write(rep.text);
-  if (process.argv.includes('--write-known')) {
+  if (process.argv.includes('--write-known') && !only) {
     const body = {
       about: 'entry | check pairs that fail the meaning check today (tests/meaning). The test fails on a pair not listed and on a listed pair that passes. Regenerate: node tests/meaning/report.mjs --write-known',
       failures: rep.pairs.sort(),

@@ -29,7 +29,7 @@ function morphCentroid(mesh, names, pick = () => true) {
 }
 
 // Landmarks and, from them, the sites. Returns { landmarks, levels } where
-// levels[id] = { y, lo, hi, bone, face, sideX, centreHalf, outer }:
+// levels[id] = { y, lo, hi, bone, face, sideX, centreHalf, sideMin, outer }:
 // the wanted height y, the accepted height interval [lo, hi] (y ± 3 cm,
 // one-sided for above_head and below_waist), the bone that carries the site
 // when the body moves, whether the level is at the face, the x of its left
@@ -98,8 +98,14 @@ export function findSites(mesh, skeleton) {
   const kneeY = hipY + skeleton.find((b) => b.name === 'leftLowerLeg').offset[1];
 
   const landmarks = { mouth, eyeL, eyeR, brows, cheekL, chin, top, earX, shoulderTop, chest: [0, chest.y, chest.front], waist: [waist.half, waist.y, 0], hipY, kneeY };
-  const face = (y, sideX, bone = 'head') => ({ y, lo: y - TOL, hi: y + TOL, bone, face: true, sideX, centreHalf: Math.abs(eyeL[0]) / 2, outer: earX + 0.12 });
-  const torso = (y, sideX, bone) => ({ y, lo: y - TOL, hi: y + TOL, bone, face: false, sideX, centreHalf: shoulderTop[0] / 2, outer: shoulderTop[0] + 0.15 });
+  // Side bands: at the face the centre is within half the eyes' spacing
+  // plus 2 cm of the midline and a side starts at half the eyes' spacing;
+  // on the trunk the centre is within half the shoulders' half-width plus
+  // 2 cm and a side starts at half of it. A side ends 12 cm beyond the ears
+  // (15 cm beyond the shoulders' tops): a hand further out is not there.
+  const eyeHalf = Math.abs(eyeL[0]) / 2;
+  const face = (y, sideX, bone = 'head') => ({ y, lo: y - TOL, hi: y + TOL, bone, face: true, sideX, centreHalf: eyeHalf + 0.02, sideMin: eyeHalf, outer: earX + 0.12 });
+  const torso = (y, sideX, bone) => ({ y, lo: y - TOL, hi: y + TOL, bone, face: false, sideX, centreHalf: shoulderTop[0] / 2 + 0.02, sideMin: shoulderTop[0] / 2, outer: shoulderTop[0] + 0.15 });
   const levels = {
     // Above the head: anywhere above the top of the head less 3 cm.
     above_head: { ...face(top[1] + 0.1, earX), lo: top[1] - TOL, hi: Infinity },
