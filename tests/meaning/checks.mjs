@@ -11,6 +11,8 @@ import { findSites } from './sites.mjs';
 export const ANGLE_TOL = 30;
 const STEP_LIMIT = 20;          // degrees per frame at 30 fps
 const CONTACT_GAP = 0.015;      // metres: a contact touches the skin within this
+const SPREAD_MIN = 8;           // degrees between spread neighbouring fingers
+const TOGETHER_MAX = 6;         // and at most between fingers held together
 const IDLE_LIMIT = 2;           // degrees an idle arm's channel may drift
 // Wrist ranges of reference/anatomy.md, the generous end where it gives two.
 const WRIST = { flexion: 80, extension: 70, radial: 20, ulnar: 35 };
@@ -91,6 +93,18 @@ function checkHand(ctx, pose, h, out, where, endHold) {
     const got = flexClass(m.flex[f]);
     if (got !== h.shape.fingers[f]) {
       fail('finger_flexion', `${f} ${got} (${m.flex[f].map((a) => a.toFixed(0)).join('/')}°)`, `${f} ${h.shape.fingers[f]} (${h.shape.id})`);
+    }
+  }
+  // Mutual position of neighbouring straight fingers: spread apart by 8° or
+  // more, or together within 6° (reference/anatomy.md: a spread of about
+  // 10..20° at the MCP for index and little, less for middle and ring).
+  const pairs = FINGERS.slice(1).map((f, k) => [FINGERS[k], f]).filter(([a, b]) => straight.includes(a) && straight.includes(b));
+  if (pairs.length && (h.shape.mutual === 'spread' || h.shape.mutual === 'together')) {
+    const gaps = pairs.map(([a, b]) => angleDeg(m.fingerDir[a], m.fingerDir[b]));
+    const bad = h.shape.mutual === 'spread' ? Math.max(...gaps) < SPREAD_MIN : Math.max(...gaps) > TOGETHER_MAX;
+    if (bad) {
+      fail('mutual', `${pairs.map(([a, b], k) => `${a}-${b} ${gaps[k].toFixed(0)}°`).join(', ')}`,
+        `${h.shape.mutual} (${h.shape.mutual === 'spread' ? `≥ ${SPREAD_MIN}°` : `≤ ${TOGETHER_MAX}°`} between neighbours, ${h.shape.id})`);
     }
   }
   const th = thumbCheck(m, h.shape.thumb);
@@ -253,6 +267,48 @@ function checkFrames(ctx, motion, poses, exp, two, push) {
   for (const [check, w] of Object.entries(worst)) push({ phase: 'all', frame: w.frame, hand: '-', check, measured: w.measured, wanted: w.wanted });
 }
 
+// Face and head: each face segment the phase names shows on the morphs
+// that carry it (ARKit names, DESIGN.md §2) at a weight of 0.3 or more
+// somewhere in the phase; a head movement turns the head 5° or more the
+// named way (nod: pitch, shake: yaw, tilt: roll to that side).
+const FACE_MORPHS = {
+  brows: { raised: ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight'], frown: ['browDownLeft', 'browDownRight'] },
+  eyes: { wide: ['eyeWideLeft', 'eyeWideRight'], squint: ['eyeSquintLeft', 'eyeSquintRight'], closed: ['eyeBlinkLeft', 'eyeBlinkRight'] },
+  mouth: {
+    smile: ['mouthSmileLeft', 'mouthSmileRight'], frown: ['mouthFrownLeft', 'mouthFrownRight'], open: ['jawOpen'],
+    round: ['mouthFunnel'], pucker: ['mouthPucker'], puff: ['cheekPuff'],
+  },
+};
+const FACE_MIN = 0.3;
+const HEAD_MIN = 5;
+function checkFaceHead(ctx, motion, poses, ph, from, to, where, push) {
+  for (const [segment, id] of Object.entries(ph.face ?? {})) {
+    const names = FACE_MORPHS[segment]?.[id];
+    if (!names) continue;
+    const cols = names.map((n) => motion.morphs?.names?.indexOf(n) ?? -1).filter((c) => c >= 0);
+    let peak = 0;
+    for (let f = from; f <= to; f++) for (const c of cols) peak = Math.max(peak, motion.morphs.frames[f]?.[c] ?? 0);
+    if (peak < FACE_MIN) push({ ...where, hand: '-', check: 'face', measured: `${segment} ${id}: ${names.join('/')} peak ${peak.toFixed(2)}`, wanted: `≥ ${FACE_MIN}` });
+  }
+  if (!ph.head || ph.head === 'none') return;
+  const head = ctx.at.get('head');
+  const DEG = 180 / Math.PI;
+  const angle = (f) => {
+    const fw = apply(poses[f][head].R, [0, 0, 1]);
+    const up = apply(poses[f][head].R, [0, 1, 0]);
+    return { pitch: Math.asin(fw[1]) * DEG, yaw: Math.atan2(fw[0], fw[2]) * DEG, roll: Math.atan2(up[0], up[1]) * DEG };
+  };
+  const a0 = angle(from);
+  let got = 0;
+  for (let f = from; f <= to; f++) {
+    const a = angle(f);
+    const v = ph.head === 'nod' ? Math.abs(a.pitch - a0.pitch) : ph.head === 'shake' ? Math.abs(a.yaw - a0.yaw)
+      : ph.head === 'tilt_left' ? a.roll - a0.roll : -(a.roll - a0.roll);
+    got = Math.max(got, v);
+  }
+  if (got < HEAD_MIN) push({ ...where, hand: '-', check: 'head', measured: `head ${ph.head}: ${got.toFixed(1)}°`, wanted: `≥ ${HEAD_MIN}° ${ph.head}` });
+}
+
 // Movement: the dominant wrist's displacement over the last phase's
 // movement (repeat 1), its direction within the tolerance for a
 // direction; paths that close end where they started.
@@ -305,6 +361,11 @@ export function evaluate(ctx, entry, desc, motion) {
     if (f === null || f < 0 || f >= poses.length) return;
     for (const h of ph.hands) checkHand(ctx, poses[f], h, out, { entry, phase: String(i), frame: f });
     checkTouch(ctx, poses[f], ph, out, { entry, phase: String(i), frame: f });
+  });
+  exp.forEach((ph, i) => {
+    if (!Array.isArray(keys) || !Number.isInteger(keys[i])) return;
+    const to = Number.isInteger(keys[i + 1]) ? keys[i + 1] : Math.min(seg.end, poses.length - 1);
+    checkFaceHead(ctx, motion, poses, ph, keys[i], to, { phase: String(i), frame: keys[i] }, push);
   });
   // The end hold: the last phase's key state, its place unless its
   // movement carried the hand away on purpose.

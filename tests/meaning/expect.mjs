@@ -86,6 +86,6 @@ export function expectations(desc, handshapes) {
       hands.push({ role, bones, shape, shapeId: h.handshape, palm, fingers, location: h.location, distance: h.distance });
     });
     lastShape = hands.map((h) => h.shapeId);
-    return { hands, movement: ph.movement, wristMove: ph.movement?.wrist, touch: handsTouch(ph) };
+    return { hands, movement: ph.movement, wristMove: ph.movement?.wrist, touch: handsTouch(ph), face: ph.face, head: ph.head };
   });
 }

@@ -81,6 +81,13 @@ test('place, contact, the hands and movement on hand-built poses of the real ava
   const up = evaluate(ctx, 'rising', moved, rising);
   assert.ok(!up.some((f) => ['movement', 'channel_step', 'rotation_step'].includes(f.check)), JSON.stringify(up, null, 1));
 
+  // Raised brows and a nod asked of a still face and head; then made.
+  const faced = { hands: 1, phases: [{ ...flat({}).phases[0], face: { brows: 'raised' }, head: 'nod' }] };
+  assert.deepEqual(checksOf(evaluate(ctx, 'still', faced, tpose)).filter((c) => c === 'face' || c === 'head'), ['face', 'head']);
+  const nodding = motionOf(ctx, [0, 10, 0].map((x) => ({ head: [x, 0, 0] })));
+  nodding.morphs = { names: ['browInnerUp'], frames: [[0], [0.6], [0]] };
+  assert.ok(!evaluate(ctx, 'nodding', faced, nodding).some((f) => f.check === 'face' || f.check === 'head'));
+
   // The sites lie where a face and a trunk have them, top to bottom.
   const L = ctx.sites.levels;
   const order = ['forehead', 'brows', 'eyes_ears', 'cheeks', 'mouth', 'chin', 'under_chin', 'neck_shoulders', 'chest', 'waist'];
