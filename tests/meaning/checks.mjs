@@ -1,22 +1,20 @@
 // The meaning check of one synthesised motion against its description:
 // at each phase's key frame and at the end hold, palm, finger direction,
-// place at the named site, finger flexion and thumb; over every frame, the
-// naturalness rules. Returns a list of failures {entry, phase, hand,
+// place at the named site, finger flexion and thumb, the hands' relation,
+// movement, face and head; over every frame, the naturalness rules
+// (natural.mjs). Returns a list of failures {entry, phase, hand,
 // check, measured, wanted}.
-import { angleDeg, apply, forward, frameAngles, len, makeSkinner, mainBone, rotationDeg, sub } from './kin.mjs';
-import { cm, flexClass, measureHand, thumbCheck, wristBend, boneIndex, tailPoint, FINGERS } from './hand.mjs';
+import { angleDeg, carryPoint, forward, frameAngles, len, makeSkinner, mainBone, sub } from './kin.mjs';
+import { cm, flexClass, measureHand, thumbCheck, boneIndex, FINGERS } from './hand.mjs';
 import { DIRS, expectations } from './expect.mjs';
 import { findSites } from './sites.mjs';
+import { checkFrames } from './natural.mjs';
+import { checkFaceHead } from './face.mjs';
 
-export const ANGLE_TOL = 30;
-const STEP_LIMIT = 20;          // degrees per frame at 30 fps
+const ANGLE_TOL = 30;
 const CONTACT_GAP = 0.015;      // metres: a contact touches the skin within this
 const SPREAD_MIN = 8;           // degrees between spread neighbouring fingers
 const TOGETHER_MAX = 6;         // and at most between fingers held together
-const IDLE_LIMIT = 2;           // degrees an idle arm's channel may drift
-// Wrist ranges of reference/anatomy.md, the generous end where it gives two.
-const WRIST = { flexion: 80, extension: 70, radial: 20, ulnar: 35 };
-const WRIST_SHARE = 0.8;
 const ARM = /^(left|right)(Shoulder|UpperArm|LowerArm|Hand|Thumb|Index|Middle|Ring|Little)/;
 const HAND = /^(left|right)(Hand|Thumb|Index|Middle|Ring|Little)/;
 
@@ -42,11 +40,6 @@ export function makeContext(skeleton, mesh, inventory) {
   };
 }
 
-// A rest-pose point carried by bone `name` into `pose`.
-function carry(ctx, pose, name, p) {
-  const i = ctx.at.get(name);
-  return apply(pose[i].R, sub(p, ctx.rest[i].t)).map((x, k) => x + pose[i].t[k]);
-}
 
 // A spatial hash of points (Float64Array xyz) for nearest-point queries.
 function grid(points, cell = 0.03) {
@@ -121,7 +114,7 @@ function checkPlace(ctx, pose, h, fail) {
   if (!L) { fail('location', `unknown level ${level}`, 'an inventory level'); return; }
   const hand = ctx.skin(pose, ctx.handVerts[h.bones]);
   const sx = side === 'left' ? L.sideX : side === 'right' ? -L.sideX : 0;
-  const site = carry(ctx, pose, L.bone, [sx, Number.isFinite(L.y) ? L.y : L.lo, 0.1]);
+  const site = carryPoint(pose, ctx.rest, ctx.at.get(L.bone), [sx, Number.isFinite(L.y) ? L.y : L.lo, 0.1]);
   const lift = site[1] - (Number.isFinite(L.y) ? L.y : L.lo);
   let p;
   if (contact) {
@@ -182,131 +175,6 @@ function checkTouch(ctx, pose, ph, out, where) {
   const shown = gap === Infinity ? 'more than 6 cm apart' : `${cm(gap)} cm apart`;
   if (ph.touch && gap > CONTACT_GAP) out.push({ ...where, hand: 'both', check: 'hands_touch', measured: shown, wanted: `touching (≤ ${cm(CONTACT_GAP)} cm)` });
   if (!ph.touch && gap < APART_GAP) out.push({ ...where, hand: 'both', check: 'hands_touch', measured: shown, wanted: `apart (≥ ${cm(APART_GAP)} cm)` });
-}
-
-const unwrap = (d) => ((d + 540) % 360) - 180;
-
-// Checks over every frame: steps, elbow height, face crossing, wrist range,
-// the idle arm. Pushes failures (one per check and entry, the worst frame).
-function checkFrames(ctx, motion, poses, exp, two, push) {
-  const sk = ctx.skeleton;
-  const fpsScale = (motion.fps ?? 30) / 30;
-  const L = ctx.sites.levels;
-  const lm = ctx.sites.landmarks;
-  const worst = {};
-  const note = (check, value, frame, measured, wanted) => {
-    if (!worst[check] || value > worst[check].value) worst[check] = { value, frame, measured, wanted };
-  };
-  const atFace = exp.some((ph) => ph.hands.some((h) => h.location && L[h.location.level]?.face));
-  const extremeWrist = exp.some((ph) => ph.wristMove === 'nod' || ph.wristMove === 'wag');
-  const arms = two ? ['right', 'left'] : ['right'];
-  const nb = motion.bones.length;
-  for (let f = 0; f < poses.length; f++) {
-    const pose = poses[f];
-    if (f > 0) {
-      const a = motion.frames[f - 1];
-      const b = motion.frames[f];
-      for (let c = 0; c < nb * 3; c++) {
-        const d = Math.abs(unwrap(b[c] - a[c])) * fpsScale;
-        if (d > STEP_LIMIT) note('channel_step', d, f, `${motion.bones[Math.floor(c / 3)]}.${'xyz'[c % 3]} ${d.toFixed(0)}° in one frame`, `≤ ${STEP_LIMIT}° per frame at 30 fps`);
-      }
-      for (let i = 0; i < sk.length; i++) {
-        const d = rotationDeg(poses[f - 1][i].R, pose[i].R) * fpsScale;
-        if (d > STEP_LIMIT) note('rotation_step', d, f, `${sk[i].name} turns ${d.toFixed(0)}° in one frame`, `≤ ${STEP_LIMIT}° per frame at 30 fps`);
-      }
-    }
-    const chinY = carry(ctx, pose, 'head', lm.chin)[1];
-    for (const side of arms) {
-      const sh = pose[ctx.at.get(side + 'UpperArm')].t;
-      const el = pose[ctx.at.get(side + 'LowerArm')].t;
-      const wr = pose[ctx.at.get(side + 'Hand')].t;
-      if (wr[1] < chinY && el[1] > sh[1] + 0.01) {
-        note('elbow_high', el[1] - sh[1], f, `${side} elbow ${cm(el[1] - sh[1])} cm above the shoulder, wrist ${cm(chinY - wr[1])} cm below the chin`, 'elbow not above the shoulder while the hand is below the chin');
-      }
-      if (!atFace) {
-        const pts = [];
-        for (let k = 0; k <= 4; k++) pts.push(el.map((x, j) => x + (wr[j] - x) * k / 4));
-        for (const fn of FINGERS) pts.push(tailPoint(sk, pose, ctx.at.get(side + fn[0].toUpperCase() + fn.slice(1) + 'Distal')));
-        const head = pose[ctx.at.get('head')];
-        for (const p of pts) {
-          // The face's front: between the ears' x less a fifth, from the chin
-          // to the brows, in front of the chin's depth (head-carried).
-          const q = apply([head.R[0], head.R[3], head.R[6], head.R[1], head.R[4], head.R[7], head.R[2], head.R[5], head.R[8]], sub(p, head.t));
-          const rest = q.map((x, k) => x + ctx.rest[ctx.at.get('head')].t[k]);
-          if (Math.abs(rest[0]) < lm.earX * 0.8 && rest[1] > lm.chin[1] && rest[1] < lm.brows[1] + 0.02 && rest[2] > lm.chin[2]) {
-            note('face_cross', rest[2] - lm.chin[2], f, `${side} forearm/hand in front of the face at y ${cm(p[1])} cm, x ${cm(p[0])} cm`, 'no forearm or hand across the face (the site is not at the face)');
-            break;
-          }
-        }
-      }
-      if (!extremeWrist) {
-        const w = wristBend(sk, pose, side);
-        const shares = [
-          ['flexion', w.flexion > 0 ? w.flexion / WRIST.flexion : -w.flexion / WRIST.extension, w.flexion > 0 ? 'flexion' : 'extension', Math.abs(w.flexion)],
-          ['deviation', w.radial > 0 ? w.radial / WRIST.radial : -w.radial / WRIST.ulnar, w.radial > 0 ? 'radial' : 'ulnar', Math.abs(w.radial)],
-        ];
-        for (const [, share, kind, deg] of shares) {
-          if (share > WRIST_SHARE) note('wrist_range', share, f, `${side} wrist ${kind} ${deg.toFixed(0)}° (${(share * 100).toFixed(0)}% of ${WRIST[kind]}°)`, `inside ${WRIST_SHARE * 100}% of the range`);
-        }
-      }
-    }
-  }
-  if (!two) {
-    let drift = 0;
-    let what = '';
-    motion.bones.forEach((n, i) => {
-      if (!/^left(Shoulder|UpperArm|LowerArm|Hand)$/.test(n)) return;
-      for (let c = 0; c < 3; c++) {
-        const v = motion.frames.map((row) => row[i * 3 + c]);
-        const d = Math.max(...v) - Math.min(...v);
-        if (d > drift) { drift = d; what = `${n}.${'xyz'[c]}`; }
-      }
-    });
-    if (drift > IDLE_LIMIT) note('idle_arm', drift, 0, `${what} moves ${drift.toFixed(1)}°`, `the idle left arm still (≤ ${IDLE_LIMIT}°)`);
-  }
-  for (const [check, w] of Object.entries(worst)) push({ phase: 'all', frame: w.frame, hand: '-', check, measured: w.measured, wanted: w.wanted });
-}
-
-// Face and head: each face segment the phase names shows on the morphs
-// that carry it (ARKit names, DESIGN.md §2) at a weight of 0.3 or more
-// somewhere in the phase; a head movement turns the head 5° or more the
-// named way (nod: pitch, shake: yaw, tilt: roll to that side).
-const FACE_MORPHS = {
-  brows: { raised: ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight'], frown: ['browDownLeft', 'browDownRight'] },
-  eyes: { wide: ['eyeWideLeft', 'eyeWideRight'], squint: ['eyeSquintLeft', 'eyeSquintRight'], closed: ['eyeBlinkLeft', 'eyeBlinkRight'] },
-  mouth: {
-    smile: ['mouthSmileLeft', 'mouthSmileRight'], frown: ['mouthFrownLeft', 'mouthFrownRight'], open: ['jawOpen'],
-    round: ['mouthFunnel'], pucker: ['mouthPucker'], puff: ['cheekPuff'],
-  },
-};
-const FACE_MIN = 0.3;
-const HEAD_MIN = 5;
-function checkFaceHead(ctx, motion, poses, ph, from, to, where, push) {
-  for (const [segment, id] of Object.entries(ph.face ?? {})) {
-    const names = FACE_MORPHS[segment]?.[id];
-    if (!names) continue;
-    const cols = names.map((n) => motion.morphs?.names?.indexOf(n) ?? -1).filter((c) => c >= 0);
-    let peak = 0;
-    for (let f = from; f <= to; f++) for (const c of cols) peak = Math.max(peak, motion.morphs.frames[f]?.[c] ?? 0);
-    if (peak < FACE_MIN) push({ ...where, hand: '-', check: 'face', measured: `${segment} ${id}: ${names.join('/')} peak ${peak.toFixed(2)}`, wanted: `≥ ${FACE_MIN}` });
-  }
-  if (!ph.head || ph.head === 'none') return;
-  const head = ctx.at.get('head');
-  const DEG = 180 / Math.PI;
-  const angle = (f) => {
-    const fw = apply(poses[f][head].R, [0, 0, 1]);
-    const up = apply(poses[f][head].R, [0, 1, 0]);
-    return { pitch: Math.asin(fw[1]) * DEG, yaw: Math.atan2(fw[0], fw[2]) * DEG, roll: Math.atan2(up[0], up[1]) * DEG };
-  };
-  const a0 = angle(from);
-  let got = 0;
-  for (let f = from; f <= to; f++) {
-    const a = angle(f);
-    const v = ph.head === 'nod' ? Math.abs(a.pitch - a0.pitch) : ph.head === 'shake' ? Math.abs(a.yaw - a0.yaw)
-      : ph.head === 'tilt_left' ? a.roll - a0.roll : -(a.roll - a0.roll);
-    got = Math.max(got, v);
-  }
-  if (got < HEAD_MIN) push({ ...where, hand: '-', check: 'head', measured: `head ${ph.head}: ${got.toFixed(1)}°`, wanted: `≥ ${HEAD_MIN}° ${ph.head}` });
 }
 
 // Movement: the dominant wrist's displacement over the last phase's

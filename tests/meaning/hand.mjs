@@ -139,4 +139,3 @@ export function wristBend(skeleton, pose, side) {
   };
 }
 
-export { dot };

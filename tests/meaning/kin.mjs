@@ -35,11 +35,9 @@ export function transpose(m) {
 
 export const add = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
 export const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-export const scale = (a, k) => [a[0] * k, a[1] * k, a[2] * k];
 export const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 export const len = (a) => Math.hypot(a[0], a[1], a[2]);
 export const norm = (a) => { const l = len(a) || 1; return [a[0] / l, a[1] / l, a[2] / l]; };
-export const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
 
 // Angle in degrees between two vectors.
 export function angleDeg(a, b) {
@@ -77,6 +75,12 @@ export function forward(skeleton, angles) {
     }
   });
   return out;
+}
+
+// Point p of the rest pose, carried by bone i (rest = the rest pose's
+// transforms) into `pose`.
+export function carryPoint(pose, rest, i, p) {
+  return add(apply(pose[i].R, sub(p, rest[i].t)), pose[i].t);
 }
 
 // A frame of a motion as per-bone angles in skeleton order: motion.bones
