@@ -50,6 +50,8 @@ test('palm, fingers, flexion and thumb on hand-built poses of the real avatar', 
   assert.equal(fist.filter((f) => f.check === 'finger_flexion' && f.phase === '0').length, 4);
   assert.match(fist.find((f) => f.check === 'finger_flexion').measured, /index straight \(0\/0\/0°\)/);
   assert.ok(fist.some((f) => f.check === 'thumb'));
+  // Five spread fingers asked of fingers lying side by side (0° apart).
+  assert.match(evaluate(ctx, 't-pose', flat({ handshape: 'five' }), tpose).find((f) => f.check === 'mutual')?.measured ?? 'none', /index-middle 0°/);
 
   // The right forearm turned -90° about its axis: the palm faces away
   // (Rx(-90) · (0, -1, 0) = (0, 0, 1)); "down" is then 90° off.

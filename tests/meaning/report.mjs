@@ -96,8 +96,9 @@ export function formatReport(run, known) {
   const passing = known.filter((p) => !pairs.includes(p));
   lines.push(`meaning check: ${run.entries} entries measured, ${run.failures.length} failures in ${pairs.length} entry+check pairs`);
   lines.push(`KNOWN FAILURES listed: ${known.length} (new: ${fresh.length}, listed but now passing: ${passing.length})`);
-  lines.push('', 'failures per check:');
-  for (const [c, n] of Object.entries(byCheck).sort((a, b) => b[1] - a[1])) lines.push(`  ${c.padEnd(16)} ${n}`);
+  const entriesOf = (c) => new Set(run.failures.filter((f) => f.check === c).map((f) => f.entry)).size;
+  lines.push('', 'failures per check (failures, entries failing it):');
+  for (const [c, n] of Object.entries(byCheck).sort((a, b) => b[1] - a[1])) lines.push(`  ${c.padEnd(16)} ${String(n).padStart(4)}  ${String(entriesOf(c)).padStart(4)}`);
   lines.push('', 'worst entries (failures):');
   for (const [e, n] of Object.entries(byEntry).sort((a, b) => b[1] - a[1]).slice(0, 20)) lines.push(`  ${String(n).padStart(3)}  ${e}`);
   if (fresh.length) lines.push('', 'NEW failures (not in known-failures.json):', ...fresh.map((p) => `  ${p}`));
