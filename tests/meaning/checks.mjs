@@ -177,38 +177,52 @@ function checkTouch(ctx, pose, ph, out, where) {
   if (!ph.touch && gap < APART_GAP) out.push({ ...where, hand: 'both', check: 'hands_touch', measured: shown, wanted: `apart (≥ ${cm(APART_GAP)} cm)` });
 }
 
-// Movement: the dominant wrist's displacement over the last phase's
-// movement (repeat 1), its direction within the tolerance for a
-// direction; paths that close end where they started.
+// Movement of the last phase, from its key frame to the end of the sign:
+// each moving wrist's farthest point from where it started lies in the
+// movement's direction (within the tolerance) at half the size or more, so
+// repetitions count too; a path that closes (circle, rhombus) ends where
+// it started and reaches half its size. Paths that travel go the
+// inventory's way: to the signer's left for the right hand (towards the
+// midline), curve up-left, stepped down-left. The other hand moves as the
+// mirror image (mirror, alternate; always for together / apart) or the
+// same way (parallel).
 const CLOSED = new Set(['circle_cw', 'circle_ccw', 'rhombus']);
 const PATH_TRAVEL = {
   semicircle_down: [1, 0, 0], semicircle_up: [1, 0, 0], semicircle_away: [1, 0, 0], semicircle_self: [1, 0, 0],
   wave_shallow: [1, 0, 0], wave_deep: [1, 0, 0], curve: [1, 1, 0], stepped: [1, -1, 0],
 };
 const MOVE_DIRS = {
-  ...Object.fromEntries(Object.entries(DIRS)),
+  ...DIRS,
   up_left: [1, 1, 0], up_right: [-1, 1, 0], down_left: [1, -1, 0], down_right: [-1, -1, 0],
-  together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0], together_vertical: null, apart_vertical: null, alternate_up_down: null,
+  together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0],
 };
-function checkMovement(ctx, poses, from, to, mv, push) {
-  if (!mv || mv.wrist || (mv.repeat ?? 1) !== 1 || to <= from) return;
-  const wr = (f) => poses[f][ctx.at.get('rightHand')].t;
-  const d = sub(wr(to), wr(from));
-  if (mv.path && CLOSED.has(mv.path)) {
-    let ext = 0;
-    for (let f = from; f <= to; f++) ext = Math.max(ext, len(sub(wr(f), wr(from))));
-    const size = mv.size ?? 0.1;
-    if (len(d) > 0.03 || ext < size * 0.5) {
-      push({ phase: 'movement', hand: 'dominant', check: 'movement', measured: `${mv.path}: ends ${cm(len(d))} cm from its start, reaches ${cm(ext)} cm`, wanted: `closed (≤ 3 cm), reaching ≥ ${cm(size * 0.5)} cm` });
-    }
-    return;
-  }
-  const want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];
-  if (!want) return;
-  const err = angleDeg(d, want);
+const BOTH_HANDS = new Set(['together_horizontal', 'apart_horizontal']);
+function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
+  if (!mv || mv.wrist || to <= from) return;
   const size = mv.size ?? 0.1;
-  if (err > ANGLE_TOL || len(d) < size * 0.5) {
-    push({ phase: 'movement', hand: 'dominant', check: 'movement', measured: `${mv.path ?? mv.direction}: wrist moved ${fmtDir(d.map((x) => x / (len(d) || 1)))} by ${cm(len(d))} cm, ${err.toFixed(0)}° off`, wanted: `${fmtDir(want)} within ${ANGLE_TOL}°, ≥ ${cm(size * 0.5)} cm` });
+  const hands = two ? ['right', 'left'] : ['right'];
+  for (const side of hands) {
+    const wr = (f) => poses[f][ctx.at.get(side + 'Hand')].t;
+    const role = side === 'right' ? 'dominant' : 'other';
+    let far = [0, 0, 0];
+    for (let f = from; f <= to; f++) {
+      const d = sub(wr(f), wr(from));
+      if (len(d) > len(far)) far = d;
+    }
+    if (mv.path && CLOSED.has(mv.path)) {
+      const back = len(sub(wr(to), wr(from)));
+      if (back > 0.03 || len(far) < size * 0.5) {
+        push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path}: ends ${cm(back)} cm from its start, reaches ${cm(len(far))} cm`, wanted: `closed (≤ 3 cm), reaching ≥ ${cm(size * 0.5)} cm` });
+      }
+      continue;
+    }
+    let want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];
+    if (!want) continue;
+    if (side === 'left' && (symmetry !== 'parallel' || BOTH_HANDS.has(mv.direction))) want = [-want[0], want[1], want[2]];
+    const err = angleDeg(far, want);
+    if (err > ANGLE_TOL || len(far) < size * 0.5) {
+      push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path ?? mv.direction}: the wrist's farthest point ${fmtDir(far.map((x) => x / (len(far) || 1)))} at ${cm(len(far))} cm, ${err.toFixed(0)}° off`, wanted: `${fmtDir(want)} within ${ANGLE_TOL}°, ≥ ${cm(size * 0.5)} cm` });
+    }
   }
 }
 
@@ -244,7 +258,7 @@ export function evaluate(ctx, entry, desc, motion) {
   for (const h of last.hands) checkHand(ctx, poses[endF], h, out, { entry, phase: 'end', frame: endF }, { skipLocation: moved });
   if (!moved) checkTouch(ctx, poses[endF], last, out, { entry, phase: 'end', frame: endF });
   const lastKey = Array.isArray(keys) ? keys[exp.length - 1] : null;
-  if (Number.isInteger(lastKey)) checkMovement(ctx, poses, lastKey, endF, mv, push);
+  if (Number.isInteger(lastKey)) checkMovement(ctx, poses, lastKey, endF, mv, two, desc.symmetry ?? 'mirror', push);
   const held = { ...motion, frames: motion.frames.slice(seg.start, endF + 1) };
   checkFrames(ctx, held, poses.slice(seg.start, endF + 1), exp, two, (r) => push({ ...r, frame: r.frame + seg.start }));
   return out;
