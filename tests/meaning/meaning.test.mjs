@@ -75,7 +75,7 @@ test('place, contact, the hands and movement on hand-built poses of the real ava
   assert.ok(!evaluate(ctx, 't-pose', two('facing_horizontal'), tpose).some((f) => f.check === 'hands_touch'));
   // A movement up that does not move.
   const moved = { hands: 1, phases: [{ ...flat({}).phases[0], movement: { direction: 'up', size: 0.1 } }] };
-  assert.match(evaluate(ctx, 'still', moved, tpose).find((f) => f.check === 'movement')?.measured ?? 'none', /by 0\.0 cm/);
+  assert.match(evaluate(ctx, 'still', moved, tpose).find((f) => f.check === 'movement')?.measured ?? 'none', /farthest point .* at 0\.0 cm/);
   // The same movement made: the right shoulder raises the arm 10° a frame
   // (the wrist rises 0.71 · sin 30° = 35 cm), which passes the movement
   // check and fails no step.
