@@ -13,6 +13,7 @@ import { checkFaceHead } from './face.mjs';
 
 const ANGLE_TOL = 30;
 const CONTACT_GAP = 0.015;      // metres: a contact touches the skin within this
+const CLEAR_GAP = 0.005;        // and a hand without contact keeps this clear
 const SPREAD_MIN = 8;           // degrees between spread neighbouring fingers
 const TOGETHER_MAX = 6;         // and at most between fingers held together
 const ARM = /^(left|right)(Shoulder|UpperArm|LowerArm|Hand|Thumb|Index|Middle|Ring|Little)/;
@@ -140,6 +141,12 @@ function checkPlace(ctx, pose, h, fail) {
     });
     p = c.map((x) => x / n);
   } else {
+    // Without contact the hand stays clear of the skin (NOTATION: at least
+    // 1 cm; 5 mm is failed).
+    const g = grid(ctx.skin(pose, ctx.body));
+    let gap = Infinity;
+    for (let i = 0; i < hand.length; i += 3) gap = Math.min(gap, nearestIn(g, [hand[i], hand[i + 1], hand[i + 2]]));
+    if (gap < CLEAR_GAP) fail('clear', `${cm(gap)} cm from the skin`, `no contact: ≥ ${cm(CLEAR_GAP)} cm clear`);
     let dmin = Infinity;
     let pick = 0;
     for (let i = 0; i < hand.length; i += 3) {

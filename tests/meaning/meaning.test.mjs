@@ -69,6 +69,13 @@ test('place, contact, the hands and movement on hand-built poses of the real ava
   // Contact asked, the hand 50 cm from the body.
   const contact = evaluate(ctx, 't-pose', flat({ location: { ...chestRight, contact: true } }), tpose);
   assert.match(contact.find((f) => f.check === 'contact')?.measured ?? 'none', /no skin within/);
+  // The right arm hanging (Rz(90) turns -X to -Y and the palm to +X): the
+  // palm against the right thigh, fingers down. Contact below the waist on
+  // the right passes every check; without contact the hand is not clear.
+  const hanging = motionOf(ctx, still({ rightUpperArm: [0, 0, 90] }));
+  const thigh = (contact) => one({ palm: 'left', fingers: 'down', location: { level: 'below_waist', side: 'right', contact } });
+  assert.deepEqual(evaluate(ctx, 'hanging', thigh(true), hanging), []);
+  assert.deepEqual(checksOf(evaluate(ctx, 'hanging', thigh(false), hanging)), ['clear']);
   // Two hands said to touch, 1.4 m apart; then said to be apart.
   const two = (relation) => ({ hands: 2, phases: [{ ...flat({}).phases[0], relation }] });
   assert.ok(evaluate(ctx, 't-pose', two('facing_touching'), tpose).some((f) => f.check === 'hands_touch'));
