@@ -53,6 +53,13 @@ function grid(points, cell = 0.03) {
   }
   return { map, cell, points };
 }
+// The body's posed skin in a grid, made once per pose.
+const bodyGrids = new WeakMap();
+function bodyGrid(ctx, pose) {
+  if (!bodyGrids.has(pose)) bodyGrids.set(pose, grid(ctx.skin(pose, ctx.body)));
+  return bodyGrids.get(pose);
+}
+
 function nearestIn(g, p, reach = 1) {
   let best = Infinity;
   const c = [0, 1, 2].map((k) => Math.floor(p[k] / g.cell));
@@ -122,8 +129,7 @@ function checkPlace(ctx, pose, h, fail) {
     // The contact point: the middle of the hand's vertices that touch (lie
     // within the gap of the nearest plus 5 mm), so that a flat palm on the
     // face counts where it lies, not at the nose tip that it meets first.
-    const body = ctx.skin(pose, ctx.body);
-    const g = grid(body);
+    const g = bodyGrid(ctx, pose);
     const gaps = [];
     let gap = Infinity;
     for (let i = 0; i < hand.length; i += 3) {
@@ -143,7 +149,7 @@ function checkPlace(ctx, pose, h, fail) {
   } else {
     // Without contact the hand stays clear of the skin (NOTATION: at least
     // 1 cm; 5 mm is failed).
-    const g = grid(ctx.skin(pose, ctx.body));
+    const g = bodyGrid(ctx, pose);
     let gap = Infinity;
     for (let i = 0; i < hand.length; i += 3) gap = Math.min(gap, nearestIn(g, [hand[i], hand[i + 1], hand[i + 2]]));
     if (gap < CLEAR_GAP) fail('clear', `${cm(gap)} cm from the skin`, `no contact: ≥ ${cm(CLEAR_GAP)} cm clear`);

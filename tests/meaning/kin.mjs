@@ -97,32 +97,45 @@ export function frameAngles(skeleton, motion, f) {
 // A skinning context for a mesh and skeleton: joint j of the skin is bone
 // jointBone[j]. skin(pose, idx) returns the posed positions of the vertex
 // indices idx (Float64Array, 3 per vertex): sum of w_j · G_j · IBM_j · v.
+// The poses of one frame are skinned once per vertex set (cached by pose).
 export function makeSkinner(mesh, skeleton) {
   const byName = new Map(skeleton.map((b, i) => [b.name, i]));
   const jointBone = mesh.jointNames.map((n) => byName.get(n));
+  const cache = new WeakMap();
   return function skin(pose, idx) {
-    // M_j = G_j · IBM_j as 3x4 (row-major rotation part + translation).
-    const M = mesh.inverseBind.map((ibm, j) => {
+    let perPose = cache.get(pose);
+    if (!perPose) { perPose = new Map(); cache.set(pose, perPose); }
+    if (perPose.has(idx)) return perPose.get(idx);
+    // M_j = G_j · IBM_j, 12 numbers each: rotation rows and translation.
+    const M = new Float64Array(mesh.inverseBind.length * 12);
+    mesh.inverseBind.forEach((ibm, j) => {
       const g = pose[jointBone[j]];
-      const ir = [ibm[0], ibm[4], ibm[8], ibm[1], ibm[5], ibm[9], ibm[2], ibm[6], ibm[10]];
-      const it = [ibm[12], ibm[13], ibm[14]];
-      return { R: mul(g.R, ir), t: add(apply(g.R, it), g.t) };
+      const R = mul(g.R, [ibm[0], ibm[4], ibm[8], ibm[1], ibm[5], ibm[9], ibm[2], ibm[6], ibm[10]]);
+      const t = add(apply(g.R, [ibm[12], ibm[13], ibm[14]]), g.t);
+      for (let r = 0; r < 3; r++) {
+        M[j * 12 + r * 4] = R[r * 3]; M[j * 12 + r * 4 + 1] = R[r * 3 + 1];
+        M[j * 12 + r * 4 + 2] = R[r * 3 + 2]; M[j * 12 + r * 4 + 3] = t[r];
+      }
     });
     const out = new Float64Array(idx.length * 3);
     const P = mesh.positions;
+    const W = mesh.weights;
+    const J = mesh.joints;
     for (let k = 0; k < idx.length; k++) {
       const v = idx[k];
-      const p = [P[v * 3], P[v * 3 + 1], P[v * 3 + 2]];
+      const px = P[v * 3]; const py = P[v * 3 + 1]; const pz = P[v * 3 + 2];
       let x = 0; let y = 0; let z = 0;
       for (let c = 0; c < 4; c++) {
-        const w = mesh.weights[v * 4 + c];
+        const w = W[v * 4 + c];
         if (w <= 0) continue;
-        const m = M[mesh.joints[v * 4 + c]];
-        const q = add(apply(m.R, p), m.t);
-        x += w * q[0]; y += w * q[1]; z += w * q[2];
+        const m = J[v * 4 + c] * 12;
+        x += w * (M[m] * px + M[m + 1] * py + M[m + 2] * pz + M[m + 3]);
+        y += w * (M[m + 4] * px + M[m + 5] * py + M[m + 6] * pz + M[m + 7]);
+        z += w * (M[m + 8] * px + M[m + 9] * py + M[m + 10] * pz + M[m + 11]);
       }
       out[k * 3] = x; out[k * 3 + 1] = y; out[k * 3 + 2] = z;
     }
+    perPose.set(idx, out);
     return out;
   };
 }

@@ -137,7 +137,7 @@ test('naturalness checks on hand-built motions of the real avatar', () => {
   assert.ok(!evaluate(ctx, 'nod', nod, motionOf(ctx, still({ rightHand: [0, 0, 70] }))).some((f) => f.check === 'wrist_range'));
 });
 
-test('every synthesised sign shows what its description says (known failures aside)', { timeout: 180000 }, async () => {
+test('every synthesised sign shows what its description says (known failures aside)', { timeout: 600000 }, async () => {
   const run = await runMeaning(base);
   const known = await readKnown();
   const rep = formatReport(run, known);

@@ -8,7 +8,7 @@
 import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { startServer, repoRoot } from '../api/lib.mjs';
+import { request, startServer, repoRoot } from '../api/lib.mjs';
 import { parseGlb } from './glb.mjs';
 import { evaluate, makeContext } from './checks.mjs';
 import { sweepCases } from './sweep.mjs';
@@ -17,16 +17,18 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 export const KNOWN_PATH = path.join(here, 'known-failures.json');
 export const REPORT_PATH = path.join(repoRoot, 'tests', 'artifacts', 'meaning-report.txt');
 
-async function getJson(url, init) {
-  const r = await fetch(url, init);
-  const body = await r.json();
-  return { status: r.status, body };
+// One request on its own connection (lib.mjs, agent: false): a kept-alive
+// socket that the daemon closes while this process measures would fail.
+async function getJson(url, { method = 'GET', body } = {}) {
+  const headers = body ? { 'content-type': 'application/json' } : {};
+  const r = await request(url, { method, headers, body });
+  return { status: r.status, body: r.json() };
 }
 
 // The measuring context of the server's default avatar.
 export async function avatarContext(base) {
   const avatar = (await getJson(`${base}/avatars/default`)).body;
-  const glb = Buffer.from(await (await fetch(`${base}/avatars/default/model.glb`)).arrayBuffer());
+  const glb = (await request(`${base}/avatars/default/model.glb`)).body;
   const inventory = (await getJson(`${base}/inventory`)).body;
   return { ctx: makeContext(avatar.skeleton.bones, parseGlb(glb), inventory), inventory };
 }
@@ -61,9 +63,7 @@ export async function runMeaning(base, only = '') {
   }
   for (const c of sweepCases(inventory)) {
     if (!c.name.includes(only)) continue;
-    const r = await getJson(`${base}/synthesize`, {
-      method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ description: c.description }),
-    });
+    const r = await getJson(`${base}/synthesize`, { method: 'POST', body: JSON.stringify({ description: c.description }) });
     if (r.status !== 200) {
       if (c.mayRefuse) skipped.push(`${c.name}: refused (${r.body.error?.message})`);
       else failures.push({ entry: c.name, phase: '-', hand: '-', check: 'synthesize', measured: `${r.status} ${JSON.stringify(r.body.error)}`, wanted: '200 and a motion' });
