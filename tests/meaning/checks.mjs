@@ -113,17 +113,19 @@ function checkHand(ctx, pose, h, out, where, endHold) {
   if (h.location && !endHold?.skipLocation) checkPlace(ctx, pose, h, fail);
 }
 
-// The hand's place at its site: with contact the hand's vertex nearest to
-// the body's skin, without it the hand's vertex nearest to the site point;
-// its height within the level's interval and its x on the named side.
+// The hand's place at its site: with contact the middle of the hand's
+// vertices that touch the body's skin, without it the hand's vertex nearest
+// to the site point (carried by the site's bone when the trunk or head
+// moves); its height within the level's interval and its x on the named
+// side.
 function checkPlace(ctx, pose, h, fail) {
   const { level, side, contact } = h.location;
   const L = ctx.sites.levels[level];
   if (!L) { fail('location', `unknown level ${level}`, 'an inventory level'); return; }
   const hand = ctx.skin(pose, ctx.handVerts[h.bones]);
   const sx = side === 'left' ? L.sideX : side === 'right' ? -L.sideX : 0;
-  const site = carryPoint(pose, ctx.rest, ctx.at.get(L.bone), [sx, Number.isFinite(L.y) ? L.y : L.lo, 0.1]);
-  const lift = site[1] - (Number.isFinite(L.y) ? L.y : L.lo);
+  const site = carryPoint(pose, ctx.rest, ctx.at.get(L.bone), [sx, L.y, 0.1]);
+  const lift = site[1] - L.y;
   let p;
   if (contact) {
     // The contact point: the middle of the hand's vertices that touch (lie
@@ -164,7 +166,7 @@ function checkPlace(ctx, pose, h, fail) {
   const lo = L.lo + lift;
   const hi = L.hi + lift;
   if (p[1] < lo || p[1] > hi) {
-    fail('height', `${contact ? 'contact' : 'nearest'} point at y ${cm(p[1])} cm (${cm(p[1] - (Number.isFinite(L.y) ? L.y + lift : lo))} cm off)`,
+    fail('height', `${contact ? 'contact' : 'nearest'} point at y ${cm(p[1])} cm (${cm(p[1] - L.y - lift)} cm off)`,
       `${level}: y ${cm(lo)}..${Number.isFinite(hi) ? cm(hi) : '∞'} cm`);
   }
   const x = p[0];
