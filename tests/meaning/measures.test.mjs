@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { eulerMatrix, apply, forward } from './kin.mjs';
-import { flexClass, measureHand, wristBend } from './hand.mjs';
+import { flexClass, measureHand, thumbCheck, wristBend } from './hand.mjs';
 
 // One arm per side, the trunk a single bone; offsets in metres.
 function skeleton() {
@@ -95,4 +95,33 @@ test('wrist bend: flexion towards the palm and radial deviation towards the thum
   assert.ok(Math.abs(l.flexion - 30) < 0.01, `left flexion ${l.flexion}`);
   assert.ok(l.radial > 14, `left radial ${l.radial}`);
   assert.ok(wristBend(SK, pose({ rightHand: [0, -20, 0] }), 'right').radial < -19.9, 'ulnar is negative');
+});
+
+test('thumb positions read from the thumb tip in the hand\'s own coordinates (u along the axis, n to the palm side, r to the thumb side)', () => {
+  // A hand whose world axes are its own: knuckles at u = 9 cm, the index on
+  // the thumb side (r = 3 cm); fingertips straight ahead, 9 cm further.
+  const knuckles = [0.03, 0.01, -0.01, -0.03].map((r) => [0.09, 0, r]);
+  const tips = Object.fromEntries(['index', 'middle', 'ring', 'little'].map((f, k) => [f, [0.18, 0, knuckles[k][2]]]));
+  const hand = (tip) => ({
+    thumbBase: [0.015, 0, 0.022], thumbTip: tip, tips, knuckles,
+    local: ([u, n, r]) => ({ u, n, r }),
+    foldedDist: (q) => Math.hypot(q[0] - 0.08, q[1] - 0.04, q[2] - 0.01),
+  });
+  const ok = (tip, want) => thumbCheck(hand(tip), want).ok;
+  // Along the index's side: 14° off the axis, in the palm's plane.
+  assert.ok(ok([0.095, 0, 0.042], 'side'));
+  assert.ok(!ok([0.095, 0, 0.042], 'out'));
+  // Out at about 80° from the axis.
+  assert.ok(ok([0.03, 0, 0.11], 'out'));
+  assert.ok(!ok([0.03, 0, 0.11], 'side'));
+  // Over the palm inside the index's line; on the folded fingers.
+  assert.ok(ok([0.07, 0.03, 0.0], 'across'));
+  assert.ok(!ok([0.07, 0.03, 0.05], 'across'));
+  assert.ok(ok([0.08, 0.03, 0.01], 'holds'));
+  // Tip to tip with the index, not with the middle finger.
+  assert.ok(ok([0.18, 0.005, 0.03], 'touch_index'));
+  assert.ok(!ok([0.18, 0.005, 0.03], 'touch_middle'));
+  // Opposite the fingers, 4 cm from the index tip.
+  assert.ok(ok([0.15, 0.03, 0.03], 'opposed'));
+  assert.ok(!ok([0.18, 0.005, 0.03], 'opposed'));
 });
