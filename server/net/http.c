@@ -339,6 +339,8 @@ static int add_headers(struct MHD_Response *r, const struct http_request *req,
     ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL,
                                   rep->cache_control ? rep->cache_control : "no-cache") == MHD_YES;
     ok &= MHD_add_response_header(r, "X-Content-Type-Options", "nosniff") == MHD_YES;
+    /* Any page may measure how long our answers took (Resource Timing). */
+    ok &= MHD_add_response_header(r, "Timing-Allow-Origin", "*") == MHD_YES;
     if (compressible(blob_type(b)) || rep->negotiated)
         ok &= MHD_add_response_header(r, MHD_HTTP_HEADER_VARY,
                                       !rep->negotiated ? "Accept-Encoding"

@@ -2,7 +2,8 @@
  * fetch helpers for the zhestd JSON API (DESIGN.md §5). createApi(base)
  * binds them to one daemon: '/api/v1' on the pages it serves, or an
  * absolute URL for the embedded player on another origin. A 4xx or 5xx
- * answer becomes an ApiError carrying the server's {code, message, field}.
+ * answer becomes an ApiError carrying the server's {code, message, field};
+ * a server that cannot be reached, one with code "offline" (status 0).
  * Motions are asked for in the binary form and decoded by motionbin.js;
  * a server that answers JSON instead is read as JSON.
  */
@@ -27,10 +28,15 @@ export function createApi(base) {
     if (body !== undefined) headers['Content-Type'] = 'application/json';
     if (token) headers.Authorization = `Bearer ${token}`;
     const url = new URL(path, root); // 'signs?..' below the root, '/api/..' from its origin
-    const res = await fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+    const res = await fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) }).catch(
+      (e) => {
+        throw new ApiError(0, { code: 'offline', message: e.message });
+      },
+    );
     if (!res.ok) {
       const reply = await res.json().catch(() => null);
-      throw new ApiError(res.status, reply?.error);
+      // A proxy's 502 or 504 before a daemon that is down carries no error of ours.
+      throw new ApiError(res.status, reply?.error || { code: res.status >= 500 ? 'unavailable' : undefined });
     }
     return res;
   }
@@ -47,6 +53,7 @@ export function createApi(base) {
   const query = (params) => new URLSearchParams(Object.entries(params).filter(([, v]) => v !== undefined && v !== ''));
 
   return {
+    health: () => json('health'),
     listAvatars: () => json('avatars').then((r) => r.avatars),
     getAvatar: (id) => json(`avatars/${enc(id)}`),
     /** The avatar's GLB as an ArrayBuffer; `url` as the avatar JSON gives it. */

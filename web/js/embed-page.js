@@ -1,7 +1,8 @@
 /**
  * /embed.html, the iframe player: its query string gives <zhest-avatar> the
  * same options as the element's attributes (?signs=12,34 or ?text=...,
- * &autoplay=1&controls=1&speed=1&loop=1&view=&mirror=1&hand=&avatar=&lang=&render=).
+ * &autoplay=1&controls=1&speed=1&loop=1&view=&mirror=1&hand=&avatar=&lang=&render=),
+ * filling the page's <main>.
  */
 import '../embed/zhest-avatar.js';
 
@@ -13,4 +14,4 @@ const el = document.createElement('zhest-avatar'); // attributes first: connecti
 for (const name of VALUES) if (q.get(name)) el.setAttribute(name, q.get(name));
 for (const name of FLAGS) if (q.has(name) && q.get(name) !== '0' && q.get(name) !== 'false') el.setAttribute(name, '');
 if (q.get('lang')) document.documentElement.lang = q.get('lang');
-document.body.append(el);
+document.querySelector('main').append(el);

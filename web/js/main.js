@@ -3,27 +3,33 @@
  * on the avatar with a caption, and the playback controls. The query string
  * carries the state (?sign=ID or ?text=..., &view, &speed, &loop, &mirror,
  * &lang, and &render=gpu, &avatar=id), kept up to date with replaceState.
+ * A sign plays from the neutral posture and back to it (a one-sign
+ * sequence). Messages and errors show on the stage, in the page's language;
+ * when the server cannot be reached the page waits for it and tries again.
  * window.zhest is a small hook for the browser tests.
  */
 import { createApi } from './api.js';
 import { renderCaption } from './caption.js';
 import { VIEWS } from './camera.js';
+import { errorLine } from './errors.js';
 import { getLang, setLang, t, translate } from './i18n.js';
-import { SegmentTracker, segmentAt } from './segments.js';
+import { segmentAt, segmentNear } from './segments.js';
 import { markCurrent, renderAlphabet, renderSigns } from './signlist.js';
 import { Stage } from './stage.js';
 import { parseState, stateQuery } from './urlstate.js';
 
 const PAGE_SIZE = 50;
 const SPEEDS = [0.25, 0.5, 0.75, 1, 1.5, 2];
+const RECONNECT_MS = 2000;
+const RETRYABLE = new Set(['offline', 'unavailable', 'no_motion', 'internal']);
 const SCHEMA = {
   sign: null, text: null, view: 'upper', speed: 1, loop: false, mirror: false, lang: 'uk', render: 'cpu', avatar: null,
 };
 const $ = (selector) => document.querySelector(selector);
 const ui = {
-  canvas: $('#view'), caption: $('#caption'), play: $('#play'), back: $('#back'), forward: $('#forward'),
+  stage: $('#stage'), canvas: $('#view'), caption: $('#caption'), play: $('#play'), back: $('#back'), forward: $('#forward'),
   frame: $('#frame'), frameOut: $('#frame-out'), speed: $('#speed'), loop: $('#loop'), mirror: $('#mirror'),
-  lang: $('#lang'), sentence: $('#sentence'), text: $('#text'), status: $('#status'), search: $('#q'),
+  lang: $('#lang'), sentence: $('#sentence'), text: $('#text'), status: $('#status'), retry: $('#retry'), search: $('#q'),
   list: $('#sign-list'), total: $('#signs-total'), more: $('#more'), alphabet: $('#alphabet'),
 };
 const state = parseState(location.search, SCHEMA);
@@ -33,25 +39,24 @@ setLang(state.lang);
 translate(document);
 
 const api = createApi(new URL('/api/v1', location.href));
-let signs = []; // the signs listed so far
-let playing = { sign: null, words: [], segment: null }; // what the clip is: one sign, or a sentence's words
+let signs = []; // the signs listed so far (the posture left out)
+const known = new Map(); // id -> sign, as the search or GET /signs/:id gave it
+const NOTHING = { sign: null, words: [], segment: null, segments: [] };
+let playing = NOTHING; // what the clip is: one sign, or a sentence's words
 
 /** The stage's CSS background as sRGB 0..1, so the floor fades into the page. */
 function stageBackground() {
-  const rgb = getComputedStyle(ui.canvas.parentElement).backgroundColor.match(/[\d.]+/g) || [255, 255, 255];
+  const rgb = getComputedStyle(ui.stage).backgroundColor.match(/[\d.]+/g) || [255, 255, 255];
   return rgb.slice(0, 3).map((c) => Number(c) / 255);
 }
 
-const tracker = new SegmentTracker({
-  start: (segment) => showCaption(segment),
-  end: () => showCaption(null),
-});
 const stage = new Stage(ui.canvas, {
   background: stageBackground(),
   skinning: state.render === 'gpu' ? 'gpu' : 'cpu',
   view: state.view,
   onFrame: showFrame,
   onPlaying: syncControls,
+  onToggle: () => ui.play.click(),
 });
 stage.player.rate = state.speed;
 stage.player.loop = state.loop;
@@ -61,9 +66,10 @@ function saveState() {
   history.replaceState(null, '', `${location.pathname}${stateQuery(state, SCHEMA)}${location.hash}`);
 }
 
-function showCaption(segment) {
-  playing.segment = segment;
-  renderCaption(ui.caption, playing);
+/** The caption for `playing`; a sentence's segment carries what the dictionary knows of its sign. */
+function showCaption() {
+  const { segment } = playing;
+  renderCaption(ui.caption, { ...playing, segment: segment && { ...known.get(segment.sign), ...segment } });
 }
 
 function showFrame(f) {
@@ -71,7 +77,13 @@ function showFrame(f) {
   ui.frame.value = f;
   ui.frameOut.value = clip ? `${f + 1} / ${clip.frameCount}` : '';
   ui.canvas.dataset.frame = f;
-  if (clip && !playing.sign) tracker.update(f);
+  if (clip && !playing.sign) {
+    const segment = segmentNear(playing.segments, f);
+    if (segment !== playing.segment) {
+      playing.segment = segment;
+      showCaption();
+    }
+  }
   syncControls();
 }
 
@@ -79,7 +91,7 @@ function syncControls() {
   const { player } = stage;
   const label = t(player.playing ? 'controls.pause' : 'controls.play');
   ui.play.textContent = label;
-  const what = playing.sign?.gloss || state.text;
+  const what = playing.sign?.gloss || (playing.words.length ? state.text : '');
   ui.play.setAttribute('aria-label', what ? `${label}: ${what}` : label);
   ui.play.disabled = !stage.avatar || (signs.length === 0 && !stage.clip);
   for (const el of [ui.frame, ui.back, ui.forward]) el.disabled = !stage.clip;
@@ -88,29 +100,53 @@ function syncControls() {
   for (const b of document.querySelectorAll('[data-view]')) b.setAttribute('aria-pressed', String(b.dataset.view === state.view));
 }
 
-function say(message, isError = false) {
-  ui.status.textContent = message;
-  ui.status.classList.toggle('error', isError);
+let message = () => ''; // the stage's message, in the current language
+let again = null; // what the retry button does
+
+/** Shows `text()` on the stage (nothing for ''), as an error when asked, with a retry button for `retry`. */
+function say(text, { error = false, retry = null } = {}) {
+  message = typeof text === 'function' ? text : () => text;
+  again = retry;
+  const shown = message();
+  ui.status.querySelector('.text').textContent = shown;
+  ui.status.classList.toggle('on', shown !== '');
+  ui.status.classList.toggle('error', error);
+  ui.retry.hidden = !retry;
+}
+
+/** On a phone the stage is below the list: whatever plays, and any error, is brought into view. */
+function bringStageIntoView() {
+  const box = ui.canvas.getBoundingClientRect();
+  if (box.top < 0 || box.bottom > innerHeight) ui.stage.scrollIntoView({ block: 'start' });
 }
 
 /** Loads a clip into the stage and plays it from the start. */
 function start(motion, what) {
   const clip = stage.load(motion);
-  playing = { ...what, segment: null };
-  tracker.reset(what.sign ? [] : clip.segments);
+  playing = { ...NOTHING, ...what, segments: clip.segments };
   ui.frame.max = clip.frameCount - 1;
   markCurrent(ui.list, what.sign?.id);
   markCurrent(ui.alphabet, what.sign?.id);
-  renderCaption(ui.caption, playing);
+  showCaption();
   saveState();
-  stage.player.play();
   say('');
+  bringStageIntoView();
+  stage.player.play();
 }
 
-/** Fetches the sign's motion for this avatar and plays it. */
-async function playSign(sign) {
-  say(t('status.loading', { what: sign.gloss }));
-  const motion = await api.getMotion(sign.id, stage.avatar.id);
+/** The sign as GET /signs/:id gives it (with its provenance), remembered. */
+async function signInfo(id) {
+  const sign = known.get(id);
+  if (sign?.provenance !== undefined) return sign;
+  const full = await api.getSign(id);
+  known.set(full.id, full);
+  return full;
+}
+
+/** Fetches the sign and its motion from the neutral posture and back for this avatar, and plays it. */
+async function playSign({ id, gloss }) {
+  say(t('status.loading', { what: gloss || id }));
+  const [sign, motion] = await Promise.all([signInfo(id), api.getSequence({ signs: [id], avatar: stage.avatar.id })]);
   Object.assign(state, { sign: String(sign.id), text: null });
   start(motion, { sign, words: [] });
 }
@@ -122,26 +158,73 @@ async function playText(text) {
   Object.assign(state, { sign: null, text });
   ui.text.value = text;
   start(motion, { sign: null, words: motion.words || [] });
+  // The caption's badges need each sign's verified flag; the list has most of them.
+  const missing = [...new Set(motion.segments.filter((s) => s.sign && !known.has(s.sign)).map((s) => s.sign))];
+  await Promise.all(missing.map((id) => signInfo(id).catch(() => null)));
+  if (missing.length) showCaption();
+}
+
+function remember(list) {
+  for (const s of list) if (!known.get(s.id)?.provenance) known.set(s.id, s);
 }
 
 async function loadSigns(append = false) {
   const page = await api.searchSigns({ q: ui.search.value.trim(), limit: PAGE_SIZE, offset: append ? signs.length : 0 });
-  signs = append ? signs.concat(page.signs) : page.signs;
-  renderSigns(ui.list, page.signs, guarded(playSign), append);
+  remember(page.signs);
+  const shown = page.signs.filter((s) => s.kind !== 'posture'); // the rest between signs, not a sign to look up
+  signs = append ? signs.concat(shown) : shown;
+  renderSigns(ui.list, shown, guarded(playSign), append);
   if (playing.sign) markCurrent(ui.list, playing.sign.id);
-  ui.total.textContent = page.total ? t('signs.found', { n: page.total }) : t('signs.none');
-  ui.more.hidden = signs.length >= page.total;
+  const total = page.total - (page.signs.length - shown.length);
+  ui.total.textContent = total ? t('signs.found', { n: total }) : t('signs.none');
+  ui.more.hidden = (append ? signs.length : shown.length) >= total;
   syncControls();
 }
 
 async function loadAlphabet() {
   const all = await api.searchSigns({ limit: 200 });
+  remember(all.signs);
   renderAlphabet(ui.alphabet, all.signs.filter((s) => s.kind === 'letter'), guarded(playSign));
 }
 
-/** Runs an async action from the UI, reporting a failure on the page. */
+let watching = false;
+
+/** Asks the server for its health until it answers, then says so and runs `then`. */
+function waitForServer(then) {
+  if (watching) return;
+  watching = true;
+  const poll = () =>
+    api.health().then(
+      () => {
+        watching = false;
+        say(() => t('status.back'));
+        then();
+      },
+      () => setTimeout(poll, RECONNECT_MS),
+    );
+  setTimeout(poll, RECONNECT_MS);
+}
+
+/**
+ * Runs an async action from the UI. On a failure the avatar goes back to
+ * the neutral posture and the error shows on the stage; a server that
+ * cannot be reached is waited for, and the action run again when it is back.
+ */
 function guarded(action) {
-  return (...args) => action(...args).catch((e) => say(t('status.error', { message: e.message }), true));
+  const run = (...args) =>
+    action(...args).catch((e) => {
+      const retry = RETRYABLE.has(e.code) ? () => run(...args) : null;
+      if (stage.avatar) stage.unload();
+      playing = NOTHING;
+      markCurrent(ui.list, null);
+      markCurrent(ui.alphabet, null);
+      showCaption();
+      syncControls();
+      say(() => errorLine(e), { error: true, retry });
+      bringStageIntoView();
+      if (e.code === 'offline') waitForServer(retry);
+    });
+  return run;
 }
 
 const step = (d) => {
@@ -153,11 +236,12 @@ ui.play.addEventListener(
   'click',
   guarded(async () => {
     const { player } = stage;
-    if (!stage.clip) return playSign(signs.find((s) => s.kind !== 'posture') || signs[0]);
+    if (!stage.clip) return signs.length ? playSign(signs[0]) : undefined;
     if (player.playing) player.pause();
     else player.play();
   }),
 );
+ui.retry.addEventListener('click', () => again?.());
 ui.back.addEventListener('click', () => step(-1));
 ui.forward.addEventListener('click', () => step(1));
 ui.frame.addEventListener('input', () => {
@@ -195,8 +279,9 @@ ui.lang.addEventListener('click', () => {
   translate(document);
   ui.lang.lang = state.lang === 'uk' ? 'en' : 'uk';
   saveState();
-  renderCaption(ui.caption, playing);
-  Promise.all([loadSigns(), loadAlphabet()]).catch(() => {});
+  showCaption();
+  say(message, { error: ui.status.classList.contains('error'), retry: again });
+  guarded(() => Promise.all([loadSigns(), loadAlphabet()]))();
   syncControls();
 });
 ui.sentence.addEventListener('submit', (e) => {
@@ -215,24 +300,20 @@ ui.speed.value = String(SPEEDS.includes(state.speed) ? state.speed : 1);
 ui.lang.lang = state.lang === 'uk' ? 'en' : 'uk';
 ui.text.value = state.text || '';
 syncControls();
-say(t('status.loadingAvatar'));
+say(() => t('status.loadingAvatar'));
 
-/** Replays what the link names, once the avatar is there. */
-async function replayLink() {
-  if (state.text) return playText(state.text);
-  if (state.sign) {
-    const sign = await api.getSign(state.sign);
-    return playSign(sign);
-  }
-}
-
-const ready = Promise.all([stage.loadAvatar(api, state.avatar), loadSigns(), loadAlphabet()]).then(async () => {
+/** The avatar, the list and the alphabet, then what the link names. */
+async function boot() {
+  await Promise.all([stage.avatar || stage.loadAvatar(api, state.avatar), loadSigns(), loadAlphabet()]);
   ui.canvas.dataset.ready = '1';
   say('');
   syncControls();
-  await replayLink();
-});
-ready.catch((e) => say(t('status.error', { message: e.message }), true));
+  if (state.text) await playText(state.text);
+  else if (state.sign) await playSign({ id: state.sign });
+}
+
+/** Resolves once the page has loaded and played its link, or shown why it could not. */
+const ready = guarded(boot)();
 
 window.zhest = {
   ready,
@@ -246,11 +327,12 @@ window.zhest = {
       sign: playing.sign ? playing.sign.id : null,
       segment: clip ? segmentAt(clip.segments, player.frame) : null,
       loaded: stage.avatar !== null,
+      message: ui.status.classList.contains('on') ? ui.status.querySelector('.text').textContent : '',
     };
   },
-  /** Plays the listed sign with this id. */
-  play: (id) => playSign(signs.find((s) => s.id === id) || { id, gloss: String(id), kind: 'sign' }),
-  playText,
+  /** Plays the sign with this id. */
+  play: (id) => guarded(playSign)({ id }),
+  playText: (text) => guarded(playText)(text),
   pause: () => stage.player.pause(),
   seek: (f) => {
     stage.player.pause();

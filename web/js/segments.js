@@ -13,6 +13,15 @@ export function segmentAt(segments, f) {
 }
 
 /**
+ * The sign or letter a caption names at frame f: the one being made, in a
+ * transition the next one, after the last one that last one.
+ */
+export function segmentNear(segments, f) {
+  const signs = segments.filter(isSign);
+  return signs.find((s) => f <= s.end) || signs[signs.length - 1] || null;
+}
+
+/**
  * Follows the frames shown and calls start(segment) and end(segment) as
  * signs begin and finish, in order, including those a dropped frame skipped
  * over. A jump to another sign ends the current one first; a jump back to

@@ -4,7 +4,9 @@
  * through a Player, skins (CPU by default, or GPU) and draws frame by frame.
  * The canvas follows its box and devicePixelRatio, and nothing is skinned or
  * drawn while it is off screen or the document is hidden; the frame shown
- * last is drawn when it comes back.
+ * last is drawn when it comes back. Without a clip the avatar stands in the
+ * dictionary's neutral posture (the sign of kind "posture"), never in its
+ * bind pose. Space and Enter on the canvas call onToggle (play / pause).
  */
 import { OrbitCamera, attachOrbitControls } from './camera.js';
 import { parseGlb } from './glb.js';
@@ -19,14 +21,16 @@ export class Stage {
   /**
    * @param {HTMLCanvasElement} canvas
    * @param {{background: number[], skinning?: 'cpu'|'gpu', view?: string,
-   *          onFrame?: (frame: number) => void, onPlaying?: (playing: boolean) => void}} opts
+   *          onFrame?: (frame: number) => void, onPlaying?: (playing: boolean) => void,
+   *          onToggle?: () => void}} opts
    */
-  constructor(canvas, { background, skinning = 'cpu', view = 'front', onFrame = () => {}, onPlaying = () => {} }) {
+  constructor(canvas, { background, skinning = 'cpu', view = 'front', onFrame = () => {}, onPlaying = () => {}, onToggle }) {
     this.canvas = canvas;
     this.renderer = new Renderer(canvas, background, skinning);
     this.camera = new OrbitCamera(view);
     this.avatar = null; // {id, skeleton, mesh, skin, pose, weights}
     this.clip = null; // the bound motion
+    this.rest = null; // the neutral posture, bound: shown while there is no clip
     this.frame = 0;
     this.onScreen = true;
     this.player = new Player({
@@ -38,6 +42,11 @@ export class Stage {
     });
     this.drawQueued = false;
     attachOrbitControls(canvas, this.camera, () => this.requestDraw());
+    canvas.addEventListener('keydown', (e) => {
+      if (!onToggle || (e.key !== ' ' && e.key !== 'Enter') || e.repeat) return;
+      e.preventDefault(); // Space would scroll the page
+      onToggle();
+    });
     new ResizeObserver(() => this.requestDraw()).observe(canvas);
     new IntersectionObserver(([e]) => this.setOnScreen(e.isIntersecting)).observe(canvas);
     document.addEventListener('visibilitychange', () => this.requestDraw());
@@ -65,12 +74,19 @@ export class Stage {
     this.requestDraw();
   }
 
-  /** Loads avatar `id` (the first one listed when not given) through `api` (createApi). */
+  /**
+   * Loads avatar `id` (the first one listed when not given) and its neutral
+   * posture through `api` (createApi); nothing is drawn until both are there.
+   */
   async loadAvatar(api, id) {
     const info = await api.getAvatar(id || (await api.listAvatars())[0]?.id || 'default');
     const skeleton = createSkeleton(info.skeleton);
     const mesh = readSkinnedMesh(parseGlb(await api.getModel(info.model)), skeleton);
     const image = mesh.image && (await createImageBitmap(new Blob([mesh.image.bytes], { type: mesh.image.mimeType })));
+    // An empty search lists the posture first.
+    const [first] = (await api.searchSigns({ limit: 1 })).signs;
+    const rest = first?.kind === 'posture' ? await api.getMotion(first.id, info.id) : null;
+    this.rest = rest && bindMotion(rest, skeleton, mesh.morphs.map((m) => m.name));
     this.renderer.setMesh(mesh, image);
     this.avatar = {
       id: info.id,
@@ -91,7 +107,13 @@ export class Stage {
     return this.clip;
   }
 
-  /** Shows frame f of the clip (the rest pose without one): drawn now when visible. */
+  /** Drops the clip: the avatar goes back to the neutral posture. */
+  unload() {
+    this.clip = null;
+    this.player.load(0, 30);
+  }
+
+  /** Shows frame f of the clip (the neutral posture without one): drawn now when visible. */
   show(f) {
     this.frame = f;
     if (this.visible) this.draw();
@@ -107,8 +129,10 @@ export class Stage {
   /** Skins the mesh into frame f on the CPU, or hands the GPU its joints. */
   pose(f) {
     const { skin, pose, weights } = this.avatar;
-    const angles = this.clip ? this.clip.pose(f, pose) : null;
-    const morphs = this.clip ? this.clip.morphs(f, weights) : null;
+    const clip = this.clip || this.rest;
+    const at = this.clip ? f : 0;
+    const angles = clip ? clip.pose(at, pose) : null;
+    const morphs = clip ? clip.morphs(at, weights) : null;
     if (this.renderer.gpu) {
       if (skin.morph(morphs)) this.renderer.updateMorph(skin.morphed);
       this.renderer.updateJoints(skin.joints(angles));
