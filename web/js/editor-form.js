@@ -5,6 +5,7 @@
  * putting the server's error beside the control it names are all one
  * generic walk. Empty optional controls and disabled groups are left out.
  */
+import { errorText } from './errors.js';
 import { flatten, parentPath, setPath } from './fieldpath.js';
 import { getLang, t } from './i18n.js';
 
@@ -164,21 +165,43 @@ export function fillForm(form, entry) {
   syncGroups(form);
 }
 
-/** Removes every error mark. */
-export function clearErrors(form) {
-  for (const c of form.querySelectorAll('[aria-invalid]')) {
-    c.removeAttribute('aria-invalid');
-    c.removeAttribute('aria-describedby');
+/** Unmarks the control or group `node` whose message is `error`. */
+function unmark(node, error) {
+  error.textContent = '';
+  delete error.dataset.source;
+  error.mark = null;
+  if (!node) return;
+  node.removeAttribute('aria-invalid');
+  if (node.dataset.hint) node.setAttribute('aria-describedby', node.dataset.hint); // the hint it had before
+  else node.removeAttribute('aria-describedby');
+}
+
+/** Removes the error marks that `source` ('preview' or 'save') made, or every one without it. */
+export function clearErrors(form, source) {
+  for (const error of form.querySelectorAll('.error')) {
+    if (source && error.dataset.source !== source) continue;
+    unmark(form.querySelector(`[aria-describedby~="${error.id}"]`), error);
   }
-  for (const e of form.querySelectorAll('.error')) e.textContent = '';
+}
+
+/** Removes the error mark of `control`, the field that just changed. */
+export function clearFieldError(form, control) {
+  const error = control.id && document.getElementById(`${control.id}-err`);
+  if (error && form.contains(error)) unmark(control, error);
+}
+
+/** The errors shown, as {path, e, source} to show again after the form is rebuilt. */
+export function errorMarks(form) {
+  return [...form.querySelectorAll('.error')].map((error) => error.mark).filter(Boolean);
 }
 
 /**
- * Puts `message` beside the control the API's `path` names, or the nearest
- * one above it (a phase, the form); marks it aria-invalid and describes it
- * by the message. Returns the control marked, or null.
+ * Puts API error `e`, worded, beside the control `path` names, or the
+ * nearest one above it (a phase, the form); marks it aria-invalid and
+ * describes it by the message, which stays until that field changes or
+ * `source` ('preview' or 'save') clears its own. Returns the control marked, or null.
  */
-export function showError(form, path, message) {
+export function showError(form, path, e, source) {
   for (let p = path || ''; ; p = parentPath(p)) {
     const control = p && [...form.querySelectorAll('[data-path]:not(fieldset)')].find((c) => c.dataset.path === p && !c.matches(':disabled'));
     const group = p && form.querySelector(`fieldset[data-path="${p}"]`);
@@ -186,9 +209,12 @@ export function showError(form, path, message) {
     if (target || !p) {
       const node = target || form.querySelector('[data-general]');
       const error = target ? document.getElementById(`${target.id}-err`) : form.querySelector('.general-error');
-      error.textContent = message;
+      error.textContent = errorText(e);
+      error.dataset.source = source;
+      error.mark = { path, e, source };
+      node.dataset.hint ??= node.getAttribute('aria-describedby') || '';
       node.setAttribute('aria-invalid', 'true');
-      node.setAttribute('aria-describedby', error.id);
+      node.setAttribute('aria-describedby', [error.id, node.dataset.hint].filter(Boolean).join(' '));
       return target;
     }
   }

@@ -2,10 +2,14 @@
  * The sign editor: compose a description from the inventory, see it on the
  * avatar as the fields change (debounced POST /api/v1/synthesize), and save
  * it with a token (POST, or PUT for ?id=N). The server's validation errors
- * appear beside the field they name. The token lives in sessionStorage only.
+ * appear beside the field they name, worded in the page's language, and stay
+ * until that field changes (a preview's own errors also go when a later
+ * preview succeeds). After saving, a link opens the sign in the dictionary.
+ * The token lives in sessionStorage only.
  */
 import { ApiError, createApi } from './api.js';
-import { clearErrors, fillForm, readForm, renderPhases, showError, syncGroups } from './editor-form.js';
+import { clearErrors, clearFieldError, errorMarks, fillForm, readForm, renderPhases, showError, syncGroups } from './editor-form.js';
+import { errorLine } from './errors.js';
 import { getLang, setLang, t, translate } from './i18n.js';
 import { Stage } from './stage.js';
 import { parseState, stateQuery } from './urlstate.js';
@@ -34,12 +38,23 @@ const stage = new Stage($('#view'), {
   skinning: state.render === 'gpu' ? 'gpu' : 'cpu',
   view: 'upper',
   onPlaying: (on) => ($('#play').textContent = t(on ? 'controls.pause' : 'controls.play')),
+  onToggle: () => $('#play').click(),
 });
 stage.player.loop = true;
 let inventory = null;
 
-function say(el, message, isError = false) {
-  el.textContent = message;
+let previewSaid = { text: () => '', error: false }; // what the preview's message says, in the current language
+
+/** Says text() (a thunk, so that a change of language can say it again) on the preview. */
+function sayOnPreview(text, error = false) {
+  previewSaid = { text, error };
+  say($('#status'), text(), error);
+}
+
+/** Writes `message` into the status `el` (#saved, or #status on the preview: its p.text), as an error when asked. */
+function say(el, message, isError = false, ...nodes) {
+  (el.querySelector('.text') || el).replaceChildren(message, ...nodes);
+  el.classList.toggle('on', message !== '');
   el.classList.toggle('error', isError);
 }
 
@@ -48,8 +63,17 @@ function saveState() {
   $('#dictionary-link').href = `./${stateQuery({ sign: state.id, lang: state.lang }, { sign: null, lang: 'uk' })}`;
 }
 
+/** The symmetry options in the current language. */
+function renderSymmetries() {
+  const symmetry = $('#symmetry');
+  const none = symmetry.options[0];
+  none.textContent = t('editor.none');
+  symmetry.replaceChildren(none, ...inventory.sets.symmetries.map((m) => new Option(getLang() === 'en' ? m.en : m.uk, m.id)));
+}
+
 /** Renders the whole form for `entry` (the phases it has). */
 function show(entry) {
+  renderSymmetries();
   renderPhases(phases, entry.description?.phases?.length || 1, inventory, removePhase);
   fillForm(form, entry);
 }
@@ -70,16 +94,18 @@ function removePhase(i) {
   schedulePreview();
 }
 
-/** Marks an API error at its field; true when it was a field error. */
-function showApiError(e) {
-  if (!(e instanceof ApiError) || !e.status || e.status >= 500) throw e;
-  if (e.status === 401 || e.status === 403) {
-    showError(form, 'token', t(e.status === 401 ? 'editor.needToken' : 'editor.badToken'));
+/**
+ * Marks an API error at its field (the token's for 401 and 403), made by
+ * `source` ('preview' or 'save'), and says it on the preview too; errors
+ * that are not the request's (the server down, a 5xx) are said there only.
+ */
+function showApiError(e, source) {
+  if (!(e instanceof ApiError) || !e.status || e.status >= 500) {
+    sayOnPreview(() => errorLine(e), true);
     return;
   }
-  const control = showError(form, e.field, e.message);
-  say($('#status'), t('editor.invalid', { message: e.message }), true);
-  return control;
+  showError(form, e.status === 401 || e.status === 403 ? 'token' : e.field, e, source);
+  sayOnPreview(() => t('editor.invalid', { message: errorLine(e) }), true);
 }
 
 let previewTimer = 0;
@@ -100,24 +126,26 @@ async function settled() {
 async function preview() {
   previewTimer = 0;
   const seq = ++previewSeq;
-  say($('#status'), t('editor.previewing'));
+  sayOnPreview(() => t('editor.previewing'));
   const { description } = readForm(form);
   try {
     const motion = await api.synthesize({ description, avatar: stage.avatar?.id });
     if (seq !== previewSeq) return; // a newer edit is on its way
-    clearErrors(form);
+    clearErrors(form, 'preview');
     stage.load(motion);
     stage.player.play();
-    say($('#status'), '');
+    sayOnPreview(() => '');
   } catch (e) {
     if (seq !== previewSeq) return;
-    clearErrors(form);
-    showApiError(e);
+    clearErrors(form, 'preview');
+    if (stage.avatar) stage.unload();
+    showApiError(e, 'preview');
   }
 }
 
 async function save() {
-  clearErrors(form);
+  clearErrors(form, 'save');
+  say($('#saved'), '');
   sessionStorage.setItem(TOKEN_KEY, token.value.trim());
   const { token: _, ...entry } = readForm(form); // the token field has a path only for its errors
   entry.words ||= [];
@@ -126,33 +154,40 @@ async function save() {
     const created = !state.id;
     state.id = String(sign.id);
     saveState();
-    say($('#saved'), t(created ? 'editor.created' : 'editor.saved', sign));
+    const open = document.createElement('a');
+    open.href = `./?sign=${sign.id}${state.lang === 'uk' ? '' : `&lang=${state.lang}`}`;
+    open.id = 'saved-link';
+    open.textContent = t('editor.openSign', { gloss: sign.gloss });
+    say($('#saved'), `${t(created ? 'editor.created' : 'editor.saved', sign)} `, false, open);
   } catch (e) {
-    showApiError(e);
+    showApiError(e, 'save');
   }
 }
 
-form.addEventListener('input', () => {
+/** A field changed: its error goes, and the preview follows. */
+function edited(e) {
+  clearFieldError(form, e.target);
   syncGroups(form);
   schedulePreview();
-});
-form.addEventListener('change', () => {
-  syncGroups(form);
-  schedulePreview();
-});
+}
+form.addEventListener('input', edited);
+form.addEventListener('change', edited);
 form.addEventListener('submit', (e) => {
   e.preventDefault();
-  save().catch((err) => say($('#saved'), t('status.error', { message: err.message }), true));
+  save().catch((err) => say($('#saved'), errorLine(err), true));
 });
 $('#add-phase').addEventListener('click', addPhase);
 $('#play').addEventListener('click', () => (stage.player.playing ? stage.player.pause() : stage.player.play()));
 for (const b of document.querySelectorAll('[data-view]')) b.addEventListener('click', () => stage.setView(b.dataset.view));
 $('#lang').addEventListener('click', () => {
   const entry = readForm(form);
+  const marks = errorMarks(form);
   state.lang = getLang() === 'uk' ? 'en' : 'uk';
   setLang(state.lang);
   translate(document);
   show(entry);
+  for (const m of marks) showError(form, m.path, m.e, m.source);
+  sayOnPreview(previewSaid.text, previewSaid.error);
   saveState();
 });
 
@@ -165,13 +200,11 @@ async function init() {
     stage.loadAvatar(api, null),
   ]);
   inventory = inv;
-  const symmetry = $('#symmetry');
-  for (const m of inv.sets.symmetries) symmetry.append(new Option(getLang() === 'en' ? m.en : m.uk, m.id));
   show(sign);
   saveState();
   await preview();
 }
 
 const ready = init();
-ready.catch((e) => say($('#status'), t('status.error', { message: e.message }), true));
+ready.catch((e) => sayOnPreview(() => errorLine(e), true));
 window.zhest = { ready, stage, form, settled, readForm: () => readForm(form) };
