@@ -5,7 +5,10 @@
  * the avatar's face (from +Z), yaw > 0 moves the camera round to the
  * avatar's left (+X). The side views look from the avatar's right, the
  * dominant hand's side. `mirror` flips the picture left to right, as a
- * mirror does, for learners copying the signer.
+ * mirror does, for learners copying the signer. A view that follows
+ * (hands) is aimed at a moving subject each frame (aim): its target is the
+ * subject's centre, its distance frames the subject's sphere, times the
+ * user's zoom since.
  */
 import { lookAt, multiply, perspective } from './mat4.js';
 
@@ -15,7 +18,7 @@ export const VIEWS = Object.freeze({
   side: { yaw: -Math.PI / 2, pitch: 0.08, target: [0, 1.2, 0], distance: 4 },
   threequarter: { yaw: -Math.PI / 5, pitch: 0.2, target: [0, 1.2, 0], distance: 4 },
   upper: { yaw: 0, pitch: 0.05, target: [0, 1.3, 0], distance: 2.2 },
-  hands: { yaw: -0.3, pitch: 0.1, target: [-0.14, 1.36, 0.22], distance: 0.8 },
+  hands: { yaw: -0.3, pitch: 0.1, target: [-0.14, 1.36, 0.22], distance: 0.8, follow: true },
   face: { yaw: 0, pitch: 0.02, target: [0, 1.6, 0.05], distance: 0.85 },
 });
 
@@ -41,6 +44,20 @@ export class OrbitCamera {
     this.pitch = v.pitch;
     this.target = [...v.target];
     this.distance = v.distance;
+    this.follows = Boolean(v.follow);
+    this.subject = null; // {centre, radius} once aimed
+    this.scale = 1; // the user's zoom of a following view
+  }
+
+  /** The sphere the view frames by itself, {centre, radius}. */
+  ownSubject() {
+    const v = VIEWS[this.name];
+    return { centre: [...v.target], radius: v.distance * Math.tan(FOVY / 2) };
+  }
+
+  /** Points a following view at a sphere {centre, radius} (null: its own); other views ignore it. */
+  aim(subject) {
+    if (this.follows) this.subject = subject || this.ownSubject();
   }
 
   orbit(dyaw, dpitch) {
@@ -51,6 +68,7 @@ export class OrbitCamera {
   /** Multiplies the distance by `factor` (> 1 moves away). */
   zoom(factor) {
     this.distance = Math.min(Math.max(this.distance * factor, MIN_DISTANCE), MAX_DISTANCE);
+    if (this.follows) this.scale = Math.min(Math.max(this.scale * factor, 0.3), 4);
   }
 
   eye() {
@@ -65,6 +83,12 @@ export class OrbitCamera {
 
   /** Projection · view for a viewport of `aspect` (width / height); mirrored when asked. */
   matrix(aspect) {
+    if (this.subject) {
+      // The sphere fits the narrower of the two fields of view.
+      const half = Math.tan(FOVY / 2) * Math.min(aspect, 1);
+      this.target = [...this.subject.centre];
+      this.distance = (this.subject.radius / half) * this.scale;
+    }
     perspective(this.proj, FOVY, aspect, 0.05, 50);
     if (this.mirror) this.proj[0] = -this.proj[0];
     lookAt(this.view, this.eye(), this.target, [0, 1, 0]);

@@ -9,6 +9,7 @@
  * bind pose. Space and Enter on the canvas call onToggle (play / pause).
  */
 import { OrbitCamera, attachOrbitControls } from './camera.js';
+import { handTrack } from './follow.js';
 import { parseGlb } from './glb.js';
 import { readSkinnedMesh } from './model.js';
 import { bindMotion } from './motion.js';
@@ -31,6 +32,7 @@ export class Stage {
     this.avatar = null; // {id, skeleton, mesh, skin, pose, weights}
     this.clip = null; // the bound motion
     this.rest = null; // the neutral posture, bound: shown while there is no clip
+    this.track = null; // {clip, frames}: the hands' track of the clip shown, made when a view follows them
     this.frame = 0;
     this.onScreen = true;
     this.player = new Player({
@@ -123,6 +125,7 @@ export class Stage {
   draw() {
     this.drawQueued = false;
     if (this.avatar) this.pose(this.frame);
+    if (this.avatar && this.camera.follows) this.camera.aim(this.handsAt(this.frame));
     this.renderer.render(this.camera);
   }
 
@@ -140,6 +143,14 @@ export class Stage {
       skin.update(angles, morphs);
       this.renderer.updateSkin(skin.positions, skin.normals);
     }
+  }
+
+  /** The hands' sphere at frame f of the clip (null without one: the view stays as it is). */
+  handsAt(f) {
+    const { clip } = this;
+    if (!clip) return null;
+    if (this.track?.clip !== clip) this.track = { clip, frames: handTrack(clip, this.avatar.skeleton, this.camera.ownSubject()) };
+    return this.track.frames[f] || null;
   }
 
   /** Redraws on the next animation frame, once however many times it is asked; never off screen. */
