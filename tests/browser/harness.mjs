@@ -1,7 +1,8 @@
 // What every browser test shares: headless Chromium with software WebGL 2
 // (SwiftShader), a zhestd (a fresh one, or ZHEST_URL's), pages that record
 // console errors and page errors, and the artifacts folder.
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
 
@@ -67,4 +68,13 @@ export async function close({ browser, srv } = {}) {
 
 export function saveArtifact(name, png) {
   writeFileSync(new URL(name, ARTIFACTS), png);
+}
+
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+
+/** axe-core's violations on `page` as it stands, as "rule: targets" lines (WCAG A and AA and best practice). */
+export async function axeViolations(page) {
+  await page.addScriptTag({ content: AXE });
+  const found = await page.evaluate(async () => (await window.axe.run(document)).violations);
+  return found.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
 }
