@@ -23,10 +23,16 @@ before(async () => {
 
 after(() => close({ browser, srv }));
 
-/** Plays sign `id`, stops at `fraction` of its frames and returns a PNG data URL of the canvas. */
+/**
+ * Plays sign `id` (from the neutral posture and back), stops at `fraction`
+ * of the sign itself and returns a PNG data URL of the canvas.
+ */
 async function still(id, fraction) {
   await page.evaluate((i) => window.zhest.play(i), id);
-  await page.evaluate((x) => window.zhest.seek(Math.floor(window.zhest.state().frames * x)), fraction);
+  await page.evaluate((x) => {
+    const sign = window.zhest.stage.clip.segments.find((s) => s.kind === 'sign' || s.kind === 'letter');
+    window.zhest.seek(Math.floor(sign.start + (sign.end - sign.start + 1) * x));
+  }, fraction);
   return `data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`;
 }
 

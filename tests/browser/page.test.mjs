@@ -109,7 +109,7 @@ test('the avatar at rest is drawn, and symmetric in the front view', async () =>
   const rows = Math.floor(img.height * 0.6);
   const figure = countRows(m, img.width, rows);
   assert.ok(figure > img.width * rows * 0.01, `only ${figure} figure pixels: the canvas is blank`);
-  // The T-pose is mirror-symmetric about x = 0, the centre column.
+  // The neutral posture is mirror-symmetric about x = 0, the centre column.
   let both = 0, either = 0;
   for (let y = 0; y < rows; y++) {
     for (let x = 0; x < img.width / 2; x++) {

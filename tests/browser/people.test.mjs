@@ -245,8 +245,8 @@ test('wording: «не перевірено», «Дякую, мамо», no «П�
   assert.equal(await page.getAttribute('#caption .word', 'title'), 'показано дактилюванням');
   await page.fill('#q', 'дякую');
   await page.locator('#sign-list button.sign', { hasText: 'ДЯКУЮ' }).click();
-  await page.waitForFunction(() => document.querySelector('#caption .provenance').textContent !== '');
-  assert.match(await page.textContent('#caption .provenance'), /^Джерело: \S/);
+  await page.waitForFunction(() => document.querySelector('#provenance').textContent !== '');
+  assert.match(await page.textContent('#provenance'), /^Джерело: \S/);
   await page.evaluate(() => window.zhest.pause());
   await shot(page, 'provenance');
   await page.close();

@@ -181,7 +181,7 @@ a.addEventListener('frame', (e) => { window.lastFrame = e.detail; });
   try {
     const p = await watchedPage(browser, problems);
     await p.goto(`${origin}/`);
-    await p.waitForFunction(() => document.getElementById('a').ready !== null);
+    await p.evaluate(() => customElements.whenDefined('zhest-avatar'));
     await p.evaluate(() => document.getElementById('a').ready);
     const before = decodePng(await p.locator('#a').screenshot());
     const leak = await p.evaluate(() => {

@@ -3,7 +3,8 @@
  * kind and badges, or in a sentence the sign being made or, in a
  * transition, the next one), the words of the sentence with the current one
  * marked (aria-current, highlighted) and how each became signs when the
- * answer says, and a sign's provenance in both languages when it has one.
+ * answer says; and apart from it, a sign's provenance in both languages
+ * when it has one.
  */
 import { t } from './i18n.js';
 import { signSummary } from './signlist.js';
@@ -26,13 +27,13 @@ function wordNote(w) {
 /** The provenance as nodes: {uk, en} in both languages, a plain string as it is. */
 function provenanceNodes(provenance) {
   if (!provenance) return [];
-  const label = span('label-visible', `${t('sign.provenance')}: `);
+  const label = span('label', `${t('sign.provenance')}: `);
   if (typeof provenance === 'string') return [label, span('text', provenance)];
   return [label, ...['uk', 'en'].filter((l) => provenance[l]).map((l) => span('text', provenance[l], l))];
 }
 
 /**
- * @param {HTMLElement} el the caption, holding p.now, p.sentence and p.provenance
+ * @param {HTMLElement} el the caption, holding p.now and p.sentence
  * @param {{sign?: object, segment?: object, words?: {text: string, fingerspelled: boolean}[]}} what
  */
 export function renderCaption(el, { sign = null, segment = null, words = [] }) {
@@ -49,5 +50,9 @@ export function renderCaption(el, { sign = null, segment = null, words = [] }) {
       return word;
     }),
   );
-  el.querySelector('.provenance').replaceChildren(...provenanceNodes(sign?.provenance));
+}
+
+/** Shows the provenance of `sign` (nothing without one) in the element `el`. */
+export function renderProvenance(el, sign) {
+  el.replaceChildren(...provenanceNodes(sign?.provenance));
 }

@@ -7,9 +7,9 @@
  */
 import { boneEnd, walk } from './skeleton.js';
 
-const WINDOW = 8; // frames either side (about a quarter of a second at 30 fps)
-const MARGIN = 0.1; // metres around the hands
-const MIN_RADIUS = 0.2;
+const WINDOW = 6; // frames either side (a fifth of a second at 30 fps)
+const MARGIN = 0.06; // metres around the hands
+const MIN_RADIUS = 0.16;
 const RAISED = 0.1; // a wrist this far above the hips is signing
 const HANDS = [
   ['rightHand', 'rightMiddleDistal'],

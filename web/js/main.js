@@ -9,7 +9,7 @@
  * window.zhest is a small hook for the browser tests.
  */
 import { createApi } from './api.js';
-import { renderCaption } from './caption.js';
+import { renderCaption, renderProvenance } from './caption.js';
 import { VIEWS } from './camera.js';
 import { errorLine } from './errors.js';
 import { getLang, setLang, t, translate } from './i18n.js';
@@ -30,7 +30,7 @@ const ui = {
   stage: $('#stage'), canvas: $('#view'), caption: $('#caption'), play: $('#play'), back: $('#back'), forward: $('#forward'),
   frame: $('#frame'), frameOut: $('#frame-out'), speed: $('#speed'), loop: $('#loop'), mirror: $('#mirror'),
   lang: $('#lang'), sentence: $('#sentence'), text: $('#text'), status: $('#status'), retry: $('#retry'), search: $('#q'),
-  list: $('#sign-list'), total: $('#signs-total'), more: $('#more'), alphabet: $('#alphabet'),
+  provenance: $('#provenance'), list: $('#sign-list'), total: $('#signs-total'), more: $('#more'), alphabet: $('#alphabet'),
 };
 const state = parseState(location.search, SCHEMA);
 if (!VIEWS[state.view]) state.view = 'upper';
@@ -70,6 +70,7 @@ function saveState() {
 function showCaption() {
   const { segment } = playing;
   renderCaption(ui.caption, { ...playing, segment: segment && { ...known.get(segment.sign), ...segment } });
+  renderProvenance(ui.provenance, playing.sign);
 }
 
 function showFrame(f) {
