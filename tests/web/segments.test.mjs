@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 
-import { SegmentTracker, segmentAt } from '../../web/js/segments.js';
+import { SegmentTracker, segmentAt, segmentNear } from '../../web/js/segments.js';
 
 const SEGMENTS = [
   { kind: 'posture', start: 0, end: 0 },
@@ -20,6 +20,12 @@ test('segmentAt finds signs and letters only', () => {
   assert.equal(segmentAt(SEGMENTS, 5), null);
   assert.equal(segmentAt(SEGMENTS, 10).gloss, 'ДЯКУЮ');
   assert.equal(segmentAt(SEGMENTS, 27).gloss, 'К');
+});
+
+test('segmentNear names the sign being made, in a transition the next one, at the end the last one', () => {
+  const near = (f) => segmentNear(SEGMENTS, f)?.gloss;
+  assert.deepEqual([0, 5, 10, 19, 20, 24, 26, 28, 31].map(near), ['ДЯКУЮ', 'ДЯКУЮ', 'ДЯКУЮ', 'ДЯКУЮ', 'К', 'К', 'К', 'І', 'І']);
+  assert.equal(segmentNear([{ kind: 'posture', start: 0, end: 0 }], 0), null);
 });
 
 test('the tracker reports starts and ends in order, skipped ones too, and restarts on a jump back', () => {

@@ -21,7 +21,7 @@ const INVALID = [
   [/^a one-handed sign has no other hand/, 'err.noOther'],
   [/^a two-handed relation in a one-handed sign$/, 'err.twoHandedRelation'],
   [/^a two-handed movement in a one-handed sign$/, 'err.twoHandedMovement'],
-  [/^cannot point the way the palm faces$/, 'err.palmFingers'],
+  [/^cannot point the way the palm faces$|^the palm would face the way the fingers point$/, 'err.palmFingers'],
   [/^only without contact$/, 'err.distanceContact'],
   [/^give exactly one of direction, path and wrist$/, 'err.oneMovement'],
   [/^unknown field$/, 'err.unknownField'],
@@ -34,6 +34,13 @@ const INVALID = [
   [/^the text is not UTF-8 or has a word longer than/, 'err.longWord'],
   [/^the dominant hand: right or left$/, 'err.hand'],
   [/^a speed from (\S+) to (\S+)$/, 'err.range'],
+  [/^frames per second, (\S+) to (\S+)$/, 'err.wholeRange'],
+  [/^no avatar has this id$|^has no upper arm or forearm$/, 'err.unknown_avatar'],
+  [/^linear \(formula 4\) or smooth/, 'err.transition'],
+  [/^give either signs/, 'err.signsOrText'],
+  [/list of sign ids|array of sign ids/, 'err.signList'],
+  [/^not UTF-8$|^a string of Ukrainian text$/, 'err.textString'],
+  [/^out of memory$/, 'err.unavailable'],
 ];
 
 /** Codes worded whatever the message says. */

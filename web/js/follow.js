@@ -40,7 +40,7 @@ function rawTrack(clip, skeleton, rest) {
     }
     const lo = [0, 1, 2].map((k) => Math.min(...points.map((p) => p[k])));
     const hi = [0, 1, 2].map((k) => Math.max(...points.map((p) => p[k])));
-    frames.push({ centre: lo.map((v, k) => (v + hi[k]) / 2), radius: Math.hypot(...hi.map((v, k) => v - lo[k])) / 2 });
+    frames.push({ centre: lo.map((v, k) => (v + hi[k]) / 2), radius: Math.hypot(...hi.map((v, k) => v - lo[k])) / 2 + MARGIN });
   }
   return frames;
 }
@@ -57,6 +57,6 @@ export function handTrack(clip, skeleton, rest) {
     const centre = [0, 1, 2].map((k) => near.reduce((sum, r) => sum + r.centre[k], 0) / near.length);
     // The window's widest box, about its mean centre, so that no hand of the window leaves the frame.
     const radius = Math.max(...near.map((r) => Math.hypot(...r.centre.map((v, k) => v - centre[k])) + r.radius));
-    return { centre, radius: Math.max(radius + MARGIN, MIN_RADIUS) };
+    return { centre, radius: Math.max(radius, MIN_RADIUS) };
   });
 }
