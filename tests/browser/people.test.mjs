@@ -113,6 +113,7 @@ for (const [name, viewport] of Object.entries(VIEWPORTS)) {
     assert.ok(msg.top >= 0 && msg.bottom <= viewport.height, 'the message is out of view');
     assert.ok((await avatarWidth(page)) < 0.9, 'the avatar is not in the neutral posture');
     await shot(page, `unknown-sign-${name}`);
+    assert.deepEqual(await axeViolations(page), [], 'with the message shown');
     await page.goto(`${srv.url}/?sign=99999&lang=en`);
     await page.evaluate(() => window.zhest.ready);
     assert.equal((await state(page)).message, 'The dictionary has no such sign.');
@@ -173,12 +174,12 @@ test('keyboard: search is the first Tab stop, then the skip link to the stage; S
   await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'q');
   await page.keyboard.press('Tab');
-  assert.equal(await page.evaluate(() => document.activeElement.getAttribute('href')), '#stage');
+  assert.equal(await page.evaluate(() => document.activeElement.getAttribute('href')), '#view');
   await shot(page, 'skip-link');
   await page.keyboard.press('Enter');
-  assert.equal(await page.evaluate(() => document.activeElement.id), 'stage');
-  await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'view');
+  const canvas = await box(page, '#view');
+  assert.ok(canvas.top >= -1 && canvas.bottom <= VIEWPORTS.phone.height + 1, 'the skip link left the avatar out of view');
   const y = await page.evaluate(() => window.scrollY);
   await page.evaluate(() => (window.zhest.stage.player.rate = 0.25));
   await page.keyboard.press(' ');
@@ -325,6 +326,7 @@ test('the editor keeps each error, in Ukrainian, until its field changes; it is 
   assert.equal(await page.getAttribute(size, 'aria-invalid'), 'true');
   assert.match(await page.textContent('#status'), /^Сервер не прийняв опис: Розмір, м: має бути число від 0,02 до 0,5\.$/);
   await shot(page, 'editor-errors');
+  assert.deepEqual(await axeViolations(page), [], 'with the errors shown');
   await page.click('#lang');
   assert.equal(await page.textContent(`#${await page.getAttribute(size, 'id')}-err`), 'Must be a number from 0.02 to 0.5.');
   assert.equal(await page.textContent('#token-err'), 'An access token is needed.');

@@ -118,7 +118,7 @@ function say(text, { error = false, retry = null } = {}) {
 /** On a phone the stage is below the list: whatever plays, and any error, is brought into view. */
 function bringStageIntoView() {
   const box = ui.canvas.getBoundingClientRect();
-  if (box.top < 0 || box.bottom > innerHeight) ui.stage.scrollIntoView({ block: 'start' });
+  if (box.top < -1 || box.bottom > innerHeight + 1) ui.stage.scrollIntoView({ block: 'start' });
 }
 
 /** Loads a clip into the stage and plays it from the start. */
