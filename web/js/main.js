@@ -41,8 +41,8 @@ translate(document);
 const api = createApi(new URL('/api/v1', location.href));
 let signs = []; // the signs listed so far (the posture left out)
 const known = new Map(); // id -> sign, as the search or GET /signs/:id gave it
-const NOTHING = { sign: null, words: [], segment: null, segments: [] };
-let playing = NOTHING; // what the clip is: one sign, or a sentence's words
+const nothing = () => ({ sign: null, words: [], segment: null, segments: [] });
+let playing = nothing(); // what the clip is: one sign, or a sentence's words
 
 /** The stage's CSS background as sRGB 0..1, so the floor fades into the page. */
 function stageBackground() {
@@ -124,7 +124,7 @@ function bringStageIntoView() {
 /** Loads a clip into the stage and plays it from the start. */
 function start(motion, what) {
   const clip = stage.load(motion);
-  playing = { ...NOTHING, ...what, segments: clip.segments };
+  playing = { ...nothing(), ...what, segments: clip.segments };
   ui.frame.max = clip.frameCount - 1;
   markCurrent(ui.list, what.sign?.id);
   markCurrent(ui.alphabet, what.sign?.id);
@@ -216,7 +216,7 @@ function guarded(action) {
     action(...args).catch((e) => {
       const retry = RETRYABLE.has(e.code) ? () => run(...args) : null;
       if (stage.avatar) stage.unload();
-      playing = NOTHING;
+      playing = nothing();
       markCurrent(ui.list, null);
       markCurrent(ui.alphabet, null);
       showCaption();
