@@ -17,24 +17,26 @@ function span(className, text, lang) {
   return el;
 }
 
-/** What a word of the answer became, in words: its sign's gloss and why (when the answer says). */
+/**
+ * What a word of the answer became, in words: why (`how`: word, phrase,
+ * lemma, number, fingerspelled) and its sign's gloss, when the answer says.
+ */
 function wordNote(w) {
-  if (w.fingerspelled) return t('word.fingerspelled');
-  const how = w.via && t(`word.via.${w.via}`, { lemma: w.lemma || '' });
-  return [w.gloss, how && !how.startsWith('word.via.') ? how : w.via].filter(Boolean).join(' — ');
+  const how = w.how || (w.fingerspelled ? 'fingerspelled' : '');
+  const why = how ? t(`word.how.${how}`, { lemma: w.lemma || '' }) : '';
+  return [why.startsWith('word.how.') ? how : why, w.gloss].filter(Boolean).join(': ');
 }
 
-/** The provenance as nodes: {uk, en} in both languages, a plain string as it is. */
-function provenanceNodes(provenance) {
-  if (!provenance) return [];
-  const label = span('label', `${t('sign.provenance')}: `);
-  if (typeof provenance === 'string') return [label, span('text', provenance)];
-  return [label, ...['uk', 'en'].filter((l) => provenance[l]).map((l) => span('text', provenance[l], l))];
+/** The sign's provenance as nodes: in Ukrainian (provenance_uk) and in English (provenance) when both are given. */
+function provenanceNodes({ provenance, provenance_uk: uk } = {}) {
+  if (!provenance && !uk) return [];
+  const texts = uk ? [span('text', uk, 'uk'), ...(provenance ? [span('text', provenance, 'en')] : [])] : [span('text', provenance)];
+  return [span('label', `${t('sign.provenance')}: `), ...texts];
 }
 
 /**
  * @param {HTMLElement} el the caption, holding p.now and p.sentence
- * @param {{sign?: object, segment?: object, words?: {text: string, fingerspelled: boolean}[]}} what
+ * @param {{sign?: object, segment?: object, words?: {text: string, fingerspelled: boolean, how?: string}[]}} what
  */
 export function renderCaption(el, { sign = null, segment = null, words = [] }) {
   const shown = segment || sign;
@@ -54,5 +56,5 @@ export function renderCaption(el, { sign = null, segment = null, words = [] }) {
 
 /** Shows the provenance of `sign` (nothing without one) in the element `el`. */
 export function renderProvenance(el, sign) {
-  el.replaceChildren(...provenanceNodes(sign?.provenance));
+  el.replaceChildren(...provenanceNodes(sign || {}));
 }
