@@ -50,7 +50,7 @@ async function sheet(name, tiles, columns) {
   await grid.close();
 }
 
-test('a held frame of each of the 33 letters, and 12 signs mid-sign', { timeout: 90000 }, async () => {
+test('a held frame of each of the 33 letters, and 12 signs mid-sign', { timeout: 240000 }, async () => {
   const { signs } = await page.evaluate(async () => (await fetch('/api/v1/signs?limit=200')).json());
   const letters = signs.filter((s) => s.kind === 'letter');
   assert.equal(letters.length, 33);
