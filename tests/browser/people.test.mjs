@@ -257,7 +257,7 @@ test('a sentence caption stays on the current or the next sign through transitio
   const page = await open(VIEWPORTS.desktop);
   await page.fill('#text', 'Дякую мама кіт');
   await page.press('#text', 'Enter');
-  await page.waitForFunction(() => window.zhest.state().frames > 100);
+  await page.waitForFunction(() => document.querySelectorAll('#caption .word').length === 3);
   const seen = await page.evaluate(() => {
     const { stage } = window.zhest;
     const signs = stage.clip.segments.filter((s) => s.kind === 'sign' || s.kind === 'letter');
@@ -343,6 +343,7 @@ test('the editor keeps each error, in Ukrainian, until its field changes; it is 
   assert.equal(await page.textContent('#token-err'), '');
   await page.fill('#words', 'проба');
   await page.fill('#provenance', 'written by the browser test');
+  await page.fill('#provenance_uk', 'написав браузерний тест');
   await page.click('#save');
   await page.locator('#saved-link').waitFor();
   const href = await page.getAttribute('#saved-link', 'href');
@@ -353,6 +354,12 @@ test('the editor keeps each error, in Ukrainian, until its field changes; it is 
   await page.waitForFunction(() => window.zhest);
   await page.evaluate(() => window.zhest.ready);
   await page.waitForFunction((i) => window.zhest.state().sign === i, id);
+  // The dictionary shows the provenance in both languages, each marked with its language.
+  await page.locator('#provenance [lang="en"]').waitFor();
+  assert.equal(await page.textContent('#provenance [lang="uk"]'), 'написав браузерний тест');
+  assert.equal(await page.textContent('#provenance [lang="en"]'), 'written by the browser test');
+  await page.evaluate(() => window.zhest.pause());
+  await shot(page, 'saved-sign');
   await page.close();
 });
 

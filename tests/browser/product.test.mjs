@@ -66,7 +66,7 @@ test('the alphabet has the 33 letters in order, and a letter plays from the keyb
 test('the sentence box plays text with a caption that follows the signs and the current word', async () => {
   await page.fill('#text', 'Дякую мама кіт');
   await page.keyboard.press('Enter');
-  await page.waitForFunction(() => window.zhest.state().frames > 100 && window.zhest.state().playing);
+  await page.waitForFunction(() => document.querySelectorAll('#caption .word').length === 3 && window.zhest.state().playing);
   const captions = new Set();
   let shot = false;
   while ((await state()).playing) {

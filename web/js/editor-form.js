@@ -152,7 +152,7 @@ export function fillForm(form, entry) {
     const v = values.get(control.dataset.path);
     if (control.type === 'checkbox') control.checked = v === true;
     else if (Array.isArray(v)) control.value = v.join(', ');
-    else if (v !== undefined) control.value = String(v);
+    else if (v !== undefined && v !== null) control.value = String(v);
     else control.value = control.tagName === 'SELECT' && !control.querySelector('option[value=""]') ? control.options[0].value : '';
   }
   for (const shape of form.querySelectorAll('select.handshape')) {

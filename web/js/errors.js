@@ -30,6 +30,7 @@ const INVALID = [
   [/^a word of 1 to 64 characters$/, 'err.word'],
   [/^"sign" or "letter"$/, 'err.kind'],
   [/^who made this entry/, 'err.provenance'],
+  [/^the provenance in Ukrainian/, 'err.provenanceUk'],
   [/^the text has no words$/, 'err.noWords'],
   [/^the text is not UTF-8 or has a word longer than/, 'err.longWord'],
   [/^the dominant hand: right or left$/, 'err.hand'],
@@ -41,6 +42,7 @@ const INVALID = [
   [/list of sign ids|array of sign ids/, 'err.signList'],
   [/^not UTF-8$|^a string of Ukrainian text$/, 'err.textString'],
   [/^out of memory$/, 'err.unavailable'],
+  [/^this avatar has no body surface there$/, 'err.noSurface'],
 ];
 
 /** Codes worded whatever the message says. */
@@ -54,7 +56,7 @@ const number = (s) => Number(s).toLocaleString(t('err.locale'));
 /** The editor's label of each field an API path ends in. */
 const LABELS = {
   gloss: 'editor.gloss', words: 'editor.words', kind: 'editor.kind', provenance: 'editor.provenance',
-  verified: 'editor.verified', hands: 'editor.hands', symmetry: 'editor.symmetry', handshape: 'editor.handshape',
+  provenance_uk: 'editor.provenanceUk', verified: 'editor.verified', hands: 'editor.hands', symmetry: 'editor.symmetry', handshape: 'editor.handshape',
   mutual: 'editor.mutual', thumb: 'editor.thumb', palm: 'editor.palm', fingers: 'editor.fingers',
   level: 'editor.level', side: 'editor.side', contact: 'editor.contact', distance: 'editor.distance',
   relation: 'editor.relation', finger_relation: 'editor.fingerRelation', direction: 'editor.direction',
