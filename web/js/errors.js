@@ -43,12 +43,14 @@ const INVALID = [
   [/^not UTF-8$|^a string of Ukrainian text$/, 'err.textString'],
   [/^out of memory$/, 'err.unavailable'],
   [/^this avatar has no body surface there$/, 'err.noSurface'],
+  [/^give one of description, hamnosys and sigml$/, 'err.oneNotation'],
+  [/^one <hns_sign> here$/, 'err.oneSigml'],
 ];
 
 /** Codes worded whatever the message says. */
 const CODES = new Set([
   'offline', 'unknown_sign', 'unknown_avatar', 'no_motion', 'unavailable', 'internal', 'unauthorized',
-  'forbidden', 'conflict', 'too_large', 'invalid_json', 'not_found', 'method_not_allowed',
+  'forbidden', 'conflict', 'too_large', 'invalid_json', 'not_found', 'method_not_allowed', 'no_notation', 'unknown_answer',
 ]);
 
 const number = (s) => Number(s).toLocaleString(t('err.locale'));
