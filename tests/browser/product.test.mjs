@@ -66,7 +66,7 @@ test('the alphabet has the 33 letters in order, and a letter plays from the keyb
 test('the sentence box plays text with a caption that follows the signs and the current word', async () => {
   await page.fill('#text', 'Дякую мама кіт');
   await page.keyboard.press('Enter');
-  await page.waitForFunction(() => window.zhest.state().frames > 100 && window.zhest.state().playing);
+  await page.waitForFunction(() => document.querySelectorAll('#caption .word').length === 3 && window.zhest.state().playing);
   const captions = new Set();
   let shot = false;
   while ((await state()).playing) {
@@ -181,7 +181,7 @@ a.addEventListener('frame', (e) => { window.lastFrame = e.detail; });
   try {
     const p = await watchedPage(browser, problems);
     await p.goto(`${origin}/`);
-    await p.waitForFunction(() => document.getElementById('a').ready !== null);
+    await p.evaluate(() => customElements.whenDefined('zhest-avatar'));
     await p.evaluate(() => document.getElementById('a').ready);
     const before = decodePng(await p.locator('#a').screenshot());
     const leak = await p.evaluate(() => {
