@@ -135,7 +135,11 @@ export function wristBend(skeleton, pose, side) {
   const d = apply(mul(transpose(fore.R), hand.R), [s, 0, 0]);
   return {
     flexion: Math.atan2(-d[1], s * d[0]) * 180 / Math.PI,
-    radial: Math.atan2(d[2], s * d[0]) * 180 / Math.PI,
+    // deviation in the flexed hand's own plane (flexion first, then
+    // deviation, as the wrist's two axes stack): asin of the axis' sideways
+    // component, not its angle in the forearm's plane, which grows without
+    // bound as the flexion nears 90 degrees
+    radial: Math.asin(Math.max(-1, Math.min(1, d[2]))) * 180 / Math.PI,
   };
 }
 
