@@ -44,8 +44,10 @@ struct http_reply {
     struct blob *blob;
     const char *cache_control; /* static string; NULL: "no-cache" */
     char location[256];        /* Location header when not empty */
+    char content_location[64]; /* Content-Location header when not empty */
     const char *allow;         /* Allow header for 405 */
     int cors;                  /* 1: Access-Control-Allow-Origin: * */
+    int negotiated;            /* 1: the form depends on Accept (Vary) */
     unsigned retry_after;      /* Retry-After seconds when not 0 */
     int deferred;              /* set by http_defer only */
 };
@@ -58,6 +60,9 @@ const char *http_path(const struct http_request *req);   /* decoded path, no que
 const char *http_query(const struct http_request *req, const char *key); /* NULL if absent */
 const char *http_header(const struct http_request *req, const char *name);
 const char *http_body(const struct http_request *req, size_t *len); /* NUL-terminated */
+/* Whether the request's Accept header names media type `type` (exactly,
+ * case-insensitive, q > 0); wildcards do not count. */
+int http_accepts(const struct http_request *req, const char *type);
 
 /* Whether the handler must stop here because what follows is costly: then
  * it returns at once leaving rep otherwise untouched, and http runs it
