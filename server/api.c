@@ -1240,7 +1240,7 @@ static const char *unknown_field(json_t *body, const char *const *known, size_t 
  * they write; the same validation as authoring. Writes nothing. */
 static void post_synthesize(struct route_args *r)
 {
-    static const char *const synth_fields[] = {"description", "avatar", "hand"};
+    static const char *const synth_fields[] = {"description", "hamnosys", "sigml", "avatar", "hand"};
     const char *key;
     size_t len;
     const char *text = http_body(r->req, &len);
