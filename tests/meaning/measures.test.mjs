@@ -85,12 +85,14 @@ test('finger flexion classes from MCP/PIP/DIP angles (Z on the right hand, -Z on
 
 test('wrist bend: flexion towards the palm and radial deviation towards the thumb, both hands', () => {
   const w = wristBend(SK, pose({ rightHand: [0, 15, 30], leftHand: [0, -15, -30] }), 'right');
-  // ZXY with x = 0: Rz(30) · Ry(15); the axis bends 30° to the palm and
-  // keeps atan2(sin15, cos15·cos30) ≈ 17.2° towards +Z.
+  // ZXY with x = 0: Rz(30) · Ry(15); the axis bends 30° to the palm, and
+  // its sideways component is sin 15°: 15° of deviation in the flexed
+  // hand's plane (not atan2(sin15, cos15·cos30) ≈ 17.2°, its angle in the
+  // forearm's plane, which grows without bound as the flexion nears 90°).
   assert.ok(Math.abs(w.flexion - 30) < 0.01, `flexion ${w.flexion}`);
-  const d = Math.PI / 180;
-  const want = Math.atan2(Math.sin(15 * d), Math.cos(15 * d) * Math.cos(30 * d)) / d;
-  assert.ok(Math.abs(w.radial - want) < 0.01, `radial ${w.radial}, wanted ${want}`);
+  assert.ok(Math.abs(w.radial - 15) < 0.01, `radial ${w.radial}, wanted 15`);
+  const steep = wristBend(SK, pose({ rightHand: [0, 15, 80] }), 'right');
+  assert.ok(Math.abs(steep.radial - 15) < 0.01, `radial at 80° of flexion ${steep.radial}, wanted 15`);
   const l = wristBend(SK, pose({ leftHand: [0, -15, -30] }), 'left');
   assert.ok(Math.abs(l.flexion - 30) < 0.01, `left flexion ${l.flexion}`);
   assert.ok(l.radial > 14, `left radial ${l.radial}`);
