@@ -1,12 +1,16 @@
-// Contact sheets for a human to check the handshapes against
-// /work/shared/reference/dactyl.md: each of the 33 letters held, in a hands
-// close-up, composed into tests/artifacts/letters.png, and ~12 signs caught
-// mid-sign in signs.png. Asserts only that every tile was drawn.
+// Contact sheets for a human to check the signs against their descriptions
+// and /work/shared/reference/dactyl.md: each of the 33 letters held, in a
+// hands close-up (letters.png), from the front with the face (letters-front.png)
+// and from the side (letters-side.png); every seed sign at each of its
+// phases' key frames (sign-keys.png); the pointing signs from the front and
+// the side (pointing.png); ~12 signs caught mid-sign (signs.png). Asserts
+// only that every tile was drawn.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 
 import { close, open, saveArtifact } from './harness.mjs';
 
+const POINTING = ['Я (ЗАЙМЕННИК)', 'ТИ', 'ВІН', 'ВОНА', 'МИ', 'ВИ', 'ВОНИ', 'ДЕ'];
 const SAMPLE_SIGNS = ['ВІТАННЯ', 'ДЯКУЮ', 'МАМА', 'ТАТО', 'БУДЬ ЛАСКА', 'ДОБРЕ', 'ДРУГ', 'ЇСТИ', 'ПИТИ', 'КНИГА', 'ДІМ', 'ЛЮБИТИ'];
 
 let srv;
@@ -34,6 +38,25 @@ async function still(id, fraction) {
     window.zhest.seek(Math.floor(sign.start + (sign.end - sign.start + 1) * x));
   }, fraction);
   return `data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`;
+}
+
+/**
+ * Plays sign `id` and returns one PNG data URL per key frame of the sign's
+ * segment (its `keys`: where each phase's key state is reached), each a few
+ * frames in, where the key state is held.
+ */
+async function keyStills(id) {
+  await page.evaluate((i) => window.zhest.play(i), id);
+  const keys = await page.evaluate(() => {
+    const sign = window.zhest.stage.clip.segments.find((s) => s.kind === 'sign' || s.kind === 'letter');
+    return sign.keys.map((k) => Math.min(k + 2, sign.end));
+  });
+  const out = [];
+  for (const k of keys) {
+    await page.evaluate((f) => window.zhest.seek(f), k);
+    out.push(`data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`);
+  }
+  return out;
 }
 
 /** Lays the tiles out as a captioned grid on a blank page and screenshots it. */
@@ -64,5 +87,36 @@ test('a held frame of each of the 33 letters, and 12 signs mid-sign', { timeout:
   for (const s of sample) signTiles.push({ gloss: s.gloss, src: await still(s.id, 0.5) });
   await sheet('signs.png', signTiles, 4);
   assert.ok(signTiles.length >= 10);
+  for (const [view, name] of [['upper', 'letters-front.png'], ['side', 'letters-side.png']]) {
+    await page.evaluate((v) => window.zhest.view(v), view);
+    const t = [];
+    for (const l of letters) t.push({ gloss: l.gloss, src: await still(l.id, 0.45) });
+    await sheet(name, t, 7);
+    assert.equal(t.length, 33);
+  }
+  assert.deepEqual(problems, []);
+});
+
+test('every seed sign at its phases\' key frames, and the pointing signs front and side', { timeout: 480000 }, async () => {
+  const { signs } = await page.evaluate(async () => (await fetch('/api/v1/signs?limit=300')).json());
+  const lexical = signs.filter((s) => s.kind === 'sign');
+  await page.evaluate(() => window.zhest.view('upper'));
+  const tiles = [];
+  for (const s of lexical) {
+    const stills = await keyStills(s.id);
+    stills.forEach((src, k) => tiles.push({ gloss: stills.length > 1 ? `${s.gloss} ${k + 1}` : s.gloss, src }));
+  }
+  await sheet('sign-keys.png', tiles, 10);
+  assert.ok(tiles.length >= lexical.length);
+  const pointing = [];
+  for (const view of ['upper', 'side']) {
+    await page.evaluate((v) => window.zhest.view(v), view);
+    for (const g of POINTING) {
+      const s = signs.find((x) => x.gloss === g);
+      if (s) pointing.push({ gloss: `${g} (${view === 'upper' ? 'front' : 'side'})`, src: await still(s.id, 0.3) });
+    }
+  }
+  await sheet('pointing.png', pointing, POINTING.length);
+  assert.ok(pointing.length >= 14);
   assert.deepEqual(problems, []);
 });
