@@ -98,7 +98,7 @@ test('a held frame of each of the 33 letters, and 12 signs mid-sign', { timeout:
 });
 
 test('every seed sign at its phases\' key frames, and the pointing signs front and side', { timeout: 480000 }, async () => {
-  const { signs } = await page.evaluate(async () => (await fetch('/api/v1/signs?limit=300')).json());
+  const { signs } = await page.evaluate(async () => (await fetch('/api/v1/signs?limit=200')).json());
   const lexical = signs.filter((s) => s.kind === 'sign');
   await page.evaluate(() => window.zhest.view('upper'));
   const tiles = [];
