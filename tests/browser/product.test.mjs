@@ -74,9 +74,13 @@ test('the sentence box plays text with a caption that follows the signs and the 
     if (now) captions.add(now.split(/\s/)[0]);
     if (!shot && now.startsWith('МАМА')) {
       await page.evaluate(() => window.zhest.pause());
-      assert.equal(await page.textContent('#caption .word[aria-current="true"]'), 'мама');
-      saveArtifact('sentence.png', await page.screenshot());
-      shot = true;
+      // the sign may have ended between the look and the pause (a sign in a
+      // sentence lasts half a second): judge the caption as it is held
+      if ((await page.textContent('#caption .now')).trim().startsWith('МАМА')) {
+        assert.equal(await page.textContent('#caption .word[aria-current="true"]'), 'мама');
+        saveArtifact('sentence.png', await page.screenshot());
+        shot = true;
+      }
       await page.click('#play');
     }
     await page.waitForTimeout(50);
