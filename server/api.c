@@ -10,6 +10,7 @@
 
 #include "store/auth.h"
 #include "net/cache.h"
+#include "net/param.h"
 #include "store/clip.h"
 #include "engine/collide.h"
 #include "formats/glb.h"
@@ -29,6 +30,7 @@
 #define API_PREFIX "/api/v1/"
 #define MAX_AVATARS 16
 #define SEARCH_LIMIT_MAX 200
+#define SEARCH_Q_CHARS 200
 #define CACHE_AVATAR "public, max-age=300"
 /* A content-addressed answer never changes: its URL is its bytes' digest. */
 #define CACHE_IMMUTABLE "public, max-age=31536000, immutable"
@@ -461,7 +463,7 @@ static void get_signs(struct route_args *r)
         http_reply_error(r->rep, 400, "invalid", "offset must be a non-negative integer", "offset");
         return;
     }
-    if (text_fold(q ? q : "", folded, sizeof(folded)) < 0) {
+    if ((q && text_chars(q) > SEARCH_Q_CHARS) || text_fold(q ? q : "", folded, sizeof(folded)) < 0) {
         http_reply_error(r->rep, 400, "invalid", "q must be UTF-8 text of at most 200 characters",
                          "q");
         return;
@@ -803,16 +805,65 @@ static int synth_all(struct route_args *r, struct store *st, const struct sign_i
     return 0;
 }
 
+/* A POST's Idempotency-Key (key NULL without one) and its body's SHA-256. */
+struct idem {
+    const char *key;
+    uint8_t sha[AUTH_HASH_LEN];
+};
+
+/* For a POST with an Idempotency-Key: answers a retry with what the first
+ * request made (201, its Location and the sign as it is now) and returns
+ * 1; returns 0 to go on with idem filled in (key NULL without one), or a
+ * negative value after answering an error. */
+static int idem_replay(struct route_args *r, struct store *st, const char *body, size_t len,
+                       struct idem *idem)
+{
+    uint8_t first[AUTH_HASH_LEN];
+    struct store_sign s;
+    int64_t id;
+    int rc;
+
+    idem->key = r->nseg == 1 ? http_header(r->req, "Idempotency-Key") : NULL;
+    if (!idem->key)
+        return 0;
+    if (!auth_idem_key_valid(idem->key))
+        return bad_input(r, "Idempotency-Key", "1 to 64 letters, digits or - _ . :");
+    rc = auth_digest(body, len, idem->sha);
+    if (rc == 0 && (rc = store_idem_get(st, idem->key, &id, first)) == -ENOENT)
+        return 0;
+    if (rc == 0 && memcmp(first, idem->sha, AUTH_HASH_LEN) != 0) {
+        http_reply_error(r->rep, 422, "idempotency_conflict",
+                         "this Idempotency-Key was used with another body", "Idempotency-Key");
+        return -1;
+    }
+    if (rc == 0 && (rc = store_sign_get(st, id, &s)) == -ENOENT) {
+        http_reply_error(r->rep, 409, "conflict",
+                         "the sign made under this Idempotency-Key was deleted since", "Idempotency-Key");
+        return -1;
+    }
+    if (rc < 0) {
+        http_reply_error(r->rep, 503, "unavailable", "the dictionary cannot be read", NULL);
+        return -1;
+    }
+    snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
+    reply_json_escaped(r, 201, sign_detail(r->api, &s));
+    store_sign_clear(&s);
+    return 1;
+}
+
 /* Inserts (id 0) or updates the sign and stores its motions, all in one
- * transaction. *id and *revision get what was written. */
+ * transaction, with the Idempotency-Key of a new one. *id and *revision get
+ * what was written. */
 static int write_sign(struct store *st, const struct store_sign *sign, const struct motion *m,
-                      const struct api *api, int64_t *id, int *revision)
+                      const struct api *api, const struct idem *idem, int64_t *id, int *revision)
 {
     int rc = store_begin(st);
 
     if (rc == 0 && *id == 0) {
         rc = store_sign_insert(st, sign, id);
         *revision = 1;
+        if (rc == 0 && idem->key)
+            rc = store_idem_put(st, idem->key, idem->sha, *id);
     } else if (rc == 0) {
         rc = store_sign_update(st, *id, sign, revision);
     }
@@ -833,6 +884,7 @@ static void put_sign(struct route_args *r)
     struct motion m[MAX_AVATARS];
     struct sign_input in;
     struct store_sign old, saved;
+    struct idem idem;
     json_error_t jerr;
     json_t *body = NULL, *notes = NULL, *detail;
     size_t len;
@@ -840,7 +892,8 @@ static void put_sign(struct route_args *r)
     int64_t id = 0;
     int revision = 0, rc;
 
-    if (authorised(r, st) < 0)
+    if (authorised(r, st) < 0 || http_defer(r->req, r->rep) ||
+        idem_replay(r, st, text ? text : "", len, &idem) != 0)
         return;
     if (r->nseg == 2) {
         if (load_sign(r, st, &old) < 0)
@@ -869,7 +922,7 @@ static void put_sign(struct route_args *r)
         return;
     }
     in.sign.description = json_dumps(json_object_get(body, "description"), JSON_COMPACT);
-    rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &id, &revision) : -ENOMEM;
+    rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &idem, &id, &revision) : -ENOMEM;
     if (rc == 0)
         atomic_fetch_add(&r->api->generation, 1);
     for (int i = 0; i < r->api->navatars; i++)
@@ -1160,8 +1213,26 @@ static void get_motion(struct route_args *r)
     st = conn(r->api);
     if (load_sign(r, st, &s) < 0)
         return;
-    motion_answer(r, st, &s, aa, keyed ? &key : NULL, binary);
+    if (!http_defer(r->req, r->rep)) /* reading or making the motion: on the pool */
+        motion_answer(r, st, &s, aa, keyed ? &key : NULL, binary);
     store_sign_clear(&s);
+}
+
+/* The first key of object body that is not one of the n known, or NULL. */
+static const char *unknown_field(json_t *body, const char *const *known, size_t n)
+{
+    const char *key;
+    json_t *v;
+
+    json_object_foreach(body, key, v) {
+        size_t k = 0;
+
+        while (k < n && strcmp(known[k], key) != 0)
+            k++;
+        if (k == n)
+            return key;
+    }
+    return NULL;
 }
 
 /* POST /api/v1/synthesize {"description": {...}, "avatar", "hand"}: the
@@ -1169,6 +1240,8 @@ static void get_motion(struct route_args *r)
  * they write; the same validation as authoring. Writes nothing. */
 static void post_synthesize(struct route_args *r)
 {
+    static const char *const synth_fields[] = {"description", "hamnosys", "sigml", "avatar", "hand"};
+    const char *key;
     size_t len;
     const char *text = http_body(r->req, &len);
     json_error_t jerr;
@@ -1188,6 +1261,13 @@ static void post_synthesize(struct route_args *r)
     if (!json_is_object(body)) {
         json_decref(body);
         http_reply_error(r->rep, 400, "invalid_json", "the body must be a JSON object", NULL);
+        return;
+    }
+    if ((key = unknown_field(body, synth_fields, sizeof(synth_fields) / sizeof(synth_fields[0]))) ||
+        http_defer(r->req, r->rep)) {
+        if (key)
+            bad_input(r, key, "unknown field");
+        json_decref(body);
         return;
     }
     aa = find_avatar(r->api, av ? (json_string_value(av) ? json_string_value(av) : "") : "default");
@@ -1231,6 +1311,7 @@ static void post_synthesize(struct route_args *r)
 
 #define SEQ_MAX_SIGNS 100
 #define SEQ_MAX_TEXT 2000
+#define SEQ_MAX_FRAMES 6000 /* of an answer: 200 s at 30 fps, about 5 to 7 MB of JSON */
 
 /* A sentence being answered: its signs (resolved by sentence.h), their
  * parts and motions. */
@@ -1313,15 +1394,14 @@ static int seq_options(struct route_args *r, struct seq_ask *q, const char *fps,
                        const char *hand, const char *mode, const char *avatar)
 {
     long long f = MOTION_FPS;
-    char *end = NULL;
-    double sp = speed ? strtod(speed, &end) : 1.0;
+    double sp = 1.0;
 
     q->aa = find_avatar(r->api, avatar ? avatar : "default");
     if (!q->aa)
         return bad_input(r, "avatar", "no avatar has this id");
     if (fps && parse_int(fps, 10, 60, &f) < 0)
         return bad_input(r, "fps", "frames per second, 10 to 60");
-    if ((speed && (*end || !*speed)) || !(sp >= 0.25 && sp <= 4.0))
+    if ((speed && param_decimal(speed, &sp) < 0) || !(sp >= 0.25 && sp <= 4.0))
         return bad_input(r, "speed", "a speed from 0.25 to 4");
     if (hand && strcmp(hand, "right") != 0 && strcmp(hand, "left") != 0)
         return bad_input(r, "hand", "the dominant hand: right or left");
@@ -1332,6 +1412,24 @@ static int seq_options(struct route_args *r, struct seq_ask *q, const char *fps,
                                 .left_handed = hand && hand[0] == 'l'};
     q->binary = wants_binary(r);
     return 0;
+}
+
+/* Gives each part its motion, and refuses (413) a sentence that would have
+ * more than SEQ_MAX_FRAMES frames at its fps and speed, before it is built. */
+static int seq_within_budget(struct route_args *r, struct seq_req *q)
+{
+    char msg[160];
+    double n;
+
+    for (int i = 0; i < q->sen.nsigns; i++)
+        q->parts[i].m = motion_thawed(q->motions[q->motion_of[i]]);
+    n = sequence_frames_min(q->parts, q->sen.nsigns, &q->opts);
+    if (n <= SEQ_MAX_FRAMES)
+        return 0;
+    snprintf(msg, sizeof(msg), "the sentence would have at least %.0f frames at this fps and speed; "
+             "at most %d (fewer signs, a lower fps or a higher speed)", n, SEQ_MAX_FRAMES);
+    http_reply_error(r->rep, 413, "too_large", msg, "signs");
+    return -E2BIG;
 }
 
 /* The cache key of a sentence: its checked options (so that "speed=1" and
@@ -1377,7 +1475,7 @@ static void seq_answer(struct route_args *r, struct seq_req *q, const struct cac
     int rc;
 
     seq_parts(q);
-    if (seq_motions(r, q) < 0)
+    if (http_defer(r->req, r->rep) || seq_motions(r, q) < 0 || seq_within_budget(r, q) < 0)
         return;
     rc = store_posture_id(q->st, &pid);
     if (rc == 0)
@@ -1387,8 +1485,6 @@ static void seq_answer(struct route_args *r, struct seq_req *q, const struct cac
         return;
     }
     rc = kept_motion(r->api, q->st, &posture, q->aa, &pm);
-    for (int i = 0; i < q->sen.nsigns; i++)
-        q->parts[i].m = motion_thawed(q->motions[q->motion_of[i]]);
     pp = (struct seq_part){.sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
     if (rc == 0) {
         pp.m = motion_thawed(pm);
@@ -1449,8 +1545,8 @@ static void get_sequence(struct route_args *r)
     else if (rc == 0 && text && strlen(text) > SEQ_MAX_TEXT) {
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
-    } else if (rc == 0 && list && !*list) {
-        rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses");
+    } else if (rc == 0 && list && param_list_has_empty(list)) {
+        rc = bad_input(r, "signs", "a comma-separated list of sign ids, words or glosses, none empty");
     } else if (rc == 0 && list && strlen(list) >= sizeof(buf)) {
         http_reply_error(r->rep, 413, "too_large", "the list of signs is too long", "signs");
         rc = -E2BIG;

@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <limits.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,8 +45,15 @@ static const char serve_usage[] =
     "  --threads N         worker threads (the number of CPUs, at least 4)\n"
     "  --max-body BYTES    largest request body, K or M suffix allowed (1M)\n"
     "  --timeout SECONDS   idle connection timeout (15)\n"
+    "  --header-timeout SECONDS  a request's headers must arrive within this (10)\n"
+    "  --body-timeout SECONDS    and its body within this after them (30)\n"
     "  --max-conns N       connections at once (512)\n"
-    "  --max-conns-per-ip N  connections from one address (128)\n"
+    "  --max-conns-per-ip N  connections from one address (32; raise it behind a\n"
+    "                      reverse proxy, whose connections all come from one address)\n"
+    "  --workers N         threads for synthesis and uncached sentences (the number of\n"
+    "                      CPUs, at least 2)\n"
+    "  --queue N           such requests that may wait for a thread (16)\n"
+    "  --max-jobs-per-ip N   such requests of one address, running or waiting (2)\n"
     "  --help, --version\n";
 
 /* Parses a decimal number in [min, max] with an optional K or M (binary)
@@ -98,12 +106,39 @@ static unsigned default_threads(void)
     return n > 4 ? (unsigned)(n > 256 ? 256 : n) : 4;
 }
 
+/* Synthesis is CPU-bound: one thread per CPU, and two at least so that
+ * one long request does not hold every other one back. */
+static unsigned default_workers(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+
+    return n > 2 ? (unsigned)(n > 64 ? 64 : n) : 2;
+}
+
 /* Fills o from the command line. Returns 0, 1 when --help or --version
  * was answered, or -EINVAL after printing what was wrong. */
 static int parse_serve_options(int argc, char **argv, struct serve_options *o)
 {
-    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_THREADS, O_MAX_BODY, O_TIMEOUT,
-           O_MAX_CONNS, O_MAX_CONNS_IP, O_HELP, O_VERSION };
+    enum { O_PORT = 256, O_BIND, O_DB, O_WEB, O_SCHEMA, O_DICT, O_MAX_BODY, O_HELP, O_VERSION,
+           O_COUNT /* + an index into counts */ };
+    enum { C_THREADS, C_TIMEOUT, C_HEADER, C_BODY, C_WORKERS, C_QUEUE, C_JOBS_IP, C_CONNS,
+           C_CONNS_IP, C_N };
+    /* The options that set one unsigned field of struct http_config. */
+    static const struct {
+        const char *name;
+        unsigned long long min, max;
+        size_t offset;
+    } counts[C_N] = {
+        [C_THREADS] = {"threads", 1, 256, offsetof(struct http_config, threads)},
+        [C_TIMEOUT] = {"timeout", 1, 3600, offsetof(struct http_config, timeout_s)},
+        [C_HEADER] = {"header-timeout", 1, 3600, offsetof(struct http_config, header_s)},
+        [C_BODY] = {"body-timeout", 1, 3600, offsetof(struct http_config, body_s)},
+        [C_WORKERS] = {"workers", 1, 256, offsetof(struct http_config, workers)},
+        [C_QUEUE] = {"queue", 0, 4096, offsetof(struct http_config, queue)},
+        [C_JOBS_IP] = {"max-jobs-per-ip", 1, 4096, offsetof(struct http_config, per_ip_jobs)},
+        [C_CONNS] = {"max-conns", 1, 65536, offsetof(struct http_config, conn_limit)},
+        [C_CONNS_IP] = {"max-conns-per-ip", 1, 65536, offsetof(struct http_config, per_ip_limit)},
+    };
     static const struct option longopts[] = {
         {"port", required_argument, NULL, O_PORT},
         {"bind", required_argument, NULL, O_BIND},
@@ -111,11 +146,16 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         {"web", required_argument, NULL, O_WEB},
         {"schema", required_argument, NULL, O_SCHEMA},
         {"dict", required_argument, NULL, O_DICT},
-        {"threads", required_argument, NULL, O_THREADS},
         {"max-body", required_argument, NULL, O_MAX_BODY},
-        {"timeout", required_argument, NULL, O_TIMEOUT},
-        {"max-conns", required_argument, NULL, O_MAX_CONNS},
-        {"max-conns-per-ip", required_argument, NULL, O_MAX_CONNS_IP},
+        {"threads", required_argument, NULL, O_COUNT + C_THREADS},
+        {"timeout", required_argument, NULL, O_COUNT + C_TIMEOUT},
+        {"header-timeout", required_argument, NULL, O_COUNT + C_HEADER},
+        {"body-timeout", required_argument, NULL, O_COUNT + C_BODY},
+        {"workers", required_argument, NULL, O_COUNT + C_WORKERS},
+        {"queue", required_argument, NULL, O_COUNT + C_QUEUE},
+        {"max-jobs-per-ip", required_argument, NULL, O_COUNT + C_JOBS_IP},
+        {"max-conns", required_argument, NULL, O_COUNT + C_CONNS},
+        {"max-conns-per-ip", required_argument, NULL, O_COUNT + C_CONNS_IP},
         {"help", no_argument, NULL, O_HELP},
         {"version", no_argument, NULL, O_VERSION},
         {NULL, 0, NULL, 0},
@@ -126,7 +166,8 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
     *o = (struct serve_options){
         .http = {.bind = "127.0.0.1", .port = 8080, .web_root = "web",
                  .threads = default_threads(), .max_body = 1 << 20, .timeout_s = 15,
-                 .conn_limit = 512, .per_ip_limit = 128},
+                 .header_s = 10, .body_s = 30, .conn_limit = 512, .per_ip_limit = 32,
+                 .workers = default_workers(), .queue = 16, .per_ip_jobs = 2},
         .db = "var/zhest.db",
         .schema = "schema",
         .dict = MORPH_DICT_DEFAULT,
@@ -134,6 +175,13 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
     optind = 1;
     opterr = 0;
     while (rc == 0 && (c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        if (c >= O_COUNT && c < O_COUNT + C_N) {
+            int i = c - O_COUNT;
+
+            rc = option_number(counts[i].name, optarg, counts[i].min, counts[i].max, 0, &v);
+            *(unsigned *)((char *)&o->http + counts[i].offset) = (unsigned)v;
+            continue;
+        }
         switch (c) {
         case O_PORT:
             rc = option_number("port", optarg, 0, 65535, 0, &v);
@@ -154,25 +202,9 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
         case O_DICT:
             o->dict = optarg;
             break;
-        case O_THREADS:
-            rc = option_number("threads", optarg, 1, 256, 0, &v);
-            o->http.threads = (unsigned)v;
-            break;
         case O_MAX_BODY:
             rc = option_number("max-body", optarg, 1, 1ull << 30, 1, &v);
             o->http.max_body = (size_t)v;
-            break;
-        case O_TIMEOUT:
-            rc = option_number("timeout", optarg, 1, 3600, 0, &v);
-            o->http.timeout_s = (unsigned)v;
-            break;
-        case O_MAX_CONNS:
-            rc = option_number("max-conns", optarg, 1, 65536, 0, &v);
-            o->http.conn_limit = (unsigned)v;
-            break;
-        case O_MAX_CONNS_IP:
-            rc = option_number("max-conns-per-ip", optarg, 1, 65536, 0, &v);
-            o->http.per_ip_limit = (unsigned)v;
             break;
         case O_HELP:
             fputs(serve_usage, stdout);
@@ -249,6 +281,12 @@ static int cmd_serve(int argc, char **argv)
         return EXIT_FAILURE;
     }
     rc = http_start(&o.http, api_handle, api, &srv);
+    if (rc == -EADDRINUSE) {
+        fprintf(stderr, "zhestd: cannot serve on %s:%u: the port is already in use (another "
+                "zhestd?); stop it or choose another --port\n", o.http.bind, (unsigned)o.http.port);
+        api_free(api);
+        return EXIT_FAILURE;
+    }
     if (rc < 0) {
         fprintf(stderr, "zhestd: cannot serve on %s:%u (web root %s): %s\n", o.http.bind,
                 (unsigned)o.http.port, o.http.web_root, strerror(-rc));
@@ -265,9 +303,13 @@ static int cmd_serve(int argc, char **argv)
 }
 
 static const char token_usage[] =
-    "usage: zhestd token create NAME [--db PATH] [--schema DIR]\n"
-    "  makes an API token for authoring (POST/PUT/DELETE /api/v1/signs) and\n"
-    "  prints it once; only its hash is kept in the database\n";
+    "usage: zhestd token create NAME [--expires DAYS] [--db PATH] [--schema DIR]\n"
+    "       zhestd token list [--db PATH]\n"
+    "       zhestd token revoke ID [--db PATH]\n"
+    "  create makes an API token for authoring (POST/PUT/DELETE /api/v1/signs),\n"
+    "  valid for DAYS days if given, and prints it once (only its hash is kept);\n"
+    "  list shows every token's id, name, creation, expiry and last use;\n"
+    "  revoke deletes one\n";
 
 static const char clip_usage[] =
     "usage: zhestd clip import FILE [--name NAME] [--avatar ID] [--db PATH] [--schema DIR]\n"
@@ -276,7 +318,7 @@ static const char clip_usage[] =
 
 /* The options of the commands that work on the database, not the service. */
 struct admin_options {
-    const char *db, *schema, *name, *avatar;
+    const char *db, *schema, *name, *avatar, *expires;
     char *const *args; /* the words after the options */
     int nargs;
 };
@@ -287,6 +329,7 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
     static const struct option longopts[] = {
         {"db", required_argument, NULL, 'd'},     {"schema", required_argument, NULL, 's'},
         {"name", required_argument, NULL, 'n'},   {"avatar", required_argument, NULL, 'a'},
+        {"expires", required_argument, NULL, 'e'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0},
     };
     int c;
@@ -303,6 +346,8 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
             o->name = optarg;
         else if (c == 'a')
             o->avatar = optarg;
+        else if (c == 'e')
+            o->expires = optarg;
         else {
             fputs(usage, c == 'h' ? stdout : stderr);
             return c == 'h' ? 1 : -EINVAL;
@@ -321,32 +366,54 @@ static int open_admin_store(const struct admin_options *o, struct store **st, ch
     return rc < 0 ? rc : store_open(o->db, o->schema, st, err, len);
 }
 
-/* zhestd token create NAME: the token goes to stdout, nothing else does. */
+static int print_token(void *ctx, const struct store_token *t)
+{
+    (void)ctx;
+    printf("%lld\t%s\tcreated %s\texpires %s\tlast used %s\n", (long long)t->id, t->name,
+           t->created, t->expires[0] ? t->expires : "never", t->last_used[0] ? t->last_used : "never");
+    return 0;
+}
+
+/* zhestd token create NAME: the token goes to stdout, nothing else does.
+ * token list, token revoke ID. */
 static int cmd_token(int argc, char **argv)
 {
     struct admin_options o;
     char token[AUTH_TOKEN_MAX], err[256] = "";
     struct store *st = NULL;
+    unsigned long long n = 0;
+    const char *verb;
     int rc = parse_admin_options(argc, argv, token_usage, &o);
 
     if (rc != 0)
         return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
-    if (o.nargs != 2 || strcmp(o.args[0], "create") != 0) {
+    verb = o.nargs > 0 ? o.args[0] : "";
+    if (!((strcmp(verb, "create") == 0 && o.nargs == 2) || (strcmp(verb, "list") == 0 && o.nargs == 1) ||
+          (strcmp(verb, "revoke") == 0 && o.nargs == 2))) {
         fputs(token_usage, stderr);
         return EXIT_USAGE;
     }
+    if ((o.expires && option_number("expires", o.expires, 1, 36500, 0, &n) < 0) ||
+        (verb[0] == 'r' && option_number("revoke", o.args[1], 1, INT64_MAX, 0, &n) < 0))
+        return EXIT_USAGE;
     rc = open_admin_store(&o, &st, err, sizeof err);
-    if (rc == 0)
-        rc = auth_token_create(st, o.args[1], token);
+    if (rc == 0 && verb[0] == 'c')
+        rc = auth_token_create(st, o.args[1], (int)n, token);
+    else if (rc == 0 && verb[0] == 'l')
+        rc = store_token_list(st, print_token, NULL);
+    else if (rc == 0)
+        rc = store_token_revoke(st, (int64_t)n);
     store_close(st);
     if (rc < 0) {
         fprintf(stderr, "zhestd: token: %s\n",
-                rc == -EINVAL ? "the name must be 1 to 64 characters of text"
-                : err[0]      ? err
-                              : strerror(-rc));
-        return rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
+                rc == -EINVAL   ? "the name must be 1 to 64 characters of text"
+                : rc == -ENOENT ? "no token has this id (zhestd token list shows them)"
+                : err[0]        ? err
+                                : strerror(-rc));
+        return rc == -EINVAL || rc == -ENOENT ? EXIT_USAGE : EXIT_FAILURE;
     }
-    printf("%s\n", token);
+    if (verb[0] == 'c')
+        printf("%s\n", token);
     return EXIT_SUCCESS;
 }
 
@@ -396,7 +463,7 @@ int main(int argc, char **argv)
 {
     static const struct command commands[] = {
         {"serve", cmd_serve, "run the HTTP service (the default)"},
-        {"token", cmd_token, "create an API token for authoring"},
+        {"token", cmd_token, "create, list or revoke API tokens for authoring"},
         {"clip", cmd_clip, "import a recorded transition; re-estimates koef"},
     };
 

@@ -71,12 +71,18 @@ async function waitPort(port) {
   throw new Error(`nothing listens on ${port}`);
 }
 
+// Every wrk connection comes from one address, as behind a proxy: this
+// build's per-address limits and the pool's queue are raised so that the
+// figures measure the work and not 503s (an older build has no such options).
+const POOL_ARGS = ['--max-jobs-per-ip', '64', '--queue', '64'];
+
 // zhestd `bin` on a fresh database in dir, its log in a file (as nginx's).
-async function startDaemon(bin, dir) {
+async function startDaemon(bin, dir, extra = []) {
   const port = await freePort();
   const log = openSync(path.join(dir, 'zhestd.log'), 'w');
   const child = spawn(bin, ['--port', String(port), '--bind', '127.0.0.1', '--db', path.join(dir, 'zhest.db'),
-    '--web', path.join(repoRoot, 'web'), '--schema', path.join(repoRoot, 'schema'), '--max-conns-per-ip', '512'],
+    '--web', path.join(repoRoot, 'web'), '--schema', path.join(repoRoot, 'schema'), '--max-conns-per-ip', '512',
+    ...extra],
   { stdio: ['ignore', 'ignore', log] });
   closeSync(log);
   await waitPort(port);
@@ -115,7 +121,7 @@ const SENTENCE = `/api/v1/sequence?text=${encodeURIComponent('Дякую мам�
 // The figures of one build; `nginx` (a folder) gets the bytes nginx serves.
 async function measure(bin, tmp, { nginx, label }) {
   const dir = await mkdtemp(path.join(tmp, `${label}-`));
-  const srv = await startDaemon(bin, dir);
+  const srv = await startDaemon(bin, dir, label === 'new' ? POOL_ARGS : []);
   const out = {};
   try {
     const signs = JSON.parse((await get(`${srv.url}/api/v1/signs?limit=200`)).body).signs;
