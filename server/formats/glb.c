@@ -7,6 +7,8 @@
 
 #include <jansson.h>
 
+#include "formats/vrm.h"
+
 /* Vertex data is copied into the BIN chunk as it lies in memory, and glTF
  * is little-endian. */
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -532,6 +534,23 @@ static int add_asset(const struct avatar *a, json_t *root)
                   NULL);
 }
 
+/* VRM 1.0 applications read the humanoid from VRMC_vrm; a skeleton without
+ * VRM's required bones stays plain glTF. Returns 0 or -ENOMEM. */
+static int add_vrm(const struct avatar *a, json_t *root)
+{
+    json_t *vrm;
+    int err = vrm_extension(a, a->skel.n, &vrm);
+
+    if (err == -ENOENT)
+        return 0;
+    if (err)
+        return err;
+    if (attach(root, "extensions", json_pack("{s:o}", "VRMC_vrm", vrm), NULL) ||
+        attach(root, "extensionsUsed", json_pack("[s]", "VRMC_vrm"), NULL))
+        return -ENOMEM;
+    return 0;
+}
+
 /* The glTF document of a checked avatar, filling b with its binary data. On
  * success *out is a new reference owned by the caller. Returns 0 or a
  * negative errno. */
@@ -548,6 +567,8 @@ static int build_json(const struct avatar *a, struct builder *b, json_t **out)
         err = add_mesh(a, b, root);
     if (!err)
         err = add_skin(a, b, root);
+    if (!err)
+        err = add_vrm(a, root);
     if (!err && (attach(root, "accessors", json_incref(b->accessors), NULL) ||
                  attach(root, "bufferViews", json_incref(b->views), NULL) ||
                  attach(root, "buffers", json_pack("[{s:I}]", "byteLength", (json_int_t)b->len),

@@ -15,6 +15,8 @@
  *   zeros and extras.targetNames the morph names.
  * - material 0: white, metallic 0, roughness 0.8; vertex colours carry the look.
  * - asset.extras: {"id", "name"} of the avatar.
+ * - extensions.VRMC_vrm (formats/vrm.h) when the skeleton has VRM's
+ *   required bones, listed in extensionsUsed.
  * The same avatar always gives the same bytes. */
 #ifndef ZHEST_GLB_H
 #define ZHEST_GLB_H

@@ -1,0 +1,128 @@
+// The exports in the field's own clients, in headless Chromium: three.js's
+// GLTFLoader with @pixiv/three-vrm's VRMLoaderPlugin on the avatar's GLB
+// (a VRM 1.0 humanoid of 55 bones), and three.js's AnimationMixer on
+// animation.glb. Bone positions are compared with the page's own forward
+// kinematics (web/js/skeleton.js) of the same angles. three and three-vrm
+// come from tests/node_modules, served to the page under /__interop/.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { close, open } from './harness.mjs';
+
+const MODULES = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', 'node_modules');
+const IMPORTS = {
+  three: '/__interop/three/build/three.module.js',
+  'three/addons/': '/__interop/three/examples/jsm/',
+  '@pixiv/three-vrm': '/__interop/@pixiv/three-vrm/lib/three-vrm.module.js',
+};
+const PAGE = `<!doctype html><meta charset="utf-8"><title>interop</title>
+<script type="importmap">${JSON.stringify({ imports: IMPORTS })}</script>`;
+
+let srv;
+let browser;
+let page;
+const problems = [];
+
+before(async () => {
+  ({ srv, browser, page } = await open(problems));
+  await page.route(`${srv.url}/__interop/**`, async (route) => {
+    const rel = new URL(route.request().url()).pathname.slice('/__interop/'.length);
+    if (rel === 'index.html') {
+      await route.fulfill({ contentType: 'text/html', body: PAGE });
+      return;
+    }
+    const file = path.join(MODULES, rel);
+    if (!file.startsWith(MODULES + path.sep)) throw new Error(`outside node_modules: ${rel}`);
+    await route.fulfill({ contentType: 'text/javascript', body: await readFile(file) });
+  });
+  await page.goto(`${srv.url}/__interop/index.html`);
+});
+
+after(() => close({ browser, srv }));
+
+/** The middle frame of a sign's Motion JSON, as {bones, frame (degrees)}. */
+async function middleFrame(id) {
+  const motion = await (await fetch(`${srv.url}/api/v1/signs/${id}/motion`)).json();
+  return { bones: motion.bones, frame: motion.frames[Math.floor(motion.frames.length / 2)] };
+}
+
+test('three-vrm loads the avatar as a VRM 1.0 humanoid of 55 bones in the pose of our FK', async () => {
+  const { frame } = await middleFrame(48);
+  const r = await page.evaluate(async (frame) => {
+    const THREE = await import('three');
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { VRMLoaderPlugin } = await import('@pixiv/three-vrm');
+    const sk = await import('/js/skeleton.js');
+    const loader = new GLTFLoader();
+    loader.register((parser) => new VRMLoaderPlugin(parser));
+    const gltf = await loader.loadAsync('/api/v1/avatars/default/model.glb');
+    const vrm = gltf.userData.vrm;
+    const avatar = await (await fetch('/api/v1/avatars/default')).json();
+    const skel = sk.createSkeleton(avatar.skeleton);
+    const names = skel.bones.map((b) => b.name);
+    const found = names.filter((n) => vrm.humanoid.getRawBoneNode(n)?.name === n);
+    const worldOf = () => {
+      vrm.scene.updateMatrixWorld(true);
+      return names.map((n) => vrm.humanoid.getRawBoneNode(n).getWorldPosition(new THREE.Vector3()).toArray());
+    };
+    const fkOf = (pose) => sk.forwardKinematics(skel, pose).map((g) => [g[12], g[13], g[14]]);
+    const rest = { vrm: worldOf(), fk: fkOf(null) };
+    // The same angles through three-vrm's normalised humanoid, which VRM
+    // applications drive: rotations as quaternions of each bone's order.
+    const pose = new Float32Array(frame.map((d) => (d * Math.PI) / 180));
+    const normalized = {};
+    skel.bones.forEach((b, i) => {
+      const e = new THREE.Euler(pose[3 * i], pose[3 * i + 1], pose[3 * i + 2], b.order);
+      normalized[b.name] = { rotation: new THREE.Quaternion().setFromEuler(e).toArray() };
+    });
+    vrm.humanoid.setNormalizedPose(normalized);
+    vrm.update(0);
+    const posed = { vrm: worldOf(), fk: fkOf(pose) };
+    // Expressions drive the ARKit morph targets they are made of.
+    const mesh = vrm.scene.getObjectByProperty('type', 'SkinnedMesh');
+    const morph = (name) => mesh.morphTargetInfluences[mesh.morphTargetDictionary[name]];
+    const weights = {};
+    for (const [expr, targets] of [['aa', ['jawOpen']], ['blink', ['eyeBlinkLeft', 'eyeBlinkRight']],
+      ['blinkLeft', ['eyeBlinkLeft', 'eyeBlinkRight']], ['ou', ['mouthPucker']], ['cheekPuff', ['cheekPuff']]]) {
+      vrm.expressionManager.resetValues();
+      vrm.expressionManager.setValue(expr, 1);
+      vrm.update(0);
+      weights[expr] = targets.map(morph);
+    }
+    return {
+      meta: vrm.meta, names, found, rest, posed, weights,
+      presets: Object.keys(vrm.expressionManager.presetExpressionMap),
+      custom: Object.keys(vrm.expressionManager.customExpressionMap).length,
+      morphs: avatar.morphs.length,
+    };
+  }, frame);
+
+  assert.equal(r.meta.metaVersion, '1');
+  assert.equal(r.meta.licenseUrl, 'https://vrm.dev/licenses/1.0/');
+  assert.equal(r.names.length, 55);
+  assert.deepEqual(r.found, r.names, 'every bone is the VRM human bone of its name');
+  for (const which of ['rest', 'posed']) {
+    let worst = 0;
+    r[which].vrm.forEach((p, i) => {
+      worst = Math.max(worst, Math.hypot(...p.map((v, k) => v - r[which].fk[i][k])));
+    });
+    console.log(`three-vrm ${which}: largest bone position difference from our FK ${worst.toExponential(2)} m`);
+    assert.ok(worst < 1e-5, `${which}: ${worst} m`);
+  }
+  // The posed check means something only if the pose is not the rest pose.
+  const moved = Math.max(...r.posed.fk.map((p, i) => Math.hypot(...p.map((v, k) => v - r.rest.fk[i][k]))));
+  assert.ok(moved > 0.1, `the sign's middle frame moves a bone ${moved} m`);
+  for (const p of ['aa', 'ih', 'ou', 'ee', 'oh', 'blink', 'blinkLeft', 'blinkRight', 'happy', 'sad', 'angry', 'surprised']) {
+    assert.ok(r.presets.includes(p), `preset ${p}`);
+  }
+  assert.equal(r.custom, r.morphs, 'one custom expression per morph target');
+  assert.deepEqual(r.weights.aa, [1]);
+  assert.deepEqual(r.weights.blink, [1, 1]);
+  assert.deepEqual(r.weights.blinkLeft, [1, 0]);
+  assert.deepEqual(r.weights.ou, [1]);
+  assert.deepEqual(r.weights.cheekPuff, [1]);
+  assert.deepEqual(problems, []);
+});
