@@ -11,6 +11,8 @@
 #include "net/cache.h"
 #include "store/clip.h"
 #include "engine/collide.h"
+#include "formats/anim.h"
+#include "formats/bvh.h"
 #include "formats/glb.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
@@ -746,38 +748,75 @@ static int make_motion(struct api *api, struct store *st, const struct store_sig
     return rc;
 }
 
-/* The Motion JSON of one sign on one avatar. */
-static json_t *motion_answer(struct api *api, struct store *st, const struct store_sign *s,
-                             const struct api_avatar *aa, int *status)
+/* The stored (or newly made) motion of one sign on one avatar; on failure
+ * *status is the HTTP status to answer. */
+static int sign_motion_of(struct api *api, struct store *st, const struct store_sign *s,
+                          const struct api_avatar *aa, struct motion *m, int *status)
 {
-    struct motion m;
-    json_t *seg, *o = NULL;
-    int rc = store_motion_get(st, s->id, aa->avatar.id, &m);
+    int rc = store_motion_get(st, s->id, aa->avatar.id, m);
 
     if (rc == -ENOENT)
-        rc = make_motion(api, st, s, aa, &m);
-    if (rc < 0) {
+        rc = make_motion(api, st, s, aa, m);
+    if (rc < 0)
         *status = rc == -ENOENT ? 404 : 503;
-        return NULL;
-    }
-    seg = json_pack("[o]", motion_segment(&m, strcmp(s->kind, "posture") == 0 ? "posture" : "sign",
-                                          s->id, s->gloss, 0));
-    if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
-        o = NULL;
-    motion_free(&m);
-    *status = o ? 200 : 500;
-    return o;
+    return rc;
 }
 
+/* What a motion route answers in: Motion JSON, BVH or an animated GLB,
+ * from the route's last segment. */
+enum motion_format { FORMAT_JSON, FORMAT_BVH, FORMAT_GLB };
+
+static enum motion_format route_format(const struct route_args *r)
+{
+    const char *last = r->seg[r->nseg - 1];
+
+    return strcmp(last, "motion.bvh") == 0      ? FORMAT_BVH
+           : strcmp(last, "animation.glb") == 0 ? FORMAT_GLB
+                                                : FORMAT_JSON;
+}
+
+/* Answers with motion m of avatar aa as BVH or as the avatar's GLB with
+ * the motion as the animation `name`, kept in the cache under key. */
+static void reply_export(struct route_args *r, const char *key, const struct api_avatar *aa,
+                         const struct motion *m, enum motion_format fmt, const char *name)
+{
+    const char *type = fmt == FORMAT_BVH ? "text/plain; charset=utf-8" : "model/gltf-binary";
+    struct blob *b = NULL;
+    uint8_t *data = NULL;
+    size_t len = 0, glen;
+    int rc;
+
+    if (fmt == FORMAT_BVH) {
+        rc = bvh_write(&aa->avatar.skel, m, (char **)&data, &len);
+    } else {
+        const uint8_t *glb = blob_bytes(aa->glb, 0, &glen);
+
+        rc = anim_glb(glb, glen, &aa->avatar.skel, m, name, &data, &len);
+    }
+    if (rc == 0 && (rc = blob_new(type, data, len, BLOB_GZIP_QUICK, &b)) < 0)
+        free(data);
+    if (rc < 0) {
+        http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
+        return;
+    }
+    cache_put(r->api->cache, key, b);
+    r->rep->status = 200;
+    r->rep->content_type = blob_type(b);
+    r->rep->blob = b;
+}
+
+/* GET /api/v1/signs/{id}/motion (JSON), .../motion.bvh, .../animation.glb */
 static void get_motion(struct route_args *r)
 {
     const char *av_id = http_query(r->req, "avatar");
     const struct api_avatar *aa = find_avatar(r->api, av_id ? av_id : "default");
+    enum motion_format fmt = route_format(r);
     struct store *st = conn(r->api);
     struct store_sign s;
+    struct motion m;
     char key[128];
-    json_t *o;
-    int status;
+    json_t *o = NULL, *seg;
+    int status = 500;
 
     if (!aa) {
         http_reply_error(r->rep, 400, "unknown_avatar", "no avatar has this id", "avatar");
@@ -785,14 +824,24 @@ static void get_motion(struct route_args *r)
     }
     if (load_sign(r, st, &s) < 0)
         return;
-    snprintf(key, sizeof(key), "motion/%lld/%d/%s/%d", (long long)s.id, s.revision, aa->avatar.id,
-             aa->avatar.revision);
+    snprintf(key, sizeof(key), "motion/%lld/%d/%s/%d/%d", (long long)s.id, s.revision,
+             aa->avatar.id, aa->avatar.revision, fmt);
     r->rep->blob = cache_get(r->api->cache, key);
     if (r->rep->blob) {
         r->rep->status = 200;
-        r->rep->content_type = JSON_TYPE;
-    } else if ((o = motion_answer(r->api, st, &s, aa, &status))) {
-        reply_cached_json(r, key, o);
+        r->rep->content_type = blob_type(r->rep->blob);
+    } else if (sign_motion_of(r->api, st, &s, aa, &m, &status) == 0) {
+        if (fmt != FORMAT_JSON) {
+            reply_export(r, key, aa, &m, fmt, s.gloss);
+        } else {
+            seg = json_pack("[o]", motion_segment(&m, strcmp(s.kind, "posture") == 0 ? "posture"
+                                                                                  : "sign",
+                                                  s.id, s.gloss, 0));
+            if (!seg || motion_to_json(&m, &aa->avatar.skel, aa->avatar.id, seg, &o) < 0)
+                o = NULL;
+            reply_cached_json(r, key, o);
+        }
+        motion_free(&m);
     } else if (status == 404) {
         http_reply_error(r->rep, 404, "no_motion", "this sign has no motion for this avatar yet",
                          "avatar");
@@ -868,6 +917,7 @@ struct seq_req {
     struct api *api;
     struct store *st;
     const struct api_avatar *aa;
+    enum motion_format fmt;
     struct seq_opts opts;
     struct sentence sen;
     struct seq_part parts[SEQUENCE_MAX_PARTS];
@@ -965,7 +1015,7 @@ static int seq_options(struct route_args *r, struct seq_req *q, const char *fps,
     q->opts = (struct seq_opts){.mode = mode && mode[0] == 's' ? TRANSITION_SMOOTH : TRANSITION_LINEAR,
                                 .koef = r->api->koef, .fps = (int)f, .speed = (float)sp,
                                 .left_handed = hand && hand[0] == 'l'};
-    q->keylen = (size_t)snprintf(q->key, sizeof(q->key), "seq/%s:%d/%d/%d/%g/%d/%g/",
+    q->keylen = (size_t)snprintf(q->key, sizeof(q->key), "seq%d/%s:%d/%d/%d/%g/%d/%g/", q->fmt,
                                  q->aa->avatar.id, q->aa->avatar.revision, q->opts.mode, q->opts.fps,
                                  (double)q->opts.speed, q->opts.left_handed, (double)q->opts.koef);
     return 0;
@@ -991,7 +1041,7 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
     r->rep->blob = cache_get(r->api->cache, q->key);
     if (r->rep->blob) {
         r->rep->status = 200;
-        r->rep->content_type = JSON_TYPE;
+        r->rep->content_type = blob_type(r->rep->blob);
         return;
     }
     if (seq_motions(r, q) < 0)
@@ -1012,18 +1062,22 @@ static void seq_answer(struct route_args *r, struct seq_req *q)
     if (rc == 0)
         rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
                             &out, &segments);
-    if (rc == 0) {
+    if (rc == 0 && q->fmt != FORMAT_JSON) {
+        json_decref(segments);
+        reply_export(r, q->key, q->aa, &out, q->fmt, "sequence");
+        motion_free(&out);
+    } else if (rc == 0) {
         rc = motion_to_json(&out, &q->aa->avatar.skel, q->aa->avatar.id, segments, &o);
         motion_free(&out);
     }
-    if (rc == 0 && q->sen.words)
+    if (rc == 0 && q->sen.words && o)
         json_object_set(o, "words", q->sen.words);
     if (pm.frames)
         motion_free(&pm);
     store_sign_clear(&posture);
     if (rc < 0)
         http_reply_error(r->rep, 500, "internal", "the sentence could not be built", NULL);
-    else
+    else if (q->fmt == FORMAT_JSON)
         reply_cached_json(r, q->key, o);
 }
 
@@ -1036,6 +1090,7 @@ static struct seq_req *seq_new(struct route_args *r)
         return NULL;
     }
     q->api = r->api;
+    q->fmt = route_format(r);
     q->st = conn(r->api);
     if (!q->st) {
         free(q);
@@ -1197,9 +1252,15 @@ static const struct route routes[] = {
     {"PUT", 2, {"signs", "*"}, put_sign},
     {"DELETE", 2, {"signs", "*"}, delete_sign},
     {"GET", 3, {"signs", "*", "motion"}, get_motion},
+    {"GET", 3, {"signs", "*", "motion.bvh"}, get_motion},
+    {"GET", 3, {"signs", "*", "animation.glb"}, get_motion},
     {"POST", 1, {"synthesize"}, post_synthesize},
     {"GET", 1, {"sequence"}, get_sequence},
     {"POST", 1, {"sequence"}, post_sequence},
+    {"GET", 2, {"sequence", "motion.bvh"}, get_sequence},
+    {"POST", 2, {"sequence", "motion.bvh"}, post_sequence},
+    {"GET", 2, {"sequence", "animation.glb"}, get_sequence},
+    {"POST", 2, {"sequence", "animation.glb"}, post_sequence},
 };
 
 static int matches(const struct route *rt, const struct route_args *r)

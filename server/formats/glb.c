@@ -78,7 +78,7 @@ static int check_arrays(const struct mesh *m)
 
 /* The GLB header stores its length in 32 bits. Refuse a mesh whose binary
  * data would take more than half of that (the rest is room for the JSON
- * chunk), so that no size computed later can overflow; pack_glb checks the
+ * chunk), so that no size computed later can overflow; glb_pack checks the
  * exact total. */
 static int check_size(const struct avatar *a)
 {
@@ -602,13 +602,10 @@ static uint8_t *put_chunk(uint8_t *p, uint32_t type, const void *data, size_t n,
     return p + GLB_CHUNK_HEADER + padded;
 }
 
-/* The GLB container: header, JSON chunk padded with spaces, BIN chunk
- * padded with zeros. On success *out is malloc'd, owned by the caller.
- * Returns 0, -EINVAL when it would exceed 4 GiB, or -ENOMEM. */
-static int pack_glb(const char *json, const struct builder *b, uint8_t **out, size_t *len)
+int glb_pack(const char *json, const uint8_t *bin, size_t binlen, uint8_t **out, size_t *len)
 {
     size_t jlen = strlen(json);
-    size_t total = GLB_HEADER + GLB_CHUNK_HEADER + pad4(jlen) + GLB_CHUNK_HEADER + pad4(b->len);
+    size_t total = GLB_HEADER + GLB_CHUNK_HEADER + pad4(jlen) + GLB_CHUNK_HEADER + pad4(binlen);
     uint8_t *glb, *p;
 
     if (total > UINT32_MAX)
@@ -620,7 +617,7 @@ static int pack_glb(const char *json, const struct builder *b, uint8_t **out, si
     put_u32(glb + 4, GLB_VERSION);
     put_u32(glb + 8, (uint32_t)total);
     p = put_chunk(glb + GLB_HEADER, CHUNK_JSON, json, jlen, pad4(jlen), ' ');
-    put_chunk(p, CHUNK_BIN, b->bin, b->len, pad4(b->len), 0);
+    put_chunk(p, CHUNK_BIN, bin, binlen, pad4(binlen), 0);
     *out = glb;
     *len = total;
     return 0;
@@ -647,7 +644,7 @@ int glb_write(const struct avatar *a, uint8_t **out, size_t *len)
     if (err)
         goto cleanup;
     json = json_dumps(root, JSON_FLAGS);
-    err = json ? pack_glb(json, &b, out, len) : -ENOMEM;
+    err = json ? glb_pack(json, b.bin, b.len, out, len) : -ENOMEM;
 cleanup:
     free(json);
     json_decref(root);

@@ -35,4 +35,10 @@
  * as joint 0. */
 int glb_write(const struct avatar *a, uint8_t **out, size_t *len);
 
+/* The GLB container of a glTF document: header, the JSON text padded with
+ * spaces, the binary chunk (binlen bytes) padded with zeros. On success
+ * *out is malloc'd, owned by the caller. Returns 0, -EINVAL beyond 4 GiB,
+ * or -ENOMEM. */
+int glb_pack(const char *json, const uint8_t *bin, size_t binlen, uint8_t **out, size_t *len);
+
 #endif

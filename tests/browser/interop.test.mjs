@@ -126,3 +126,72 @@ test('three-vrm loads the avatar as a VRM 1.0 humanoid of 55 bones in the pose o
   assert.deepEqual(r.weights.cheekPuff, [1]);
   assert.deepEqual(problems, []);
 });
+
+/**
+ * Plays `glbPath` with three.js's AnimationMixer and, every few frames,
+ * compares each bone's world position with our FK of the same frame of the
+ * Motion JSON at `jsonPath`, and each morph weight with the JSON's.
+ */
+async function playAnimation(glbPath, jsonPath) {
+  return page.evaluate(async ({ glbPath, jsonPath }) => {
+    const THREE = await import('three');
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const sk = await import('/js/skeleton.js');
+    const [gltf, motion, avatar] = await Promise.all([
+      new GLTFLoader().loadAsync(glbPath),
+      fetch(jsonPath).then((r) => r.json()),
+      fetch('/api/v1/avatars/default').then((r) => r.json()),
+    ]);
+    const skel = sk.createSkeleton(avatar.skeleton);
+    const mixer = new THREE.AnimationMixer(gltf.scene);
+    mixer.clipAction(gltf.animations[0]).play();
+    const mesh = gltf.scene.getObjectByProperty('type', 'SkinnedMesh');
+    const nodes = skel.bones.map((b) => gltf.scene.getObjectByName(b.name));
+    let worstBone = 0;
+    let worstMorph = 0;
+    let moved = 0;
+    let heaviest = 0;
+    const rest = sk.forwardKinematics(skel, null);
+    for (let f = 0; f < motion.frames.length; f += 3) {
+      mixer.setTime(f / motion.fps);
+      gltf.scene.updateMatrixWorld(true);
+      const pose = new Float32Array(motion.frames[f].map((d) => (d * Math.PI) / 180));
+      const fk = sk.forwardKinematics(skel, pose);
+      nodes.forEach((node, i) => {
+        const p = node.getWorldPosition(new THREE.Vector3());
+        const g = fk[i];
+        worstBone = Math.max(worstBone, Math.hypot(p.x - g[12], p.y - g[13], p.z - g[14]));
+        moved = Math.max(moved, Math.hypot(g[12] - rest[i][12], g[13] - rest[i][13], g[14] - rest[i][14]));
+      });
+      motion.morphs.names.forEach((name, k) => {
+        const w = motion.morphs.frames[f][k];
+        heaviest = Math.max(heaviest, w);
+        worstMorph = Math.max(worstMorph, Math.abs(mesh.morphTargetInfluences[mesh.morphTargetDictionary[name]] - w));
+      });
+    }
+    return {
+      worstBone, worstMorph, moved, heaviest, frames: motion.frames.length,
+      duration: gltf.animations[0].duration, tracks: gltf.animations[0].tracks.length, bones: nodes.filter(Boolean).length,
+    };
+  }, { glbPath, jsonPath });
+}
+
+for (const [what, glb, json] of [
+  ['a sign', '/api/v1/signs/48/animation.glb', '/api/v1/signs/48/motion'],
+  ['a sentence', '/api/v1/sequence/animation.glb?signs=48,60', '/api/v1/sequence?signs=48,60'],
+]) {
+  test(`AnimationMixer plays the animation.glb of ${what} in the pose and face of its Motion JSON`, async () => {
+    const r = await playAnimation(glb, json);
+    console.log(`${what}: ${r.frames} frames, ${r.tracks} tracks; largest bone difference ` +
+                `${r.worstBone.toExponential(2)} m, largest morph difference ${r.worstMorph.toExponential(2)}`);
+    assert.equal(r.bones, 55);
+    assert.equal(r.tracks, 56, 'a rotation track per bone and one of morph weights');
+    assert.ok(Math.abs(r.duration - (r.frames - 1) / 30) < 1e-4, `duration ${r.duration}`);
+    assert.ok(r.moved > 0.1, `the motion moves a bone ${r.moved} m from rest`);
+    assert.ok(r.heaviest > 0.1, `a morph reaches ${r.heaviest}`);
+    assert.ok(r.worstBone < 1e-3, `${r.worstBone} m`);
+    // The JSON's weights are rounded to 3 decimals.
+    assert.ok(r.worstMorph <= 5e-4 + 1e-6, `${r.worstMorph}`);
+    assert.deepEqual(problems, []);
+  });
+}
