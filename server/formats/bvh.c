@@ -23,6 +23,12 @@ static void write_indent(FILE *f, int depth)
         fputc('\t', f);
 }
 
+/* "OFFSET x y z" in metres; -0 (a mirrored zero) prints as 0. */
+static void write_offset(FILE *f, const float *v)
+{
+    fprintf(f, "OFFSET %.6f %.6f %.6f\n", v[0] + 0.0, v[1] + 0.0, v[2] + 0.0);
+}
+
 static int has_children(const struct skel *s, int i)
 {
     for (int j = i + 1; j < s->n; j++)
@@ -44,10 +50,7 @@ static void write_joint(FILE *f, const struct skel *s, int i, int depth, int *or
     write_indent(f, depth);
     fputs("{\n", f);
     write_indent(f, depth + 1);
-    if (b->parent < 0)
-        fputs("OFFSET 0.000000 0.000000 0.000000\n", f);
-    else
-        fprintf(f, "OFFSET %.6f %.6f %.6f\n", b->offset[0], b->offset[1], b->offset[2]);
+    write_offset(f, b->parent < 0 ? (const float[3]){0, 0, 0} : b->offset);
     write_indent(f, depth + 1);
     fprintf(f, "CHANNELS %d%s", b->parent < 0 ? 6 : 3,
             b->parent < 0 ? " Xposition Yposition Zposition" : "");
@@ -63,7 +66,7 @@ static void write_joint(FILE *f, const struct skel *s, int i, int depth, int *or
         write_indent(f, depth + 1);
         fputs("{\n", f);
         write_indent(f, depth + 2);
-        fprintf(f, "OFFSET %.6f %.6f %.6f\n", b->tail[0], b->tail[1], b->tail[2]);
+        write_offset(f, b->tail);
         write_indent(f, depth + 1);
         fputs("}\n", f);
     }
@@ -75,7 +78,7 @@ static void write_frame(FILE *f, const struct skel *s, const float *angles, cons
 {
     const float *root = s->bones[0].offset;
 
-    fprintf(f, "%.6f %.6f %.6f", root[0], root[1], root[2]);
+    fprintf(f, "%.6f %.6f %.6f", root[0] + 0.0, root[1] + 0.0, root[2] + 0.0);
     for (int k = 0; k < s->n; k++) {
         int i = order[k];
         const char *axes = skel_order_name(s->bones[i].order);
