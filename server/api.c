@@ -16,6 +16,7 @@
 #include "formats/glb.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
+#include "store/record.h"
 #include "store/seed.h"
 #include "store/sentence.h"
 #include "engine/sequence.h"
@@ -478,10 +479,7 @@ static int authorised(struct route_args *r, struct store *st)
  * characters) that fits in max_bytes. */
 static int text_field(const json_t *v, int max_chars, size_t max_bytes)
 {
-    const char *t = json_string_value(v);
-    int n = t ? text_chars(t) : -1;
-
-    return n > 0 && n <= max_chars && strlen(t) < max_bytes && text_valid(t) && !strchr(t, '\n');
+    return text_line(json_string_value(v), max_chars, max_bytes);
 }
 
 /* What an authoring request body says, checked; strings borrow from body. */
@@ -673,6 +671,61 @@ static void put_sign(struct route_args *r)
     if (r->nseg == 1)
         snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
     http_reply_json(r->rep, r->nseg == 1 ? 201 : 200, sign_detail(&saved));
+    store_sign_clear(&saved);
+}
+
+/* POST /api/v1/signs.bvh?gloss=G&words=a,b[&provenance=P][&avatar=ID]
+ * with a BVH motion capture as the body: a recorded sign, retargeted to
+ * the avatar's skeleton (store/record.h). */
+static void post_recorded(struct route_args *r)
+{
+    struct store *st = conn(r->api);
+    const char *list = http_query(r->req, "words"), *av = http_query(r->req, "avatar");
+    const struct api_avatar *aa = find_avatar(r->api, av ? av : "default");
+    const char *words[STORE_MAX_WORDS];
+    char buf[4096], *save = NULL;
+    struct record_error err;
+    struct store_sign saved;
+    struct record_sign in;
+    int64_t id = 0;
+    size_t len = 0;
+    const char *body;
+    int nwords = 0, rc;
+
+    if (authorised(r, st) < 0)
+        return;
+    if (!aa) {
+        bad_input(r, "avatar", "no avatar has this id");
+        return;
+    }
+    if (!list || strlen(list) >= sizeof(buf)) {
+        bad_input(r, "words", "the words the sign stands for, comma-separated");
+        return;
+    }
+    snprintf(buf, sizeof(buf), "%s", list);
+    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (nwords == STORE_MAX_WORDS) {
+            bad_input(r, "words", "at most 32 words");
+            return;
+        }
+        words[nwords++] = t;
+    }
+    body = http_body(r->req, &len);
+    in = (struct record_sign){.gloss = http_query(r->req, "gloss"), .words = words,
+                              .nwords = nwords, .source = "uploaded to POST /api/v1/signs.bvh",
+                              .note = http_query(r->req, "provenance")};
+    rc = record_import(st, &aa->avatar, body ? body : "", len, &in, &id, &err);
+    if (rc == -EINVAL) {
+        bad_input(r, err.field, err.message);
+        return;
+    }
+    if (rc < 0 || store_sign_get(st, id, &saved) < 0) {
+        http_reply_error(r->rep, rc == -EBUSY ? 503 : 500, "unavailable",
+                         "the sign could not be saved; nothing was written", NULL);
+        return;
+    }
+    snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
+    http_reply_json(r->rep, 201, sign_detail(&saved));
     store_sign_clear(&saved);
 }
 
@@ -1248,6 +1301,7 @@ static const struct route routes[] = {
     {"GET", 1, {"inventory"}, get_inventory},
     {"GET", 1, {"signs"}, get_signs},
     {"POST", 1, {"signs"}, put_sign},
+    {"POST", 1, {"signs.bvh"}, post_recorded},
     {"GET", 2, {"signs", "*"}, get_sign},
     {"PUT", 2, {"signs", "*"}, put_sign},
     {"DELETE", 2, {"signs", "*"}, delete_sign},

@@ -13,6 +13,7 @@
 #include "api.h"
 #include "store/auth.h"
 #include "store/clip.h"
+#include "store/record.h"
 #include "net/http.h"
 #include "notation/morph.h"
 #include "store/store.h"
@@ -274,9 +275,19 @@ static const char clip_usage[] =
     "  stores a recorded transition (Motion JSON: fps, bones, frames in degrees)\n"
     "  and re-estimates koef, the frames per metre of formula (4), from all clips\n";
 
+static const char sign_usage[] =
+    "usage: zhestd sign import FILE.bvh --gloss G --word W [--word W2 ...] [--provenance TEXT]\n"
+    "                          [--avatar ID] [--db PATH] [--schema DIR]\n"
+    "  stores a motion capture (BVH) as a recorded sign: retargeted to the avatar's\n"
+    "  skeleton, resampled to 30 fps, root translation dropped; prints the sign's id\n";
+
+#define ADMIN_MAX_WORDS 32
+
 /* The options of the commands that work on the database, not the service. */
 struct admin_options {
-    const char *db, *schema, *name, *avatar;
+    const char *db, *schema, *name, *avatar, *gloss, *provenance;
+    const char *words[ADMIN_MAX_WORDS];
+    int nwords;
     char *const *args; /* the words after the options */
     int nargs;
 };
@@ -287,6 +298,8 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
     static const struct option longopts[] = {
         {"db", required_argument, NULL, 'd'},     {"schema", required_argument, NULL, 's'},
         {"name", required_argument, NULL, 'n'},   {"avatar", required_argument, NULL, 'a'},
+        {"gloss", required_argument, NULL, 'g'},  {"word", required_argument, NULL, 'w'},
+        {"provenance", required_argument, NULL, 'p'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0},
     };
     int c;
@@ -303,6 +316,12 @@ static int parse_admin_options(int argc, char **argv, const char *usage, struct 
             o->name = optarg;
         else if (c == 'a')
             o->avatar = optarg;
+        else if (c == 'g')
+            o->gloss = optarg;
+        else if (c == 'p')
+            o->provenance = optarg;
+        else if (c == 'w' && o->nwords < ADMIN_MAX_WORDS)
+            o->words[o->nwords++] = optarg;
         else {
             fputs(usage, c == 'h' ? stdout : stderr);
             return c == 'h' ? 1 : -EINVAL;
@@ -392,12 +411,87 @@ static int cmd_clip(int argc, char **argv)
     return EXIT_SUCCESS;
 }
 
+/* Reads a whole file of at most max bytes; *out is malloc'd (free). */
+static int read_file(const char *path, size_t max, char **out, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = malloc(max + 1);
+    size_t n = 0;
+    int rc = 0;
+
+    if (!f || !buf) {
+        rc = !f ? -errno : -ENOMEM;
+        goto done;
+    }
+    n = fread(buf, 1, max + 1, f);
+    if (ferror(f))
+        rc = -EIO;
+    else if (n > max)
+        rc = -EFBIG;
+done:
+    if (f)
+        fclose(f);
+    if (rc < 0) {
+        free(buf);
+        return rc;
+    }
+    *out = buf;
+    *len = n;
+    return 0;
+}
+
+/* zhestd sign import FILE.bvh: prints the new sign's id. */
+static int cmd_sign(int argc, char **argv)
+{
+    struct admin_options o;
+    struct store *st = NULL;
+    struct avatar a = {0};
+    struct record_error rerr = {0};
+    char err[256] = "", *text = NULL;
+    size_t len = 0;
+    int64_t id = 0;
+    int rc = parse_admin_options(argc, argv, sign_usage, &o);
+
+    if (rc != 0)
+        return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
+    if (o.nargs != 2 || strcmp(o.args[0], "import") != 0) {
+        fputs(sign_usage, stderr);
+        return EXIT_USAGE;
+    }
+    rc = read_file(o.args[1], 64u << 20, &text, &len);
+    if (rc < 0) {
+        fprintf(stderr, "zhestd: sign: %s: %s\n", o.args[1], strerror(-rc));
+        return EXIT_USAGE;
+    }
+    rc = open_admin_store(&o, &st, err, sizeof err);
+    if (rc == 0 && (rc = store_avatar_get(st, o.avatar, &a)) < 0)
+        snprintf(err, sizeof err, "no avatar %s (start zhestd once to make the default)", o.avatar);
+    if (rc == 0) {
+        struct record_sign in = {.gloss = o.gloss, .words = o.words, .nwords = o.nwords,
+                                 .source = o.args[1], .note = o.provenance};
+
+        rc = record_import(st, &a, text, len, &in, &id, &rerr);
+        if (rc == -EINVAL)
+            snprintf(err, sizeof err, "%s: %.200s", rerr.field, rerr.message);
+    }
+    avatar_free(&a);
+    store_close(st);
+    free(text);
+    if (rc < 0) {
+        fprintf(stderr, "zhestd: sign: %s\n", err[0] ? err : strerror(-rc));
+        return rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
+    }
+    printf("%lld\n", (long long)id);
+    return EXIT_SUCCESS;
+}
+
 int main(int argc, char **argv)
 {
     static const struct command commands[] = {
         {"serve", cmd_serve, "run the HTTP service (the default)"},
         {"token", cmd_token, "create an API token for authoring"},
         {"clip", cmd_clip, "import a recorded transition; re-estimates koef"},
+        {"sign", cmd_sign, "import a recorded sign from a BVH motion capture"},
     };
 
     /* The first word names a subcommand unless it is an option. */

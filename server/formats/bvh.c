@@ -106,7 +106,7 @@ int bvh_write(const struct skel *s, const struct motion *m, char **out, size_t *
         return -ENOMEM;
     fputs("HIERARCHY\n", f);
     write_joint(f, s, 0, 0, order, &n);
-    fprintf(f, "MOTION\nFrames: %d\nFrame Time: %.7f\n", m->nframes, 1.0 / m->fps);
+    fprintf(f, "MOTION\nFrames: %d\nFrame Time: %.9f\n", m->nframes, 1.0 / m->fps);
     for (int fr = 0; fr < m->nframes; fr++)
         write_frame(f, s, &m->frames[(size_t)fr * 3 * (size_t)s->n], order);
     if (fclose(f) != 0 || n != s->n) {

@@ -120,6 +120,13 @@ int text_valid(const char *s)
     return 1;
 }
 
+int text_line(const char *t, int max_chars, size_t max_bytes)
+{
+    int n = t ? text_chars(t) : -1;
+
+    return n > 0 && n <= max_chars && strlen(t) < max_bytes && text_valid(t) && !strchr(t, '\n');
+}
+
 static int is_apostrophe(uint32_t cp)
 {
     return cp == '\'' || cp == 0x2019 || cp == 0x02BC;

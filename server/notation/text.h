@@ -17,6 +17,11 @@ int text_valid(const char *s);
 /* The number of characters (code points) of valid UTF-8 s, or -EINVAL. */
 int text_chars(const char *s);
 
+/* 1 if t is one line of text (a gloss, a word, a provenance): 1 to
+ * max_chars characters of valid UTF-8, shorter than max_bytes, no control
+ * characters, no newline; 0 otherwise (and for NULL). */
+int text_line(const char *t, int max_chars, size_t max_bytes);
+
 /* Finds the next word at *p: a run of letters, with the apostrophes ' ’ ʼ
  * between two of them, or a run of digits (a number). Punctuation and
  * spaces separate words, and a number ends where letters start.

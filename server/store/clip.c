@@ -10,6 +10,19 @@
 
 #define CLIP_MAX_FRAMES 3600 /* two minutes at 30 fps */
 
+/* Adds a bone name the avatar does not have to the refusal in err: a clip
+ * is retargeted to the avatar already, so every name must be one of its
+ * bones (a clip of someone else's names would import as the rest pose). */
+static void unknown_name(char *err, size_t errlen, const char *name, size_t b)
+{
+    size_t n = strlen(err);
+
+    if (n == 0)
+        snprintf(err, errlen, "bones: not bones of the avatar: %s (bones[%zu])", name, b);
+    else if (n + 1 < errlen)
+        snprintf(err + n, errlen - n, ", %s (bones[%zu])", name, b);
+}
+
 /* Reads the clip's frames into m (avatar order, radians). */
 static int read_frames(const struct avatar *a, const json_t *bones, const json_t *frames,
                        struct motion *m, char *err, size_t errlen)
@@ -26,7 +39,11 @@ static int read_frames(const struct avatar *a, const json_t *bones, const json_t
         const char *name = json_string_value(json_array_get(bones, b));
 
         map[b] = name ? skel_find(&a->skel, name) : -1;
+        if (map[b] < 0)
+            unknown_name(err, errlen, name ? name : "(not a string)", b);
     }
+    if (err[0])
+        return -EINVAL;
     m->frames = calloc(sizeof(float) * 3 * (size_t)a->skel.n, (size_t)m->nframes);
     if (!m->frames)
         return -ENOMEM;
@@ -57,6 +74,7 @@ int clip_import(struct store *st, const struct avatar *a, const char *name, cons
     struct motion m = {.nbones = a->skel.n};
     int rc;
 
+    err[0] = '\0';
     if (!json_is_integer(fps) || json_integer_value(fps) < 1 || json_integer_value(fps) > 1000) {
         snprintf(err, errlen, "fps: frames per second, 1 to 1000");
         return -EINVAL;

@@ -57,7 +57,12 @@ test('bad clips are refused with the field named, and nothing is stored', async 
     for (const [clip, field] of [[{ fps: 0, bones: ['hips'], frames: [[0, 0, 0], [0, 0, 1]] }, 'fps'],
       [{ fps: 30, bones: ['hips'], frames: [[0, 0, 0]] }, 'frames'],
       [{ fps: 30, bones: ['hips'], frames: [[0, 0, 0], [0, 0]] }, 'frames[1]'],
-      [{ fps: 30, bones: ['hips'], frames: [[0, 0, 0], [0, 'x', 0]] }, 'frames[1][1]']]) {
+      [{ fps: 30, bones: ['hips'], frames: [[0, 0, 0], [0, 'x', 0]] }, 'frames[1][1]'],
+      // Names of another rig would import silently as the rest pose.
+      [{ fps: 30, bones: ['Hips', 'LeftArm'], frames: [[0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 1]] },
+        'not bones of the avatar: Hips (bones[0]), LeftArm (bones[1])'],
+      [{ fps: 30, bones: ['hips', 'LeftArm'], frames: [[0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 1]] },
+        'not bones of the avatar: LeftArm (bones[1])']]) {
       const file = path.join(dir, 'bad.json');
       await writeFile(file, JSON.stringify(clip));
       const r = spawnSync(zhestd, ['clip', 'import', file, '--db', db, '--schema', schema], { encoding: 'utf8' });
