@@ -140,8 +140,8 @@ static int fail(struct lexer *lx, const char *fmt, ...)
     return -EINVAL;
 }
 
-/* The next whitespace-separated token into lx->tok; 0, or -EINVAL at the
- * end of the text or for a token too long to be BVH. */
+/* The next whitespace-separated token into lx->tok; 0, -ENODATA at the
+ * end of the text, or -EINVAL for a token too long to be BVH. */
 static int next(struct lexer *lx)
 {
     size_t n = 0;
@@ -151,8 +151,10 @@ static int next(struct lexer *lx)
             lx->line++;
         lx->p++;
     }
-    if (lx->p == lx->end)
-        return fail(lx, "the file ends early");
+    if (lx->p == lx->end) {
+        fail(lx, "the file ends early");
+        return -ENODATA;
+    }
     while (lx->p < lx->end && !isspace((unsigned char)*lx->p)) {
         if (n + 1 == TOKEN_MAX)
             return fail(lx, "a word of more than %d characters", TOKEN_MAX - 1);
@@ -172,9 +174,10 @@ static int expect(struct lexer *lx, const char *word)
 static int number(struct lexer *lx, double *out)
 {
     char *end;
+    int rc = next(lx);
 
-    if (next(lx) < 0)
-        return -EINVAL;
+    if (rc < 0)
+        return rc;
     *out = strtod(lx->tok, &end);
     if (*end || end == lx->tok || !isfinite(*out))
         return fail(lx, "expected a number, found \"%s\"", lx->tok);
@@ -228,7 +231,7 @@ static int joint_name(struct lexer *lx, struct bvh_joint *j)
         return -EINVAL;
     if (strlen(lx->tok) >= BVH_NAME_MAX || strcmp(lx->tok, "{") == 0)
         return fail(lx, "a joint name of 1 to %d characters", BVH_NAME_MAX - 1);
-    snprintf(j->name, sizeof(j->name), "%s", lx->tok);
+    memcpy(j->name, lx->tok, strlen(lx->tok) + 1);
     for (int i = 0; j->name[i]; i++)
         if ((unsigned char)j->name[i] < 0x20 || (unsigned char)j->name[i] >= 0x80)
             return fail(lx, "joint names are ASCII");
@@ -307,9 +310,13 @@ static int motion(struct lexer *lx, struct bvh *b, size_t len)
     for (size_t i = 0; i < (size_t)b->nframes * (size_t)b->nchannels; i++) {
         double v;
 
-        if (number(lx, &v) < 0)
+        int rc = number(lx, &v);
+
+        if (rc == -ENODATA)
             return fail(lx, "frame %zu: %d values expected", i / (size_t)b->nchannels,
                         b->nchannels);
+        if (rc < 0)
+            return rc;
         b->values[i] = (float)v;
     }
     while (lx->p < lx->end && isspace((unsigned char)*lx->p))
@@ -337,7 +344,7 @@ int bvh_parse(const char *text, size_t len, struct bvh *b, char *err, size_t err
         rc = motion(&lx, b, len);
     if (rc < 0)
         bvh_free(b);
-    return rc;
+    return rc == -ENODATA ? -EINVAL : rc;
 }
 
 void bvh_free(struct bvh *b)

@@ -72,20 +72,21 @@ static int map_name(const struct skel *s, const char *name, int elbow_rig)
     char ours[SKEL_NAME_MAX];
     int side;
 
+    side = side_of(base, &rest);
+    /* Before our own names: "LeftShoulder" is one of them. */
+    if (side && strcasecmp(rest, "Shoulder") == 0) {
+        snprintf(ours, sizeof(ours), "%s%s", side > 0 ? "left" : "right",
+                 elbow_rig ? "UpperArm" : "Shoulder");
+        return skel_find(s, ours);
+    }
     for (int i = 0; i < s->n; i++)
         if (strcasecmp(s->bones[i].name, base) == 0)
             return i;
     for (size_t k = 0; k < N(centre_names); k++)
         if (strcasecmp(base, centre_names[k][0]) == 0)
             return skel_find(s, centre_names[k][1]);
-    side = side_of(base, &rest);
     if (!side)
         return -1;
-    if (strcasecmp(rest, "Shoulder") == 0) {
-        snprintf(ours, sizeof(ours), "%s%s", side > 0 ? "left" : "right",
-                 elbow_rig ? "UpperArm" : "Shoulder");
-        return skel_find(s, ours);
-    }
     for (size_t k = 0; k < N(side_names); k++) {
         if (strcasecmp(rest, side_names[k][0]) == 0) {
             snprintf(ours, sizeof(ours), "%s%s", side > 0 ? "left" : "right", side_names[k][1]);
