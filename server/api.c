@@ -815,21 +815,23 @@ static int sign_motion_of(struct api *api, struct store *st, const struct store_
     return rc;
 }
 
-/* What a motion route answers in: Motion JSON, BVH or an animated GLB,
- * from the route's last segment. */
-enum motion_format { FORMAT_JSON, FORMAT_BVH, FORMAT_GLB };
+/* What a motion route answers in: Motion JSON, BVH, an animated GLB or a
+ * VRM Animation, from the route's last segment. */
+enum motion_format { FORMAT_JSON, FORMAT_BVH, FORMAT_GLB, FORMAT_VRMA };
 
 static enum motion_format route_format(const struct route_args *r)
 {
     const char *last = r->seg[r->nseg - 1];
 
-    return strcmp(last, "motion.bvh") == 0      ? FORMAT_BVH
-           : strcmp(last, "animation.glb") == 0 ? FORMAT_GLB
-                                                : FORMAT_JSON;
+    return strcmp(last, "motion.bvh") == 0       ? FORMAT_BVH
+           : strcmp(last, "animation.glb") == 0  ? FORMAT_GLB
+           : strcmp(last, "animation.vrma") == 0 ? FORMAT_VRMA
+                                                 : FORMAT_JSON;
 }
 
-/* Answers with motion m of avatar aa as BVH or as the avatar's GLB with
- * the motion as the animation `name`, kept in the cache under key. */
+/* Answers with motion m of avatar aa as BVH, as the avatar's GLB with the
+ * motion as the animation `name`, or as a VRM Animation, kept in the cache
+ * under key. */
 static void reply_export(struct route_args *r, const char *key, const struct api_avatar *aa,
                          const struct motion *m, enum motion_format fmt, const char *name)
 {
@@ -841,6 +843,8 @@ static void reply_export(struct route_args *r, const char *key, const struct api
 
     if (fmt == FORMAT_BVH) {
         rc = bvh_write(&aa->avatar.skel, m, (char **)&data, &len);
+    } else if (fmt == FORMAT_VRMA) {
+        rc = anim_vrma(&aa->avatar.skel, m, name, &data, &len);
     } else {
         const uint8_t *glb = blob_bytes(aa->glb, 0, &glen);
 
@@ -858,7 +862,8 @@ static void reply_export(struct route_args *r, const char *key, const struct api
     r->rep->blob = b;
 }
 
-/* GET /api/v1/signs/{id}/motion (JSON), .../motion.bvh, .../animation.glb */
+/* GET /api/v1/signs/{id}/motion (JSON), .../motion.bvh, .../animation.glb,
+ * .../animation.vrma */
 static void get_motion(struct route_args *r)
 {
     const char *av_id = http_query(r->req, "avatar");
@@ -1308,6 +1313,7 @@ static const struct route routes[] = {
     {"GET", 3, {"signs", "*", "motion"}, get_motion},
     {"GET", 3, {"signs", "*", "motion.bvh"}, get_motion},
     {"GET", 3, {"signs", "*", "animation.glb"}, get_motion},
+    {"GET", 3, {"signs", "*", "animation.vrma"}, get_motion},
     {"POST", 1, {"synthesize"}, post_synthesize},
     {"GET", 1, {"sequence"}, get_sequence},
     {"POST", 1, {"sequence"}, post_sequence},
@@ -1315,6 +1321,8 @@ static const struct route routes[] = {
     {"POST", 2, {"sequence", "motion.bvh"}, post_sequence},
     {"GET", 2, {"sequence", "animation.glb"}, get_sequence},
     {"POST", 2, {"sequence", "animation.glb"}, post_sequence},
+    {"GET", 2, {"sequence", "animation.vrma"}, get_sequence},
+    {"POST", 2, {"sequence", "animation.vrma"}, post_sequence},
 };
 
 static int matches(const struct route *rt, const struct route_args *r)

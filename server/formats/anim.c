@@ -1,12 +1,14 @@
 #include "formats/anim.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <jansson.h>
 
 #include "formats/glb.h"
+#include "formats/vrm.h"
 
 #define CT_FLOAT 5126
 
@@ -176,6 +178,21 @@ static int add_weights(json_t *root, json_t *anim, struct bin *b, const struct m
     return rc;
 }
 
+/* Sets the buffer's length and packs root with the binary data as GLB. */
+static int finish(json_t *root, const struct bin *b, uint8_t **out, size_t *outlen)
+{
+    char *text;
+    int rc;
+
+    if (json_object_set_new(json_array_get(json_object_get(root, "buffers"), 0), "byteLength",
+                            json_integer((json_int_t)b->len)))
+        return -ENOMEM;
+    text = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(9));
+    rc = text ? glb_pack(text, b->data, b->len, out, outlen) : -ENOMEM;
+    free(text);
+    return rc;
+}
+
 /* The skinned mesh node and its morph target names; -EINVAL when the
  * bones are not nodes 0..n-1 by name. */
 static int find_nodes(const json_t *root, const struct skel *s, int *mesh_node, json_t **names)
@@ -211,7 +228,6 @@ int anim_glb(const uint8_t *glb, size_t len, const struct skel *s, const struct 
     size_t jlen, blen;
     struct bin b = {0};
     json_t *root = NULL, *anim = NULL, *names = NULL;
-    char *text = NULL;
     int node, input, rc;
 
     if (m->nbones != s->n || m->nframes < 1 || m->fps < 1)
@@ -233,16 +249,115 @@ int anim_glb(const uint8_t *glb, size_t len, const struct skel *s, const struct 
         rc = add_rotations(root, anim, &b, s, m, i, input);
     if (rc == 0)
         rc = add_weights(root, anim, &b, m, names, node, input);
-    if (rc == 0 && json_object_set_new(json_array_get(json_object_get(root, "buffers"), 0),
-                                       "byteLength", json_integer((json_int_t)b.len)))
+    if (rc == 0)
+        rc = finish(root, &b, out, outlen);
+cleanup:
+    free(b.data);
+    json_decref(anim);
+    json_decref(root);
+    return rc;
+}
+
+/* The expression nodes of a VRM Animation, one per morph of the motion
+ * (after the bones), each driven by translation.x = the weight; listed as
+ * custom expressions of the morph's name, as the avatar's VRMC_vrm has
+ * them. */
+static int add_expressions(json_t *root, json_t *anim, struct bin *b, const struct skel *s,
+                           const struct motion *m, int input, json_t *custom)
+{
+    json_t *nodes = json_object_get(root, "nodes");
+    json_t *scene = json_object_get(json_array_get(json_object_get(root, "scenes"), 0), "nodes");
+    float *t = calloc((size_t)m->nframes * 3, sizeof(float));
+    int rc = t ? 0 : -ENOMEM;
+
+    for (int k = 0; rc == 0 && k < m->nmorphs; k++) {
+        char name[MESH_MORPH_NAME_MAX + 1];
+        int node = s->n + k, output;
+
+        snprintf(name, sizeof(name), "%.*s", MESH_MORPH_NAME_MAX, m->morph_names[k]);
+        for (int f = 0; f < m->nframes; f++)
+            t[3 * f] = m->morphs[(size_t)f * m->nmorphs + k];
+        if (json_array_append_new(nodes, json_pack("{s:s}", "name", name)) ||
+            json_array_append_new(scene, json_integer(node)) ||
+            json_object_set_new(custom, name, json_pack("{s:i}", "node", node)))
+            rc = -ENOMEM;
+        if (rc == 0)
+            rc = add_floats(root, b, t, (size_t)m->nframes, 3, "VEC3", &output);
+        if (rc == 0)
+            rc = add_channel(anim, input, output, node, "translation");
+    }
+    free(t);
+    return rc;
+}
+
+/* The bones as nodes 0..n-1 in the rest pose (the T-pose VRM Animation
+ * expects): name, offset as translation, children; roots in the scene. */
+static int add_bone_nodes(json_t *root, const struct skel *s)
+{
+    json_t *nodes = json_object_get(root, "nodes");
+    json_t *scene = json_object_get(json_array_get(json_object_get(root, "scenes"), 0), "nodes");
+
+    for (int i = 0; i < s->n; i++) {
+        const struct skel_bone *bone = &s->bones[i];
+        json_t *node = json_pack("{s:s, s:[f, f, f]}", "name", bone->name, "translation",
+                                 (double)bone->offset[0], (double)bone->offset[1],
+                                 (double)bone->offset[2]);
+        json_t *children = json_array();
+
+        for (int j = i + 1; node && children && j < s->n; j++)
+            if (s->bones[j].parent == i)
+                json_array_append_new(children, json_integer(j));
+        if (!node || !children || json_array_append_new(nodes, node) ||
+            (json_array_size(children) && json_object_set(node, "children", children)) ||
+            (bone->parent < 0 && json_array_append_new(scene, json_integer(i)))) {
+            json_decref(children);
+            return -ENOMEM;
+        }
+        json_decref(children);
+    }
+    return 0;
+}
+
+int anim_vrma(const struct skel *s, const struct motion *m, const char *name, uint8_t **out,
+              size_t *outlen)
+{
+    struct bin b = {0};
+    json_t *root, *anim = NULL, *bones = NULL, *custom = json_object();
+    int input, rc;
+
+    if (m->nbones != s->n || m->nframes < 1 || m->fps < 1 || !custom) {
+        json_decref(custom);
+        return custom ? -EINVAL : -ENOMEM;
+    }
+    root = json_pack("{s:{s:s, s:s}, s:[s], s:i, s:[{s:[]}], s:[], s:[], s:[], s:[{s:i}]}",
+                     "asset", "version", "2.0", "generator", "zhest", "extensionsUsed",
+                     "VRMC_vrm_animation", "scene", 0, "scenes", "nodes", "nodes", "accessors",
+                     "bufferViews", "buffers", "byteLength", 0);
+    rc = root ? vrm_human_bones(s, &bones) : -ENOMEM;
+    if (rc == -ENOENT)
+        rc = -EINVAL;
+    if (rc == 0)
+        rc = add_bone_nodes(root, s);
+    anim = json_pack("{s:s, s:[], s:[]}", "name", name, "samplers", "channels");
+    if (rc == 0 && (!anim || json_object_set_new(root, "animations", json_pack("[O]", anim))))
         rc = -ENOMEM;
     if (rc == 0)
-        rc = (text = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(9))) ? 0 : -ENOMEM;
+        rc = add_times(root, &b, m, &input);
+    for (int i = 0; rc == 0 && i < s->n; i++)
+        rc = add_rotations(root, anim, &b, s, m, i, input);
     if (rc == 0)
-        rc = glb_pack(text, b.data, b.len, out, outlen);
-cleanup:
-    free(text);
+        rc = add_expressions(root, anim, &b, s, m, input, custom);
+    if (rc == 0 &&
+        json_object_set_new(root, "extensions",
+                            json_pack("{s:{s:s, s:{s:O}, s:{s:O}}}", "VRMC_vrm_animation",
+                                      "specVersion", "1.0", "humanoid", "humanBones", bones,
+                                      "expressions", "custom", custom)))
+        rc = -ENOMEM;
+    if (rc == 0)
+        rc = finish(root, &b, out, outlen);
     free(b.data);
+    json_decref(bones);
+    json_decref(custom);
     json_decref(anim);
     json_decref(root);
     return rc;

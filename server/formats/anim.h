@@ -22,4 +22,14 @@
 int anim_glb(const uint8_t *glb, size_t len, const struct skel *s, const struct motion *m,
              const char *name, uint8_t **out, size_t *outlen);
 
+/* Motion m of skeleton s as a VRM Animation (.vrma: a GLB with
+ * VRMC_vrm_animation): the bones as nodes in the T-pose, their rotations
+ * as above, and each morph as a custom expression (its node's
+ * translation.x is the weight), as the avatar's VRMC_vrm names them. On
+ * success *out is malloc'd, owned by the caller. Returns 0, -EINVAL for a
+ * motion that does not fit s or a skeleton without VRM's required bones,
+ * or -ENOMEM. */
+int anim_vrma(const struct skel *s, const struct motion *m, const char *name, uint8_t **out,
+              size_t *outlen);
+
 #endif

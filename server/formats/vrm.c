@@ -150,26 +150,37 @@ static json_t *meta(const struct avatar *a)
                      "allowModificationRedistribution");
 }
 
-int vrm_extension(const struct avatar *a, int mesh_node, json_t **out)
+int vrm_human_bones(const struct skel *s, json_t **out)
 {
-    json_t *bones = json_object(), *vrm;
+    json_t *bones = json_object();
 
     if (!bones)
         return -ENOMEM;
     for (size_t i = 0; i < N(required); i++) {
-        if (skel_find(&a->skel, required[i]) < 0) {
+        if (skel_find(s, required[i]) < 0) {
             json_decref(bones);
             return -ENOENT;
         }
     }
-    for (int i = 0; i < a->skel.n; i++) {
-        const char *name = a->skel.bones[i].name;
+    for (int i = 0; i < s->n; i++) {
+        const char *name = s->bones[i].name;
 
         if (is_vrm_bone(name) && json_object_set_new(bones, name, json_pack("{s:i}", "node", i))) {
             json_decref(bones);
             return -ENOMEM;
         }
     }
+    *out = bones;
+    return 0;
+}
+
+int vrm_extension(const struct avatar *a, int mesh_node, json_t **out)
+{
+    json_t *bones, *vrm;
+    int rc = vrm_human_bones(&a->skel, &bones);
+
+    if (rc < 0)
+        return rc;
     vrm = json_pack("{s:s, s:o, s:{s:o}, s:o}", "specVersion", "1.0", "meta", meta(a), "humanoid",
                     "humanBones", bones, "expressions", expressions(&a->mesh, mesh_node));
     if (!vrm)

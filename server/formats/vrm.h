@@ -21,4 +21,9 @@
  * legs down to hands and feet) is missing, or -ENOMEM. */
 int vrm_extension(const struct avatar *a, int mesh_node, json_t **out);
 
+/* humanoid.humanBones of skeleton s, whose bones are nodes 0..n-1: {name:
+ * {"node": i}} for the bones with VRM names. As vrm_extension: 0, -ENOENT
+ * or -ENOMEM; on success *out is a new reference owned by the caller. */
+int vrm_human_bones(const struct skel *s, json_t **out);
+
 #endif

@@ -155,8 +155,9 @@ test('motion.bvh of a sequence, by GET and POST, is the sequence of the Motion J
   assert.equal((await bad.json()).error.field, 'signs[0]');
 });
 
-test('animation.glb passes the glTF validator without errors and carries one animation', async () => {
-  for (const path of ['/api/v1/signs/48/animation.glb', '/api/v1/sequence/animation.glb?text=мама']) {
+test('animation.glb and animation.vrma pass the glTF validator without errors and carry one animation', async () => {
+  for (const path of ['/api/v1/signs/48/animation.glb', '/api/v1/sequence/animation.glb?text=мама',
+    '/api/v1/signs/48/animation.vrma', '/api/v1/sequence/animation.vrma?signs=48,60']) {
     const res = await fetch(`${srv.url}${encodeURI(path)}`);
     assert.equal(res.status, 200);
     assert.match(res.headers.get('content-type'), /^model\/gltf-binary/);

@@ -1,7 +1,8 @@
 // The exports in the field's own clients, in headless Chromium: three.js's
 // GLTFLoader with @pixiv/three-vrm's VRMLoaderPlugin on the avatar's GLB
-// (a VRM 1.0 humanoid of 55 bones), and three.js's AnimationMixer on
-// animation.glb. Bone positions are compared with the page's own forward
+// (a VRM 1.0 humanoid of 55 bones), three.js's AnimationMixer on
+// animation.glb, and @pixiv/three-vrm-animation on animation.vrma applied
+// to that VRM. Bone positions are compared with the page's own forward
 // kinematics (web/js/skeleton.js) of the same angles. three and three-vrm
 // come from tests/node_modules, served to the page under /__interop/.
 import { test, before, after } from 'node:test';
@@ -17,6 +18,7 @@ const IMPORTS = {
   three: '/__interop/three/build/three.module.js',
   'three/addons/': '/__interop/three/examples/jsm/',
   '@pixiv/three-vrm': '/__interop/@pixiv/three-vrm/lib/three-vrm.module.js',
+  '@pixiv/three-vrm-animation': '/__interop/@pixiv/three-vrm-animation/lib/three-vrm-animation.module.js',
 };
 const PAGE = `<!doctype html><meta charset="utf-8"><title>interop</title>
 <script type="importmap">${JSON.stringify({ imports: IMPORTS })}</script>`;
@@ -195,3 +197,54 @@ for (const [what, glb, json] of [
     assert.deepEqual(problems, []);
   });
 }
+
+test('three-vrm-animation plays animation.vrma on the VRM in the pose and face of the Motion JSON', async () => {
+  const r = await page.evaluate(async () => {
+    const THREE = await import('three');
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { VRMLoaderPlugin } = await import('@pixiv/three-vrm');
+    const { VRMAnimationLoaderPlugin, createVRMAnimationClip } = await import('@pixiv/three-vrm-animation');
+    const sk = await import('/js/skeleton.js');
+    const loader = new GLTFLoader();
+    loader.register((parser) => new VRMLoaderPlugin(parser));
+    loader.register((parser) => new VRMAnimationLoaderPlugin(parser));
+    const [model, vrma, motion, avatar] = await Promise.all([
+      loader.loadAsync('/api/v1/avatars/default/model.glb'),
+      loader.loadAsync('/api/v1/signs/48/animation.vrma'),
+      fetch('/api/v1/signs/48/motion').then((x) => x.json()),
+      fetch('/api/v1/avatars/default').then((x) => x.json()),
+    ]);
+    const vrm = model.userData.vrm;
+    const skel = sk.createSkeleton(avatar.skeleton);
+    const clip = createVRMAnimationClip(vrma.userData.vrmAnimations[0], vrm);
+    const mixer = new THREE.AnimationMixer(vrm.scene);
+    mixer.clipAction(clip).play();
+    const mesh = vrm.scene.getObjectByProperty('type', 'SkinnedMesh');
+    let worstBone = 0;
+    let worstMorph = 0;
+    let heaviest = 0;
+    for (let f = 0; f < motion.frames.length; f += 2) {
+      mixer.setTime(f / motion.fps);
+      vrm.update(0);
+      vrm.scene.updateMatrixWorld(true);
+      const fk = sk.forwardKinematics(skel, new Float32Array(motion.frames[f].map((d) => (d * Math.PI) / 180)));
+      skel.bones.forEach((b, i) => {
+        const p = vrm.humanoid.getRawBoneNode(b.name).getWorldPosition(new THREE.Vector3());
+        worstBone = Math.max(worstBone, Math.hypot(p.x - fk[i][12], p.y - fk[i][13], p.z - fk[i][14]));
+      });
+      motion.morphs.names.forEach((name, k) => {
+        const w = motion.morphs.frames[f][k];
+        heaviest = Math.max(heaviest, w);
+        worstMorph = Math.max(worstMorph, Math.abs(mesh.morphTargetInfluences[mesh.morphTargetDictionary[name]] - w));
+      });
+    }
+    return { worstBone, worstMorph, heaviest, tracks: clip.tracks.length };
+  });
+  console.log(`animation.vrma: ${r.tracks} tracks; largest bone difference ${r.worstBone.toExponential(2)} m, ` +
+              `largest morph difference ${r.worstMorph.toExponential(2)}`);
+  assert.ok(r.tracks >= 55, `${r.tracks} tracks`);
+  assert.ok(r.heaviest > 0.1);
+  assert.ok(r.worstBone < 1e-3, `${r.worstBone} m`);
+  assert.ok(r.worstMorph <= 5e-4 + 1e-6, `${r.worstMorph}`);
+  assert.deepEqual(problems, []);
+});
