@@ -79,15 +79,27 @@ static int find_bones(const struct skel *s, const char **names, int n, int *out)
     return 0;
 }
 
-/* Reads the landmarks off the rest pose. Returns 0 or -EINVAL for a
- * skeleton without the VRM bones it needs. */
+/* The jaw's start and the chin (its end) where a skeleton has no jaw bone
+ * (VRM makes it optional; Mixamo rigs lack it): placed on the head as the
+ * default avatar has them, scaled by the head's length. */
+static void jaw_from_head(const vec3 head, float head_len, vec3 jaw, vec3 chin)
+{
+    glm_vec3_add((float *)head, (vec3){0, 0.194f * head_len, 0.167f * head_len}, jaw);
+    glm_vec3_add(jaw, (vec3){0, -0.333f * head_len, 0.417f * head_len}, chin);
+}
+
+/* Reads the landmarks off the rest pose. The jaw and the upper chest are
+ * optional (VRM 1.0 makes them so): without them the chin comes from the
+ * head's length and the upper chest lies between chest and neck as on the
+ * default avatar. Returns 0 or -EINVAL for a skeleton without the other
+ * bones it needs. */
 static int marks_read(const struct skel *s, struct marks *k)
 {
-    enum { HEAD, JAW, EYE, UPPER_ARM, UPPER_CHEST, NECK, CHEST, SPINE, HIPS, UPPER_LEG, NBONES };
-    static const char *names[NBONES] = {"head",  "jaw",   "leftEye", "leftUpperArm", "upperChest",
-                                        "neck",  "chest", "spine",   "hips",         "leftUpperLeg"};
+    enum { HEAD, EYE, UPPER_ARM, NECK, CHEST, SPINE, HIPS, UPPER_LEG, NBONES };
+    static const char *names[NBONES] = {"head",  "leftEye", "leftUpperArm", "neck",
+                                        "chest", "spine",   "hips",         "leftUpperLeg"};
     vec3 rest[SKEL_MAX_BONES];
-    int b[NBONES];
+    int b[NBONES], jaw = skel_find(s, "jaw"), upper_chest = skel_find(s, "upperChest");
 
     if (find_bones(s, names, NBONES, b) < 0)
         return -EINVAL;
@@ -96,13 +108,18 @@ static int marks_read(const struct skel *s, struct marks *k)
     k->head_z = rest[b[HEAD]][2];
     k->eye_y = rest[b[EYE]][1];
     k->eye_x = fabsf(rest[b[EYE]][0]);
-    glm_vec3_copy(rest[b[JAW]], k->jaw);
-    glm_vec3_add(rest[b[JAW]], (float *)s->bones[b[JAW]].tail, k->chin);
+    if (jaw >= 0) {
+        glm_vec3_copy(rest[jaw], k->jaw);
+        glm_vec3_add(rest[jaw], (float *)s->bones[jaw].tail, k->chin);
+    } else {
+        jaw_from_head(rest[b[HEAD]], glm_vec3_norm((float *)s->bones[b[HEAD]].tail), k->jaw,
+                      k->chin);
+    }
     k->shoulder_y = rest[b[UPPER_ARM]][1];
     k->shoulder_x = fabsf(rest[b[UPPER_ARM]][0]);
-    k->upper_chest = rest[b[UPPER_CHEST]][1];
     k->neck = rest[b[NECK]][1];
     k->chest = rest[b[CHEST]][1];
+    k->upper_chest = upper_chest >= 0 ? rest[upper_chest][1] : glm_lerp(k->chest, k->neck, 0.46f);
     k->spine = rest[b[SPINE]][1];
     k->hips = rest[b[HIPS]][1];
     k->thigh_y = rest[b[UPPER_LEG]][1] + 0.12f * s->bones[b[UPPER_LEG]].tail[1];

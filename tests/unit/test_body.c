@@ -1,7 +1,8 @@
 /* Unit tests of body: the 36 location sites of paper §4 on the default
  * avatar lie on its skin, in the order of the levels, on the right sides,
  * with outward unit normals; the signed body distance is ~0 on the skin,
- * positive outside and negative inside (also where parts overlap). */
+ * positive outside and negative inside (also where parts overlap); a
+ * skeleton without the optional jaw and upper chest finds the same sites. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,6 +12,8 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "engine/body.h"
 
@@ -138,12 +141,73 @@ static void test_distance_sign(void **state)
     assert_true(body_distance(&avatar, (vec3){0.3f, 1.1f, 0}) > 0.1f);
 }
 
+/* Removes bone `name` from a's skeleton as a rig without it would have
+ * it: its children hang from its parent (their offsets joined), its skin
+ * goes to its parent. a's joints must be its own copy. */
+static void drop_bone(struct avatar *a, const char *name)
+{
+    struct skel *s = &a->skel;
+    int d = skel_find(s, name), p = s->bones[d].parent;
+
+    for (int j = d + 1; j < s->n; j++) {
+        if (s->bones[j].parent == d) {
+            s->bones[j].parent = p;
+            glm_vec3_add(s->bones[j].offset, s->bones[d].offset, s->bones[j].offset);
+        } else if (s->bones[j].parent > d) {
+            s->bones[j].parent--;
+        }
+    }
+    memmove(&s->bones[d], &s->bones[d + 1], sizeof(s->bones[0]) * (size_t)(s->n - d - 1));
+    memmove(&a->capsule_radius[d], &a->capsule_radius[d + 1], sizeof(float) * (size_t)(s->n - d - 1));
+    s->n--;
+    for (uint32_t i = 0; i < MESH_INFLUENCES * a->mesh.nverts; i++)
+        if (a->mesh.joints[i] == d)
+            a->mesh.joints[i] = (uint8_t)p;
+        else if (a->mesh.joints[i] > d)
+            a->mesh.joints[i]--;
+}
+
+/* VRM makes the jaw and the upper chest optional and Mixamo rigs lack the
+ * jaw: without them every site is still found, within 1 cm of where the
+ * full skeleton puts it; without the head, none is. */
+static void test_optional_bones(void **state)
+{
+    struct avatar lean = avatar;
+    float worst = 0;
+    struct body_site b;
+
+    (void)state;
+    lean.mesh.joints = malloc(MESH_INFLUENCES * (size_t)avatar.mesh.nverts);
+    memcpy(lean.mesh.joints, avatar.mesh.joints, MESH_INFLUENCES * (size_t)avatar.mesh.nverts);
+    drop_bone(&lean, "jaw");
+    drop_bone(&lean, "upperChest");
+    assert_int_equal(skel_validate(&lean.skel), 0);
+    assert_int_equal(lean.skel.n, avatar.skel.n - 2);
+    for (int l = 0; l < LEVEL_N; l++) {
+        for (int s = 0; s < SIDE_N; s++) {
+            float d;
+
+            assert_int_equal(body_site(&lean, l, s, &b), 0);
+            d = glm_vec3_distance(b.point, sites[l][s].point);
+            worst = fmaxf(worst, d);
+            if (d > 0.01f)
+                fail_msg("level %d side %d: %.1f mm from the full skeleton's site", l, s,
+                         (double)(1000 * d));
+        }
+    }
+    print_message("without jaw and upper chest: sites within %.1f mm\n", (double)(1000 * worst));
+    drop_bone(&lean, "head");
+    assert_int_equal(body_site(&lean, LEVEL_CHEST, SIDE_CENTRE, &b), -EINVAL);
+    free(lean.mesh.joints);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sites_on_skin),  cmocka_unit_test(test_normals_outward),
         cmocka_unit_test(test_level_order),    cmocka_unit_test(test_sides),
         cmocka_unit_test(test_site_einval),    cmocka_unit_test(test_distance_sign),
+        cmocka_unit_test(test_optional_bones),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);
