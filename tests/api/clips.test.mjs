@@ -1,6 +1,6 @@
 // Recorded clips re-estimate koef (paper §5): `zhestd clip import` stores a
 // recorded transition, and transitions in sentences take the new tempo
-// after a restart; the default koef is 30 frames per metre until then.
+// after a restart; the default koef (8 frames per metre) holds until then.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -18,7 +18,7 @@ test('a recorded clip twice as slow as the default tempo doubles koef and the tr
   try {
     let srv = await startServer({ args: ['--db', db] });
     const health = await getJson(srv, '/api/v1/health');
-    assert.equal(health.koef, 30);
+    assert.equal(health.koef, 8); // TRANSITION_KOEF_DEFAULT
     assert.equal(health.clips, 0);
     const seq = await getJson(srv, `/api/v1/sequence?signs=${encodeURIComponent('ДЯКУЮ')}`);
     const t = seq.segments[1];
@@ -32,7 +32,7 @@ test('a recorded clip twice as slow as the default tempo doubles koef and the tr
     await writeFile(file, JSON.stringify(clip));
     const out = execFileSync(zhestd, ['clip', 'import', file, '--name', 'slow', '--db', db, '--schema', schema], { encoding: 'utf8' });
     const koef = Number(/koef ([\d.]+)/.exec(out)[1]);
-    assert.ok(koef > 50 && koef < 70, out);
+    assert.ok(koef > 1.6 * health.koef && koef < 2.4 * health.koef, out);
 
     srv = await startServer({ args: ['--db', db] });
     const after = await getJson(srv, '/api/v1/health');
