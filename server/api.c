@@ -13,6 +13,8 @@
 #include "net/param.h"
 #include "store/clip.h"
 #include "engine/collide.h"
+#include "formats/anim.h"
+#include "formats/bvh.h"
 #include "formats/glb.h"
 #include "formats/motionbin.h"
 #include "formats/motionjson.h"
@@ -20,6 +22,7 @@
 #include "notation/inv.h"
 #include "notation/morph.h"
 #include "notation/sigml.h"
+#include "store/record.h"
 #include "store/seed.h"
 #include "store/sentence.h"
 #include "engine/sequence.h"
@@ -623,10 +626,7 @@ static int authorised(struct route_args *r, struct store *st)
  * characters) that fits in max_bytes. */
 static int text_field(const json_t *v, int max_chars, size_t max_bytes)
 {
-    const char *t = json_string_value(v);
-    int n = t ? text_chars(t) : -1;
-
-    return n > 0 && n <= max_chars && strlen(t) < max_bytes && text_valid(t) && !strchr(t, '\n');
+    return text_line(json_string_value(v), max_chars, max_bytes);
 }
 
 /* What an authoring request body says, checked; strings borrow from body. */
@@ -946,6 +946,63 @@ static void put_sign(struct route_args *r)
     store_sign_clear(&saved);
 }
 
+/* POST /api/v1/signs.bvh?gloss=G&words=a,b[&provenance=P][&avatar=ID]
+ * with a BVH motion capture as the body: a recorded sign, retargeted to
+ * the avatar's skeleton (store/record.h). */
+static void post_recorded(struct route_args *r)
+{
+    struct store *st = conn(r->api);
+    const char *list = http_query(r->req, "words"), *av = http_query(r->req, "avatar");
+    const struct api_avatar *aa = find_avatar(r->api, av ? av : "default");
+    const char *words[STORE_MAX_WORDS];
+    char buf[4096], *save = NULL;
+    struct record_error err;
+    struct store_sign saved;
+    struct record_sign in;
+    int64_t id = 0;
+    size_t len = 0;
+    const char *body;
+    int nwords = 0, rc;
+
+    if (authorised(r, st) < 0)
+        return;
+    if (!aa) {
+        bad_input(r, "avatar", "no avatar has this id");
+        return;
+    }
+    if (!list || strlen(list) >= sizeof(buf)) {
+        bad_input(r, "words", "the words the sign stands for, comma-separated");
+        return;
+    }
+    snprintf(buf, sizeof(buf), "%s", list);
+    for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (nwords == STORE_MAX_WORDS) {
+            bad_input(r, "words", "at most 32 words");
+            return;
+        }
+        words[nwords++] = t;
+    }
+    body = http_body(r->req, &len);
+    in = (struct record_sign){.gloss = http_query(r->req, "gloss"), .words = words,
+                              .nwords = nwords, .source = "uploaded to POST /api/v1/signs.bvh",
+                              .note = http_query(r->req, "provenance")};
+    rc = record_import(st, &aa->avatar, body ? body : "", len, &in, &id, &err);
+    if (rc == 0)
+        atomic_fetch_add(&r->api->generation, 1);
+    if (rc == -EINVAL) {
+        bad_input(r, err.field, err.message);
+        return;
+    }
+    if (rc < 0 || store_sign_get(st, id, &saved) < 0) {
+        http_reply_error(r->rep, rc == -EBUSY ? 503 : 500, "unavailable",
+                         "the sign could not be saved; nothing was written", NULL);
+        return;
+    }
+    snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
+    reply_json_escaped(r, 201, sign_detail(r->api, &saved));
+    store_sign_clear(&saved);
+}
+
 static void delete_sign(struct route_args *r)
 {
     struct store *st = conn(r->api);
@@ -1017,10 +1074,21 @@ static int wants_binary(struct route_args *r)
     return http_accepts(r->req, MOTIONBIN_TYPE);
 }
 
+/* Answers with blob b (the caller's reference, which the reply takes),
+ * kept in the cache under key (NULL: not kept) and under its content
+ * address, so the next identical request is served without building it
+ * again. */
+static void keep_answer(struct route_args *r, const struct cache_key *key, struct blob *b)
+{
+    struct cache_key named;
+
+    if (key && cache_put(r->api->cache, key, b) == 0 && answer_key(blob_name(b), &named) == 0)
+        cache_put(r->api->cache, &named, b);
+    reply_answer(r, b);
+}
+
 /* Answers with motion m (segments and words borrowed) as Motion JSON or,
- * when binary, motionbin; the blob is kept in the cache under key (NULL:
- * not kept) and under its content address, so the next identical request
- * is served without building it again. */
+ * when binary, motionbin, kept as keep_answer says. */
 static void reply_motion(struct route_args *r, const struct cache_key *key, const struct motion *m,
                          const struct api_avatar *aa, const json_t *segments, const json_t *words,
                          int binary)
@@ -1028,7 +1096,6 @@ static void reply_motion(struct route_args *r, const struct cache_key *key, cons
     void *data = NULL;
     size_t len = 0;
     struct blob *b = NULL;
-    struct cache_key named;
     int rc = binary ? motionbin_write(m, &aa->avatar.skel, aa->avatar.id, segments, words,
                                       (unsigned char **)&data, &len)
                     : motionjson_write(m, &aa->avatar.skel, aa->avatar.id, segments, words,
@@ -1040,9 +1107,7 @@ static void reply_motion(struct route_args *r, const struct cache_key *key, cons
         http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
         return;
     }
-    if (key && cache_put(r->api->cache, key, b) == 0 && answer_key(blob_name(b), &named) == 0)
-        cache_put(r->api->cache, &named, b);
-    reply_answer(r, b);
+    keep_answer(r, key, b);
 }
 
 /* GET /api/v1/answers/{name}: an answer by its content address, for as
@@ -1157,9 +1222,56 @@ static int kept_motion(struct api *api, struct store *st, const struct store_sig
     return rc;
 }
 
-/* Answers with the motion of one sign on one avatar, kept under key. */
+/* What a motion route answers in: Motion JSON, BVH, an animated GLB or a
+ * VRM Animation, from the route's last segment. */
+enum motion_format { FORMAT_JSON, FORMAT_BVH, FORMAT_GLB, FORMAT_VRMA };
+
+static enum motion_format route_format(const struct route_args *r)
+{
+    const char *last = r->seg[r->nseg - 1];
+
+    return strcmp(last, "motion.bvh") == 0       ? FORMAT_BVH
+           : strcmp(last, "animation.glb") == 0  ? FORMAT_GLB
+           : strcmp(last, "animation.vrma") == 0 ? FORMAT_VRMA
+                                                 : FORMAT_JSON;
+}
+
+/* Answers with motion m of avatar aa as BVH, as the avatar's GLB with the
+ * motion as the animation `name`, or as a VRM Animation, kept in the cache
+ * under key (NULL: not kept) and under its content address. */
+static void reply_export(struct route_args *r, const struct cache_key *key,
+                         const struct api_avatar *aa, const struct motion *m,
+                         enum motion_format fmt, const char *name)
+{
+    const char *type = fmt == FORMAT_BVH ? "text/plain; charset=utf-8" : "model/gltf-binary";
+    struct blob *b = NULL;
+    uint8_t *data = NULL;
+    size_t len = 0, glen;
+    int rc;
+
+    if (fmt == FORMAT_BVH) {
+        rc = bvh_write(&aa->avatar.skel, m, (char **)&data, &len);
+    } else if (fmt == FORMAT_VRMA) {
+        rc = anim_vrma(&aa->avatar.skel, m, name, &data, &len);
+    } else {
+        const uint8_t *glb = blob_bytes(aa->glb, 0, &glen);
+
+        rc = anim_glb(glb, glen, &aa->avatar.skel, m, name, &data, &len);
+    }
+    if (rc == 0)
+        rc = blob_new(type, data, len, BLOB_GZIP_QUICK, &b);
+    if (rc < 0) {
+        http_reply_error(r->rep, 500, "internal", "cannot build the answer", NULL);
+        return;
+    }
+    keep_answer(r, key, b);
+}
+
+/* Answers with the motion of one sign on one avatar in format fmt (Motion
+ * JSON as motionbin when binary), kept under key. */
 static void motion_answer(struct route_args *r, struct store *st, const struct store_sign *s,
-                          const struct api_avatar *aa, const struct cache_key *key, int binary)
+                          const struct api_avatar *aa, const struct cache_key *key,
+                          enum motion_format fmt, int binary)
 {
     struct motion m;
     json_t *seg;
@@ -1176,6 +1288,11 @@ static void motion_answer(struct route_args *r, struct store *st, const struct s
         http_reply_error(r->rep, 503, "unavailable", "the motion cannot be read", NULL);
         return;
     }
+    if (fmt != FORMAT_JSON) {
+        reply_export(r, key, aa, &m, fmt, s->gloss);
+        motion_free(&m);
+        return;
+    }
     seg = json_pack("[o]", motion_segment(&m, strcmp(s->kind, "posture") == 0 ? "posture" : "sign",
                                           s->id, s->gloss, 0));
     if (seg)
@@ -1186,16 +1303,19 @@ static void motion_answer(struct route_args *r, struct store *st, const struct s
     motion_free(&m);
 }
 
+/* GET /api/v1/signs/{id}/motion (JSON or motionbin), .../motion.bvh,
+ * .../animation.glb, .../animation.vrma */
 static void get_motion(struct route_args *r)
 {
     const char *av_id = http_query(r->req, "avatar");
     const struct api_avatar *aa = find_avatar(r->api, av_id ? av_id : "default");
+    enum motion_format fmt = route_format(r);
     struct store *st;
     struct store_sign s;
     struct cache_keyer k;
     struct cache_key key;
     struct blob *b;
-    int keyed, binary = wants_binary(r);
+    int keyed, binary = fmt == FORMAT_JSON && wants_binary(r);
 
     if (!aa) {
         http_reply_error(r->rep, 400, "unknown_avatar", "no avatar has this id", "avatar");
@@ -1204,6 +1324,7 @@ static void get_motion(struct route_args *r)
     /* The cache first: a cached motion costs no database read. */
     key_begin(&k, r->api, "motion", aa);
     cache_key_str(&k, r->seg[1]);
+    cache_key_int(&k, fmt);
     cache_key_int(&k, binary);
     keyed = cache_key_end(&k, &key) == 0;
     if (keyed && (b = cache_get(r->api->cache, &key))) {
@@ -1214,7 +1335,7 @@ static void get_motion(struct route_args *r)
     if (load_sign(r, st, &s) < 0)
         return;
     if (!http_defer(r->req, r->rep)) /* reading or making the motion: on the pool */
-        motion_answer(r, st, &s, aa, keyed ? &key : NULL, binary);
+        motion_answer(r, st, &s, aa, keyed ? &key : NULL, fmt, binary);
     store_sign_clear(&s);
 }
 
@@ -1319,6 +1440,7 @@ struct seq_req {
     struct api *api;
     struct store *st;
     const struct api_avatar *aa;
+    enum motion_format fmt;
     struct seq_opts opts;
     int binary;
     struct sentence sen;
@@ -1385,6 +1507,7 @@ static int seq_motions(struct route_args *r, struct seq_req *q)
 struct seq_ask {
     const struct api_avatar *aa;
     struct seq_opts opts;
+    enum motion_format fmt;
     int binary; /* the answer as motionbin */
 };
 
@@ -1410,7 +1533,8 @@ static int seq_options(struct route_args *r, struct seq_ask *q, const char *fps,
     q->opts = (struct seq_opts){.memo = &q->aa->memo, .mode = mode && mode[0] == 's' ? TRANSITION_SMOOTH : TRANSITION_LINEAR,
                                 .koef = r->api->koef, .fps = (int)f, .speed = (float)sp,
                                 .left_handed = hand && hand[0] == 'l'};
-    q->binary = wants_binary(r);
+    q->fmt = route_format(r);
+    q->binary = q->fmt == FORMAT_JSON && wants_binary(r);
     return 0;
 }
 
@@ -1446,6 +1570,7 @@ static int seq_key(struct route_args *r, const struct seq_ask *q, const char *ki
     cache_key_bytes(&k, &q->opts.speed, sizeof(q->opts.speed));
     cache_key_bytes(&k, &q->opts.koef, sizeof(q->opts.koef));
     cache_key_int(&k, q->opts.left_handed);
+    cache_key_int(&k, q->fmt);
     cache_key_int(&k, q->binary);
     cache_key_str(&k, kind);
     cache_key_str(&k, value);
@@ -1491,8 +1616,11 @@ static void seq_answer(struct route_args *r, struct seq_req *q, const struct cac
         rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
                             &out, &segments);
     }
-    if (rc == 0) {
+    if (rc == 0 && q->fmt != FORMAT_JSON)
+        reply_export(r, key, q->aa, &out, q->fmt, "sequence");
+    else if (rc == 0)
         reply_motion(r, key, &out, q->aa, segments, q->sen.words, q->binary);
+    if (rc == 0) {
         motion_free(&out);
         json_decref(segments);
     }
@@ -1514,6 +1642,7 @@ static struct seq_req *seq_new(struct route_args *r, const struct seq_ask *ask)
     q->api = r->api;
     q->aa = ask->aa;
     q->opts = ask->opts;
+    q->fmt = ask->fmt;
     q->binary = ask->binary;
     q->st = conn(r->api);
     if (!q->st) {
@@ -1683,13 +1812,23 @@ static const struct route routes[] = {
     {"GET", 1, {"inventory"}, get_inventory},
     {"GET", 1, {"signs"}, get_signs},
     {"POST", 1, {"signs"}, put_sign},
+    {"POST", 1, {"signs.bvh"}, post_recorded},
     {"GET", 2, {"signs", "*"}, get_sign},
     {"PUT", 2, {"signs", "*"}, put_sign},
     {"DELETE", 2, {"signs", "*"}, delete_sign},
     {"GET", 3, {"signs", "*", "motion"}, get_motion},
+    {"GET", 3, {"signs", "*", "motion.bvh"}, get_motion},
+    {"GET", 3, {"signs", "*", "animation.glb"}, get_motion},
+    {"GET", 3, {"signs", "*", "animation.vrma"}, get_motion},
     {"POST", 1, {"synthesize"}, post_synthesize},
     {"GET", 1, {"sequence"}, get_sequence},
     {"POST", 1, {"sequence"}, post_sequence},
+    {"GET", 2, {"sequence", "motion.bvh"}, get_sequence},
+    {"POST", 2, {"sequence", "motion.bvh"}, post_sequence},
+    {"GET", 2, {"sequence", "animation.glb"}, get_sequence},
+    {"POST", 2, {"sequence", "animation.glb"}, post_sequence},
+    {"GET", 2, {"sequence", "animation.vrma"}, get_sequence},
+    {"POST", 2, {"sequence", "animation.vrma"}, post_sequence},
     {"GET", 2, {"answers", "*"}, get_answer},
 };
 

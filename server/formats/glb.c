@@ -7,6 +7,8 @@
 
 #include <jansson.h>
 
+#include "formats/vrm.h"
+
 /* Vertex data is copied into the BIN chunk as it lies in memory, and glTF
  * is little-endian. */
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -76,7 +78,7 @@ static int check_arrays(const struct mesh *m)
 
 /* The GLB header stores its length in 32 bits. Refuse a mesh whose binary
  * data would take more than half of that (the rest is room for the JSON
- * chunk), so that no size computed later can overflow; pack_glb checks the
+ * chunk), so that no size computed later can overflow; glb_pack checks the
  * exact total. */
 static int check_size(const struct avatar *a)
 {
@@ -532,6 +534,23 @@ static int add_asset(const struct avatar *a, json_t *root)
                   NULL);
 }
 
+/* VRM 1.0 applications read the humanoid from VRMC_vrm; a skeleton without
+ * VRM's required bones stays plain glTF. Returns 0 or -ENOMEM. */
+static int add_vrm(const struct avatar *a, json_t *root)
+{
+    json_t *vrm;
+    int err = vrm_extension(a, a->skel.n, &vrm);
+
+    if (err == -ENOENT)
+        return 0;
+    if (err)
+        return err;
+    if (attach(root, "extensions", json_pack("{s:o}", "VRMC_vrm", vrm), NULL) ||
+        attach(root, "extensionsUsed", json_pack("[s]", "VRMC_vrm"), NULL))
+        return -ENOMEM;
+    return 0;
+}
+
 /* The glTF document of a checked avatar, filling b with its binary data. On
  * success *out is a new reference owned by the caller. Returns 0 or a
  * negative errno. */
@@ -548,6 +567,8 @@ static int build_json(const struct avatar *a, struct builder *b, json_t **out)
         err = add_mesh(a, b, root);
     if (!err)
         err = add_skin(a, b, root);
+    if (!err)
+        err = add_vrm(a, root);
     if (!err && (attach(root, "accessors", json_incref(b->accessors), NULL) ||
                  attach(root, "bufferViews", json_incref(b->views), NULL) ||
                  attach(root, "buffers", json_pack("[{s:I}]", "byteLength", (json_int_t)b->len),
@@ -581,13 +602,10 @@ static uint8_t *put_chunk(uint8_t *p, uint32_t type, const void *data, size_t n,
     return p + GLB_CHUNK_HEADER + padded;
 }
 
-/* The GLB container: header, JSON chunk padded with spaces, BIN chunk
- * padded with zeros. On success *out is malloc'd, owned by the caller.
- * Returns 0, -EINVAL when it would exceed 4 GiB, or -ENOMEM. */
-static int pack_glb(const char *json, const struct builder *b, uint8_t **out, size_t *len)
+int glb_pack(const char *json, const uint8_t *bin, size_t binlen, uint8_t **out, size_t *len)
 {
     size_t jlen = strlen(json);
-    size_t total = GLB_HEADER + GLB_CHUNK_HEADER + pad4(jlen) + GLB_CHUNK_HEADER + pad4(b->len);
+    size_t total = GLB_HEADER + GLB_CHUNK_HEADER + pad4(jlen) + GLB_CHUNK_HEADER + pad4(binlen);
     uint8_t *glb, *p;
 
     if (total > UINT32_MAX)
@@ -599,7 +617,7 @@ static int pack_glb(const char *json, const struct builder *b, uint8_t **out, si
     put_u32(glb + 4, GLB_VERSION);
     put_u32(glb + 8, (uint32_t)total);
     p = put_chunk(glb + GLB_HEADER, CHUNK_JSON, json, jlen, pad4(jlen), ' ');
-    put_chunk(p, CHUNK_BIN, b->bin, b->len, pad4(b->len), 0);
+    put_chunk(p, CHUNK_BIN, bin, binlen, pad4(binlen), 0);
     *out = glb;
     *len = total;
     return 0;
@@ -626,7 +644,7 @@ int glb_write(const struct avatar *a, uint8_t **out, size_t *len)
     if (err)
         goto cleanup;
     json = json_dumps(root, JSON_FLAGS);
-    err = json ? pack_glb(json, &b, out, len) : -ENOMEM;
+    err = json ? glb_pack(json, b.bin, b.len, out, len) : -ENOMEM;
 cleanup:
     free(json);
     json_decref(root);

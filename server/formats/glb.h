@@ -15,6 +15,8 @@
  *   zeros and extras.targetNames the morph names.
  * - material 0: white, metallic 0, roughness 0.8; vertex colours carry the look.
  * - asset.extras: {"id", "name"} of the avatar.
+ * - extensions.VRMC_vrm (formats/vrm.h) when the skeleton has VRM's
+ *   required bones, listed in extensionsUsed.
  * The same avatar always gives the same bytes. */
 #ifndef ZHEST_GLB_H
 #define ZHEST_GLB_H
@@ -32,5 +34,11 @@
  * UTF-8, more than 4 GiB), or -ENOMEM. Zero-weight joint slots are written
  * as joint 0. */
 int glb_write(const struct avatar *a, uint8_t **out, size_t *len);
+
+/* The GLB container of a glTF document: header, the JSON text padded with
+ * spaces, the binary chunk (binlen bytes) padded with zeros. On success
+ * *out is malloc'd, owned by the caller. Returns 0, -EINVAL beyond 4 GiB,
+ * or -ENOMEM. */
+int glb_pack(const char *json, const uint8_t *bin, size_t binlen, uint8_t **out, size_t *len);
 
 #endif
