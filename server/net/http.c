@@ -1034,6 +1034,16 @@ static int body_type_ok(const char *type)
     return n == sizeof json - 1 && strncasecmp(type, json, n) == 0;
 }
 
+/* A write whose body is a file of its own format, not JSON: the BVH of a
+ * recorded sign (POST /api/v1/signs.bvh). Its route is token-guarded, so a
+ * cross-origin simple request gets no further than a 401. */
+static int is_upload(const char *path)
+{
+    size_t n = strlen(path);
+
+    return n > 4 && strcmp(path + n - 4, ".bvh") == 0 && strncmp(path, "/api/v1/signs", 13) == 0;
+}
+
 /* Checks what the headers alone show to be wrong: the target's and headers'
  * size, Host, NULs hidden in the query, the declared body's size and, for
  * writes, their body type and Origin. Answers and returns 1 when refused. */
@@ -1068,7 +1078,7 @@ static int refuse_early(struct http_request *req, const char *version, enum MHD_
         *ret = send_bad(req, MHD_HTTP_FORBIDDEN, "cross_origin",
                         "writes are taken from this server's own pages only", "Origin");
     else if (write && strncmp(req->path, "/api/", 5) == 0 && strcmp(req->method, "DELETE") != 0 &&
-             !body_type_ok(http_header(req, MHD_HTTP_HEADER_CONTENT_TYPE)))
+             !body_type_ok(http_header(req, MHD_HTTP_HEADER_CONTENT_TYPE)) && !is_upload(req->path))
         *ret = send_bad(req, MHD_HTTP_UNSUPPORTED_MEDIA_TYPE, "unsupported_media_type",
                         "send the body as Content-Type: application/json", "Content-Type");
     else

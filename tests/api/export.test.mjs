@@ -147,7 +147,7 @@ test('motion.bvh of a sign: the 55 bones, their orders and tails, and the pose o
 
 test('motion.bvh of a sequence, by GET and POST, is the sequence of the Motion JSON', async () => {
   await compareBvh('/api/v1/sequence/motion.bvh?signs=48,60&speed=1.5', '/api/v1/sequence?signs=48,60&speed=1.5');
-  const post = await fetch(`${srv.url}/api/v1/sequence/motion.bvh`, { method: 'POST', body: JSON.stringify({ signs: [48, 60], speed: 1.5 }) });
+  const post = await fetch(`${srv.url}/api/v1/sequence/motion.bvh`, { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ signs: [48, 60], speed: 1.5 }) });
   const get = await fetch(`${srv.url}/api/v1/sequence/motion.bvh?signs=48,60&speed=1.5`);
   assert.equal(await post.text(), await get.text());
   const bad = await fetch(`${srv.url}/api/v1/sequence/motion.bvh?signs=999999`);
