@@ -74,7 +74,9 @@ const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.mi
 
 /** axe-core's violations on `page` as it stands, as "rule: targets" lines (WCAG A and AA and best practice). */
 export async function axeViolations(page) {
-  await page.addScriptTag({ content: AXE });
+  // evaluated over the devtools protocol: the pages' Content-Security-Policy
+  // (scripts from their origin only) refuses an injected <script>, rightly
+  await page.evaluate(AXE);
   const found = await page.evaluate(async () => (await window.axe.run(document)).violations);
   return found.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
 }
