@@ -26,7 +26,7 @@ const INVALID = [
   [/^give exactly one of direction, path and wrist$/, 'err.oneMovement'],
   [/^unknown field$/, 'err.unknownField'],
   [/^a gloss of 1 to 64 characters$/, 'err.gloss'],
-  [/^an array of 1 to 32 words$/, 'err.words'],
+  [/^an array of 1 to 32 words$|^the words the sign stands for, comma-separated$|^at most 32 words$/, 'err.words'],
   [/^a word of 1 to 64 characters$/, 'err.word'],
   [/^"sign" or "letter"$/, 'err.kind'],
   [/^who made this entry/, 'err.provenance'],
@@ -45,12 +45,14 @@ const INVALID = [
   [/^this avatar has no body surface there$/, 'err.noSurface'],
   [/^give one of description, hamnosys and sigml$/, 'err.oneNotation'],
   [/^one <hns_sign> here$/, 'err.oneSigml'],
+  [/^1 to 64 letters, digits or - _ \. :$/, 'err.idempotencyKey'],
 ];
 
 /** Codes worded whatever the message says. */
 const CODES = new Set([
   'offline', 'unknown_sign', 'unknown_avatar', 'no_motion', 'unavailable', 'internal', 'unauthorized',
   'forbidden', 'conflict', 'too_large', 'invalid_json', 'not_found', 'method_not_allowed', 'no_notation', 'unknown_answer',
+  'idempotency_conflict', 'busy',
 ]);
 
 const number = (s) => Number(s).toLocaleString(t('err.locale'));
