@@ -142,8 +142,14 @@ test: deps node-deps build/zhestd node-test fuzz-smoke unit
 
 # API tests against a real daemon, the web modules against the shared test
 # vectors, and the page in headless Chromium.
-node-test: build/zhestd node-deps
-	node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
+node-test: build/zhestd node-deps build/seed.db
+	ZHEST_SEED_DB=build/seed.db node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
+
+# A database this build created and seeded, copied by the node tests for
+# each daemon they start (tests/api/lib.mjs), so the lexicon is synthesised
+# once per build and not once per test file.
+build/seed.db: build/zhestd $(wildcard schema/*.sql schema/seed/*)
+	node tests/api/seed-db.mjs $@
 
 # Every suite runs, even after one fails; the run fails if any did.
 unit: $(UNIT)

@@ -10,7 +10,7 @@ const json = async (path, init) => {
   return { status: res.status, headers: res.headers, body: await res.json() };
 };
 
-before(async () => { srv = await startServer(); });
+before(async () => { srv = await startServer({ fresh: true }); }); // the first start seeds
 after(async () => { await srv.stop(); });
 
 test('health reports the seeded dictionary', async () => {

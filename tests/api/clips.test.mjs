@@ -16,7 +16,7 @@ test('a recorded clip twice as slow as the default tempo doubles koef and the tr
   const dir = await mkdtemp(path.join(os.tmpdir(), 'zhest-clips-'));
   const db = path.join(dir, 'zhest.db');
   try {
-    let srv = await startServer({ args: ['--db', db] });
+    let srv = await startServer({ db });
     const health = await getJson(srv, '/api/v1/health');
     assert.equal(health.koef, 8); // TRANSITION_KOEF_DEFAULT
     assert.equal(health.clips, 0);
@@ -34,7 +34,7 @@ test('a recorded clip twice as slow as the default tempo doubles koef and the tr
     const koef = Number(/koef ([\d.]+)/.exec(out)[1]);
     assert.ok(koef > 1.6 * health.koef && koef < 2.4 * health.koef, out);
 
-    srv = await startServer({ args: ['--db', db] });
+    srv = await startServer({ db });
     const after = await getJson(srv, '/api/v1/health');
     assert.equal(after.clips, 1);
     assert.ok(Math.abs(after.koef - koef) < 0.01);
@@ -52,7 +52,7 @@ test('bad clips are refused with the field named, and nothing is stored', async 
   const dir = await mkdtemp(path.join(os.tmpdir(), 'zhest-clips-'));
   const db = path.join(dir, 'zhest.db');
   try {
-    const srv = await startServer({ args: ['--db', db] });
+    const srv = await startServer({ db });
     await srv.stop();
     for (const [clip, field] of [[{ fps: 0, bones: ['hips'], frames: [[0, 0, 0], [0, 0, 1]] }, 'fps'],
       [{ fps: 30, bones: ['hips'], frames: [[0, 0, 0]] }, 'frames'],
@@ -69,7 +69,7 @@ test('bad clips are refused with the field named, and nothing is stored', async 
       assert.equal(r.status, 2, r.stderr);
       assert.ok(r.stderr.includes(field), r.stderr);
     }
-    const again = await startServer({ args: ['--db', db] });
+    const again = await startServer({ db });
     assert.equal((await getJson(again, '/api/v1/health')).clips, 0);
     await again.stop();
   } finally {

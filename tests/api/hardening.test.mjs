@@ -221,7 +221,7 @@ describe('recorded clips', () => {
     const dir = await mkdtemp(path.join(os.tmpdir(), 'zhest-koef-'));
     const db = path.join(dir, 'zhest.db');
     try {
-      const srv = await startServer({ args: ['--db', db] });
+      const srv = await startServer({ db });
       const koef = (await get(`${srv.url}/api/v1/health`)).json().koef;
       const seq = (await get(`${srv.url}/api/v1/sequence?signs=${signIds[0]}`)).json();
       await srv.stop();
@@ -235,7 +235,7 @@ describe('recorded clips', () => {
       const r = spawnSync(zhestd, ['clip', 'import', file, '--db', db, '--schema', schema], { encoding: 'utf8' });
       assert.equal(r.status, 2, r.stdout + r.stderr);
       assert.match(r.stderr, /frames: .*koef must be 2 to 120/);
-      const again = await startServer({ args: ['--db', db] });
+      const again = await startServer({ db });
       const health = (await get(`${again.url}/api/v1/health`)).json();
       await again.stop();
       assert.equal(health.clips, 0);

@@ -37,7 +37,7 @@ async function write(token, body, headers = {}) {
 const signCount = async () => (await (await fetch(`${srv.url}/api/v1/health`)).json()).signs;
 
 before(async () => {
-  srv = await startServer();
+  srv = await startServer({ fresh: true }); // the database's creation is under test
   db = path.join(srv.tmp, 'zhest.db');
 });
 after(async () => { await srv?.stop(); });

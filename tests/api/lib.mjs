@@ -2,7 +2,8 @@
 // folder, and HTTP clients that show exactly what went over the wire
 // (no automatic decompression, no path normalisation).
 import { spawn } from 'node:child_process';
-import { mkdtemp, rm } from 'node:fs/promises';
+import { existsSync } from 'node:fs';
+import { copyFile, mkdtemp, rm } from 'node:fs/promises';
 import http from 'node:http';
 import net from 'node:net';
 import os from 'node:os';
@@ -17,17 +18,26 @@ export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd
 // a sanitizer build seeds several times slower still: ZHEST_START_MS.
 const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 90000;
 const STOP_TIMEOUT_MS = 10000;
+// A database that this build has already created and seeded (make test
+// makes it once, tests/api/seed-db.mjs), copied for each daemon so that each
+// test file does not synthesise the whole lexicon again. Unset, every daemon
+// seeds its own.
+const SEED_DB = process.env.ZHEST_SEED_DB;
 
 // Starts zhestd on a free port with a fresh database in a temporary
 // folder. opts.args are appended, so they override the defaults (the last
 // --web wins). Resolves to { url, port, tmp, stop(), stderr() }; stop()
 // sends SIGTERM, waits for the exit, removes the folder, and rejects unless
-// the daemon exited with code 0.
+// the daemon exited with code 0. The database is opts.db, else one in the
+// folder; one that does not exist yet starts as a copy of ZHEST_SEED_DB
+// where that is set, unless opts.fresh asks for the first start itself.
 export async function startServer(opts = {}) {
   const tmp = await mkdtemp(path.join(os.tmpdir(), 'zhest-api-'));
+  const db = opts.db ?? path.join(tmp, 'zhest.db');
+  if (SEED_DB && !opts.fresh && !existsSync(db)) await copyFile(SEED_DB, db);
   const args = [
     '--port', '0', '--bind', '127.0.0.1',
-    '--db', path.join(tmp, 'zhest.db'),
+    '--db', db,
     '--web', path.join(repoRoot, 'web'),
     '--schema', process.env.ZHEST_SCHEMA || path.join(repoRoot, 'schema'),
     ...(opts.args ?? []),
