@@ -155,11 +155,12 @@ void conns_logged(struct conn_track *t)
     atomic_store(&t->logged, 1);
 }
 
-void conns_remove(struct conns *c, struct conn_track *t)
+void conns_remove(struct conns *c, struct conn_track *t, unsigned status)
 {
     if (!t->late && !atomic_load(&t->logged))
-        logline("%s \"-\" 0 0 %.1fms (closed without a request that could be read)", t->ip,
-                (double)(now_ms() - t->opened));
+        logline("%s \"-\" %u 0 %.1fms (closed without a request that could be read%s)", t->ip,
+                status, (double)(now_ms() - t->opened),
+                status ? "; libmicrohttpd answered it" : "");
     pthread_mutex_lock(&c->lock);
     if (t->prev)
         t->prev->next = t->next;

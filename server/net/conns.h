@@ -38,8 +38,9 @@ void conns_logged(struct conn_track *t);
 
 /* Forgets t; call before its socket is closed. A connection that closes
  * with nothing logged (a request line MHD could not parse, a version it
- * refused) gets an access-log line of its own here. */
-void conns_remove(struct conns *c, struct conn_track *t);
+ * refused) gets an access-log line of its own here, with `status`, the
+ * answer MHD sent by itself (0: none, or not known). */
+void conns_remove(struct conns *c, struct conn_track *t, unsigned status);
 
 /* Moves t to phase ph, starting its clock again. */
 void conns_phase(struct conn_track *t, enum conn_phase ph);

@@ -771,6 +771,18 @@ static enum MHD_Result serve_static(struct http_request *req)
 }
 
 /* ---- the request cycle ------------------------------------------------ */
+/* What MHD says when it answers a request by itself (a request line or
+ * headers beyond its buffer, an HTTP version it refuses), before any
+ * callback of ours has the request. */
+#define MHD_ANSWERED "Error processing request (HTTP response code is %u"
+
+/* The status of MHD's last such answer on this thread, for the access-log
+ * line of its connection (on_connection). MHD's callbacks give no
+ * connection to the log, but each connection is read, answered and closed
+ * by one thread; the slot is taken back when that connection closes. If
+ * another connection of the thread closes first with nothing logged, it
+ * takes the status instead: only lines of refused connections can swap. */
+static _Thread_local unsigned mhd_answered;
 
 /* Whether the raw target's path hides what decoding would turn into a
  * separator or a terminator (%2f, %00), which the decoded path can no
@@ -838,6 +850,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
         log_request(req, ci ? (int)ci->http_status : 0, 0,
                     t < sizeof why / sizeof *why && why[t] ? why[t] : "(ended)");
     }
+    mhd_answered = 0; /* an answer to this request, logged with it */
     if (req->track)
         conns_phase(req->track, CONN_HEADERS); /* the next request's clock */
     reply_clear(&req->pool_rep);
@@ -866,9 +879,11 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
         if (fd && conns_add(s->conns, fd->connect_fd, ip, &t) == 0)
             *socket_context = t;
     } else if (code == MHD_CONNECTION_NOTIFY_CLOSED && *socket_context) {
-        conns_remove(s->conns, *socket_context);
+        conns_remove(s->conns, *socket_context, mhd_answered);
         *socket_context = NULL;
     }
+    if (code == MHD_CONNECTION_NOTIFY_CLOSED)
+        mhd_answered = 0;
 }
 
 /* Appends upload data to the body, or counts it as dropped once the body
@@ -1131,6 +1146,13 @@ static void on_mhd_log(void *cls, const char *fmt, va_list ap)
     char msg[512], more[64] = "";
     int i, oldest = 0;
 
+    if (strncmp(fmt, MHD_ANSWERED, sizeof MHD_ANSWERED - 1) == 0) {
+        va_list status;
+
+        va_copy(status, ap);
+        mhd_answered = va_arg(status, unsigned);
+        va_end(status);
+    }
     pthread_mutex_lock(&s->log_lock);
     for (i = 0; i < LOG_KINDS && s->log_kinds[i].fmt != fmt; i++)
         if (s->log_kinds[i].second < s->log_kinds[oldest].second)

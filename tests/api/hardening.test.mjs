@@ -1,8 +1,8 @@
 // Hardening (issue 13), over a real daemon: the validation gaps the audit
 // found, the frame budget of a sentence checked before it is built, one
 // daemon per port, the security headers of the pages, writes refused from
-// other origins or as simple (form-like) requests, MHD's own limits answered
-// in the JSON error shape, and implausible recorded clips refused.
+// other origins or as simple (form-like) requests, and implausible recorded
+// clips refused (MHD's own limits: hardening_mhd.test.mjs).
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdtemp, readdir, readFile, rm, writeFile } from 'node:fs/promises';
@@ -185,34 +185,6 @@ describe('pages and writes', () => {
     const own = await post('/api/v1/synthesize', { description: {} }, { Origin: server.url });
     assertJsonError(own, 400); // past the origin check: the description is what is wrong
     assert.notEqual(own.json().error.field, 'Origin');
-  });
-});
-
-describe('MHD\'s own limits in the JSON shape, and in the access log', () => {
-  test('a 20 KiB target is 414 and 40 KiB of headers 431, both JSON', async () => {
-    const uri = await rawRequest(server.port, `GET /api/v1/health?x=${'a'.repeat(20000)} HTTP/1.1\r\nHost: x\r\n\r\n`);
-    assertJsonError(uri, 414);
-    const headers = await rawRequest(server.port, `GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-Big: ${'a'.repeat(40000)}\r\n\r\n`);
-    assertJsonError(headers, 431);
-  });
-
-  test('requests MHD answers by itself (a bad Content-Length, HTTP/2.0, garbage) still leave a log line', async () => {
-    const before = server.stderr().split('\n').length;
-    const bad = await rawRequest(server.port, 'POST /api/v1/synthesize?probe=badlength HTTP/1.1\r\nHost: x\r\n' +
-      'Content-Type: application/json\r\nContent-Length: 12abc\r\n\r\n{}');
-    assert.equal(bad.status, 400);
-    await rawRequest(server.port, 'GET /api/v1/health HTTP/2.0\r\nHost: x\r\n\r\n');
-    await rawRequest(server.port, '\x01\x02 garbage\r\n\r\n');
-    const want = [/"- \/api\/v1\/synthesize\?probe=badlength" 400 /, /"-" 0 0 [\d.]+ms \(closed without a request/];
-    let lines = [];
-    for (let i = 0; i < 100; i++) {
-      lines = server.stderr().split('\n').slice(before - 1);
-      if (want.every((re) => lines.some((l) => re.test(l))) &&
-          lines.filter((l) => /closed without a request/.test(l)).length >= 2) break;
-      await new Promise((r) => setTimeout(r, 20));
-    }
-    for (const re of want) assert.ok(lines.some((l) => re.test(l)), `${re} in\n${lines.join('\n')}`);
-    assert.ok(lines.filter((l) => /closed without a request/.test(l)).length >= 2, lines.join('\n'));
   });
 });
 
