@@ -615,6 +615,10 @@ static int authorised(struct route_args *r, struct store *st)
         http_reply_error(r->rep, 401, "unauthorized",
                          "send Authorization: Bearer <token> (zhestd token create NAME)",
                          "Authorization");
+    else if (rc == -EKEYEXPIRED)
+        http_reply_error(r->rep, 401, "token_expired",
+                         "this token has expired (zhestd token create NAME makes a new one)",
+                         "Authorization");
     else if (rc == -EPERM)
         http_reply_error(r->rep, 403, "forbidden", "this token is not known", "Authorization");
     else if (rc < 0)

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -304,11 +305,12 @@ static int cmd_serve(int argc, char **argv)
 }
 
 static const char token_usage[] =
-    "usage: zhestd token create NAME [--expires DAYS] [--db PATH] [--schema DIR]\n"
+    "usage: zhestd token create NAME [--expires DAYS|YYYY-MM-DDTHH:MM:SSZ] [--db PATH] [--schema DIR]\n"
     "       zhestd token list [--db PATH]\n"
     "       zhestd token revoke ID [--db PATH]\n"
     "  create makes an API token for authoring (POST/PUT/DELETE /api/v1/signs),\n"
-    "  valid for DAYS days if given, and prints it once (only its hash is kept);\n"
+    "  valid for DAYS days or until the moment (UTC) if given, and prints it once\n"
+    "  (only its hash is kept);\n"
     "  list shows every token's id, name, creation, expiry and last use;\n"
     "  revoke deletes one\n";
 
@@ -393,12 +395,36 @@ static int print_token(void *ctx, const struct store_token *t)
     return 0;
 }
 
+/* --expires as a moment (ISO 8601 UTC, written as store compares it) into
+ * out: DAYS from now, or the moment given (which may be past: the token is
+ * refused from the start). Returns 0 or -EINVAL with the reason printed. */
+static int expiry_option(const char *s, char out[AUTH_MOMENT_LEN])
+{
+    unsigned long long days;
+    struct tm tm = {0};
+    const char *end;
+
+    if (!strchr(s, 'T')) {
+        if (option_number("expires", s, 1, 36500, 0, &days) < 0)
+            return -EINVAL;
+        auth_moment((long long)days * 86400, out);
+        return 0;
+    }
+    end = strptime(s, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    if (!end || *end || strftime(out, AUTH_MOMENT_LEN, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0 ||
+        strcmp(out, s) != 0) {
+        fprintf(stderr, "zhestd: --expires %s: DAYS or a moment YYYY-MM-DDTHH:MM:SSZ (UTC)\n", s);
+        return -EINVAL;
+    }
+    return 0;
+}
+
 /* zhestd token create NAME: the token goes to stdout, nothing else does.
  * token list, token revoke ID. */
 static int cmd_token(int argc, char **argv)
 {
     struct admin_options o;
-    char token[AUTH_TOKEN_MAX], err[256] = "";
+    char token[AUTH_TOKEN_MAX], err[256] = "", expires[AUTH_MOMENT_LEN];
     struct store *st = NULL;
     unsigned long long n = 0;
     const char *verb;
@@ -412,12 +438,12 @@ static int cmd_token(int argc, char **argv)
         fputs(token_usage, stderr);
         return EXIT_USAGE;
     }
-    if ((o.expires && option_number("expires", o.expires, 1, 36500, 0, &n) < 0) ||
+    if ((o.expires && expiry_option(o.expires, expires) < 0) ||
         (verb[0] == 'r' && option_number("revoke", o.args[1], 1, INT64_MAX, 0, &n) < 0))
         return EXIT_USAGE;
     rc = open_admin_store(&o, &st, err, sizeof err);
     if (rc == 0 && verb[0] == 'c')
-        rc = auth_token_create(st, o.args[1], (int)n, token);
+        rc = auth_token_create(st, o.args[1], o.expires ? expires : NULL, token);
     else if (rc == 0 && verb[0] == 'l')
         rc = store_token_list(st, print_token, NULL);
     else if (rc == 0)

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
+#include <time.h>
 
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
@@ -35,14 +36,23 @@ int auth_idem_key_valid(const char *key)
            strspn(key, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.:") == n;
 }
 
-int auth_token_create(struct store *st, const char *name, int days, char out[AUTH_TOKEN_MAX])
+void auth_moment(long long seconds, char out[AUTH_MOMENT_LEN])
+{
+    time_t t = time(NULL) + (time_t)seconds;
+    struct tm tm;
+
+    strftime(out, AUTH_MOMENT_LEN, "%Y-%m-%dT%H:%M:%SZ", gmtime_r(&t, &tm));
+}
+
+int auth_token_create(struct store *st, const char *name, const char *expires,
+                      char out[AUTH_TOKEN_MAX])
 {
     static const char hex[] = "0123456789abcdef";
     uint8_t raw[TOKEN_BYTES], hash[AUTH_HASH_LEN];
     char *p = out + strlen(TOKEN_PREFIX);
     int rc;
 
-    if (!name || !*name || strlen(name) > NAME_MAX_LEN || !text_valid(name) || days < 0)
+    if (!name || !*name || strlen(name) > NAME_MAX_LEN || !text_valid(name))
         return -EINVAL;
     if (RAND_bytes(raw, sizeof(raw)) != 1)
         return -EIO;
@@ -55,7 +65,7 @@ int auth_token_create(struct store *st, const char *name, int days, char out[AUT
     OPENSSL_cleanse(raw, sizeof(raw));
     rc = hash_token(out, hash);
     if (rc == 0)
-        rc = store_token_put(st, name, hash, days);
+        rc = store_token_put(st, name, hash, expires);
     if (rc < 0)
         OPENSSL_cleanse(out, AUTH_TOKEN_MAX);
     return rc;
@@ -65,17 +75,18 @@ int auth_token_create(struct store *st, const char *name, int days, char out[AUT
  * time taken does not tell how far a guess got. */
 struct match {
     uint8_t hash[AUTH_HASH_LEN];
-    int found;
+    int found, expired;
     int64_t id;
 };
 
-static int compare(void *ctx, int64_t id, const uint8_t *hash)
+static int compare(void *ctx, int64_t id, const uint8_t *hash, int expired)
 {
     struct match *m = ctx;
     int same = CRYPTO_memcmp(m->hash, hash, AUTH_HASH_LEN) == 0;
 
     m->found |= same;
     m->id = same ? id : m->id;
+    m->expired = same ? expired : m->expired;
     return 0;
 }
 
@@ -95,6 +106,8 @@ int auth_check(struct store *st, const char *authorization)
     rc = hash_token(token, m.hash);
     if (rc == 0)
         rc = store_token_each(st, compare, &m);
+    if (rc == 0 && m.found && m.expired)
+        return -EKEYEXPIRED; /* not a use: last_used stays */
     if (rc == 0 && m.found)
         rc = store_token_used(st, m.id);
     if (rc < 0)

@@ -107,13 +107,12 @@ static const char *const sql[Q_COUNT] = {
                     " ORDER BY s.kind = 'sign' DESC, s.demo, s.id LIMIT 1",
     [Q_WORD_LETTER] = "SELECT s.id FROM sign_words w JOIN signs s ON s.id = w.sign_id"
                       " WHERE w.folded = ?1 AND s.kind = 'letter' ORDER BY s.id LIMIT 1",
-    [Q_TOKEN_PUT] = "INSERT INTO tokens (name, hash, expires) VALUES (?1, ?2,"
-                    " CASE WHEN ?3 > 0 THEN strftime('%Y-%m-%dT%H:%M:%SZ', 'now', '+' || ?3 || ' days') END)",
+    [Q_TOKEN_PUT] = "INSERT INTO tokens (name, hash, expires) VALUES (?1, ?2, ?3)",
     [Q_CLIP_PUT] = "INSERT INTO clips (name, avatar_id, fps, nbones, nframes, frames)"
                    " VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
     [Q_CLIPS] = "SELECT fps, nbones, nframes, frames FROM clips WHERE avatar_id = ?1 ORDER BY id",
-    [Q_TOKEN_ALL] = "SELECT id, hash FROM tokens"
-                    " WHERE expires IS NULL OR expires > strftime('%Y-%m-%dT%H:%M:%SZ', 'now')",
+    [Q_TOKEN_ALL] = "SELECT id, hash, expires IS NOT NULL AND expires <= strftime('%Y-%m-%dT%H:%M:%SZ', 'now')"
+                    " FROM tokens",
     [Q_TOKEN_USED] = "UPDATE tokens SET last_used = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE id = ?1",
     [Q_TOKEN_LIST] = "SELECT id, name, created, expires, last_used FROM tokens ORDER BY id",
     [Q_TOKEN_REVOKE] = "DELETE FROM tokens WHERE id = ?1",
@@ -1134,7 +1133,7 @@ int store_inventory_get(struct store *st, json_t **out)
 
 /* --- tokens --- */
 
-int store_token_put(struct store *st, const char *name, const uint8_t *hash, int days)
+int store_token_put(struct store *st, const char *name, const uint8_t *hash, const char *expires)
 {
     sqlite3_stmt *s = stmt(st, Q_TOKEN_PUT);
 
@@ -1142,7 +1141,10 @@ int store_token_put(struct store *st, const char *name, const uint8_t *hash, int
         return -EIO;
     sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
     sqlite3_bind_blob(s, 2, hash, 32, SQLITE_STATIC);
-    sqlite3_bind_int(s, 3, days);
+    if (expires)
+        sqlite3_bind_text(s, 3, expires, -1, SQLITE_STATIC);
+    else
+        sqlite3_bind_null(s, 3);
     return step_done(s);
 }
 
@@ -1155,7 +1157,7 @@ int store_token_each(struct store *st, store_hash_fn fn, void *ctx)
         return -EIO;
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         if (sqlite3_column_bytes(s, 1) == 32 &&
-            fn(ctx, sqlite3_column_int64(s, 0), sqlite3_column_blob(s, 1)) < 0)
+            fn(ctx, sqlite3_column_int64(s, 0), sqlite3_column_blob(s, 1), sqlite3_column_int(s, 2)) < 0)
             break;
     }
     sqlite3_reset(s);

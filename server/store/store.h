@@ -105,12 +105,12 @@ int store_motion_get(struct store *st, int64_t sign_id, const char *avatar_id, s
 int store_setting_get(struct store *st, const char *key, char *buf, size_t len);
 int store_setting_put(struct store *st, const char *key, const char *value);
 
-/* Stores a token's name and SHA-256 hash (AUTH_HASH_LEN bytes), valid for
- * `days` days from now (0: with no expiry). */
-int store_token_put(struct store *st, const char *name, const uint8_t *hash, int days);
+/* Stores a token's name and SHA-256 hash (AUTH_HASH_LEN bytes), valid
+ * until `expires` (ISO 8601 UTC, "YYYY-MM-DDTHH:MM:SSZ"; NULL: never). */
+int store_token_put(struct store *st, const char *name, const uint8_t *hash, const char *expires);
 
-/* Calls fn with the id and hash of every token that has not expired. */
-typedef int (*store_hash_fn)(void *ctx, int64_t id, const uint8_t *hash);
+/* Calls fn with the id and hash of every token, and whether it has expired. */
+typedef int (*store_hash_fn)(void *ctx, int64_t id, const uint8_t *hash, int expired);
 int store_token_each(struct store *st, store_hash_fn fn, void *ctx);
 
 /* Records that token id was used now. */

@@ -80,6 +80,30 @@ test('token list shows each token with its expiry and last use; revoke ends it',
   }
 });
 
+test('a token past its expiry is 401 token_expired in the JSON shape, and the refusal is not a use', async () => {
+  const old = create('old', '--expires', '2020-01-01T00:00:00Z');
+  const later = create('later', '--expires', '2099-12-31T23:59:59Z');
+  let rows = list();
+  assert.equal(rows.find((r) => r[1] === 'old')[3], 'expires 2020-01-01T00:00:00Z');
+  assert.equal(rows.find((r) => r[1] === 'later')[3], 'expires 2099-12-31T23:59:59Z');
+
+  const before = await signCount();
+  const refused = await write(old, entry('ЗАСТАРІЛИЙ'));
+  assert.equal(refused.status, 401);
+  assert.equal(refused.body.error.code, 'token_expired');
+  assert.equal(refused.body.error.field, 'Authorization');
+  assert.match(refused.body.error.message, /expired/);
+  assert.equal(await signCount(), before, 'nothing was written');
+  assert.equal((await write(later, entry('ПІЗНІШЕ'))).status, 201);
+
+  rows = list();
+  assert.equal(rows.find((r) => r[1] === 'old')[4], 'last used never');
+  assert.match(rows.find((r) => r[1] === 'later')[4], /^last used \d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ$/);
+  for (const bad of ['2020-13-01T00:00:00Z', '2020-01-01', '2020-01-01T00:00:00', '2020-01-01T00:00:00Z junk']) {
+    assert.equal(cli('create', 'x', '--expires', bad).status, 2, bad);
+  }
+});
+
 test('a retried POST with the same Idempotency-Key returns the first answer, not a duplicate', async () => {
   const token = create('retry');
   const before = await signCount();
