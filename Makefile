@@ -27,7 +27,8 @@ SAN_OBJS = $(SRCS:server/%.c=build/san/%.o)
 UNIT     = $(patsubst tests/unit/%.c,build/%,$(wildcard tests/unit/test_*.c))
 BENCH    = $(patsubst tests/bench/%.c,build/%,$(wildcard tests/bench/bench_*.c))
 # libFuzzer harnesses (clang): each parser of outside input, with seed
-# corpora made from schema/seed and README.md.
+# corpora made from schema/seed, README.md and the tests' files (HamNoSys,
+# BVH).
 FUZZ     = $(patsubst tests/fuzz/fuzz_%.c,build/fuzz_%,$(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_CC ?= clang
 FUZZ_SAN = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -99,11 +100,19 @@ build/fuzzobj/%.o: server/%.c $(HDRS)
 	$(FUZZ_CC) -std=c11 -D_GNU_SOURCE -g -O1 -Iserver -DZHEST_VERSION=\"$(VERSION)\" \
 	  -fsanitize=fuzzer-no-link $(FUZZ_SAN) $(PKG_CFLAGS) -c $< -o $@
 
-build/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJS)
-	$(FUZZ_CC) -std=c11 -D_GNU_SOURCE -g -O1 -Iserver -Wall -Wextra -Werror -fsanitize=fuzzer $(FUZZ_SAN) \
-	  $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
+FUZZ_LINK = $(FUZZ_CC) -std=c11 -D_GNU_SOURCE -g -O1 -Iserver -Wall -Wextra -Werror -fsanitize=fuzzer \
+            $(FUZZ_SAN) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
 
-build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) README.md
+build/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/inventory.c $(FUZZ_OBJS)
+	$(FUZZ_LINK)
+
+# The sequence request through api_handle, with the harness standing in for
+# the HTTP server (its accessors), so without net/http.c.
+build/fuzz_sequence: tests/fuzz/fuzz_sequence.c $(filter-out build/fuzzobj/net/http.o,$(FUZZ_OBJS))
+	$(FUZZ_LINK)
+
+build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) README.md \
+                         tests/hamnosys/corpus.tsv tests/unit/test_bvh.c tests/api/recorded.test.mjs
 	node tests/fuzz/seeds.mjs build/fuzz-corpus
 	@touch $@
 

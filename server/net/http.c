@@ -31,7 +31,7 @@
 #include "net/logline.h"
 #include "net/pool.h"
 
-#define JSON_TYPE "application/json; charset=utf-8"
+#define JSON_TYPE HTTP_REPLY_JSON_TYPE
 #define STATIC_ALLOW "GET, HEAD, OPTIONS"
 /* Revalidate every time: a 304 costs little and a deploy is seen at once
  * (modules of two versions never mix in one page). */
@@ -141,45 +141,6 @@ static const char oom_json[] =
 static void blob_release(void *cls)
 {
     blob_unref(cls);
-}
-
-/* ---- replies ---------------------------------------------------------- */
-
-/* Empties rep of any body or blob it held. */
-static void reply_clear(struct http_reply *rep)
-{
-    free(rep->body);
-    rep->body = NULL;
-    rep->len = 0;
-    blob_unref(rep->blob);
-    rep->blob = NULL;
-}
-
-int http_reply_json(struct http_reply *rep, int status, json_t *json)
-{
-    char *text = json ? json_dumps(json, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
-
-    json_decref(json);
-    if (!text)
-        return -ENOMEM;
-    reply_clear(rep);
-    rep->status = status;
-    rep->content_type = JSON_TYPE;
-    rep->body = text;
-    rep->len = strlen(text);
-    return 0;
-}
-
-int http_reply_error(struct http_reply *rep, int status, const char *code, const char *message,
-                     const char *field)
-{
-    json_t *err = json_pack("{s:s, s:s}", "code", code, "message", message ? message : code);
-
-    if (err && field && json_object_set_new(err, "field", json_string(field)) < 0) {
-        json_decref(err);
-        err = NULL;
-    }
-    return http_reply_json(rep, status, err ? json_pack("{s:o}", "error", err) : NULL);
 }
 
 /* ---- request accessors ------------------------------------------------ */
@@ -372,7 +333,7 @@ static int reply_blob(const struct http_request *req, struct http_reply *rep,
     if (rep->blob) {
         *out = rep->blob;
         rep->blob = NULL;
-        reply_clear(rep);
+        http_reply_clear(rep);
         return 0;
     }
     body = rep->body ? rep->body : strdup(""); /* a 204 */
@@ -484,7 +445,7 @@ static enum MHD_Result send_reply(struct http_request *req, struct http_reply *r
     int gz, not_modified;
 
     if (!reply_valid(rep)) {
-        reply_clear(rep);
+        http_reply_clear(rep);
         if (http_reply_error(rep, MHD_HTTP_INTERNAL_SERVER_ERROR, "internal",
                              "the handler gave no answer", NULL) < 0)
             return send_oom(req);
@@ -853,7 +814,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     mhd_answered = 0; /* an answer to this request, logged with it */
     if (req->track)
         conns_phase(req->track, CONN_HEADERS); /* the next request's clock */
-    reply_clear(&req->pool_rep);
+    http_reply_clear(&req->pool_rep);
     free(req->body);
     free(req->raw_uri);
     free(req);
@@ -988,7 +949,7 @@ static enum MHD_Result serve_api(struct http_request *req)
         return send_reply(req, &req->pool_rep);
     req->srv->handler(req->srv->ctx, req, &rep);
     if (rep.deferred) {
-        reply_clear(&rep);
+        http_reply_clear(&rep);
         return to_pool(req);
     }
     return send_reply(req, &rep);

@@ -11,9 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include <jansson.h>
-
-#include "net/blob.h"
+#include "net/http_reply.h"
 
 struct http_config {
     const char *bind;      /* IPv4 address to listen on, "127.0.0.1" */
@@ -34,24 +32,6 @@ struct http_config {
 struct http_request;  /* opaque, valid during the handler call only */
 struct http_server;
 
-/* What a handler answers. Set either body (malloc'd, http frees it) or blob
- * (http takes over the reference the handler puts there). */
-struct http_reply {
-    int status;
-    const char *content_type;  /* static string; default application/json */
-    char *body;
-    size_t len;
-    struct blob *blob;
-    const char *cache_control; /* static string; NULL: "no-cache" */
-    char location[256];        /* Location header when not empty */
-    char content_location[64]; /* Content-Location header when not empty */
-    const char *allow;         /* Allow header for 405 */
-    int cors;                  /* 1: Access-Control-Allow-Origin: * */
-    int negotiated;            /* 1: the form depends on Accept (Vary) */
-    unsigned retry_after;      /* Retry-After seconds when not 0 */
-    int deferred;              /* set by http_defer only */
-};
-
 typedef void (*http_handler)(void *ctx, const struct http_request *req, struct http_reply *rep);
 
 /* Accessors; strings are owned by the request. */
@@ -70,14 +50,6 @@ int http_accepts(const struct http_request *req, const char *type);
  * when the pool or this client's share of it is full). Returns 1 to stop,
  * 0 when already running on the pool. */
 int http_defer(const struct http_request *req, struct http_reply *rep);
-
-/* Fills rep with `json` dumped compactly (JSON_REAL_PRECISION(7)) and status.
- * Steals the reference to json. Returns 0 or -ENOMEM. */
-int http_reply_json(struct http_reply *rep, int status, json_t *json);
-
-/* Fills rep with {"error":{"code","message","field"}}; field may be NULL. */
-int http_reply_error(struct http_reply *rep, int status, const char *code, const char *message,
-                     const char *field);
 
 /* Starts listening. On success *out is the running server (stop with
  * http_stop). Returns 0 or a negative errno. */

@@ -1,0 +1,12 @@
+/* The harnesses' shared set-up: the seed inventory that the notation is
+ * read against. */
+#ifndef ZHEST_FUZZ_INVENTORY_H
+#define ZHEST_FUZZ_INVENTORY_H
+
+#include "notation/inv.h"
+
+/* Loads schema/seed/inventory.json (or $ZHEST_SCHEMA's) into *inv, or
+ * exits with a message naming the harness `who`. */
+void fuzz_inventory(const char *who, struct inventory *inv);
+
+#endif
