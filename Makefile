@@ -168,10 +168,13 @@ bench: deps deps-bench node-deps build/zhestd $(BENCH)
 
 # Load and crash tests, on loopback, bounded: wrk at 256 connections for
 # STRESS_SECONDS (60) on a motion, a sentence and a search, then
-# STRESS_CYCLES (40) kill -9 cycles over a write client. Figures printed;
-# fails on errors under load or a lost acknowledged write.
+# STRESS_CYCLES (40) kill -9 cycles over a write client, then the peak RSS
+# through RSS_SENTENCES (1000) distinct heavy sentences. Figures printed;
+# fails on errors under load, a lost acknowledged write or a peak above
+# RSS_BOUND_MIB (256).
 stress: deps-bench node-deps build/zhestd
 	node tests/stress/stress.mjs
+	node tests/stress/rss.mjs
 
 docker:
 	docker build -t zhest .
