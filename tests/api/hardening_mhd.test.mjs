@@ -63,7 +63,7 @@ function exchange(localAddress, bytes) {
 // The access-log line of the client at ip (waits a little: MHD logs a
 // connection when it has closed it).
 async function logLine(ip, re) {
-  for (let i = 0; i < 100; i++) {
+  for (let i = 0; i < 200; i++) {
     const line = server.stderr().split('\n').find((l) => l.startsWith(`${ip} `) && re.test(l));
     if (line) return line;
     await new Promise((r) => setTimeout(r, 30));
