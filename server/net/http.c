@@ -31,7 +31,7 @@
 #include "net/logline.h"
 #include "net/pool.h"
 
-#define JSON_TYPE "application/json; charset=utf-8"
+#define JSON_TYPE HTTP_REPLY_JSON_TYPE
 #define STATIC_ALLOW "GET, HEAD, OPTIONS"
 /* Revalidate every time: a 304 costs little and a deploy is seen at once
  * (modules of two versions never mix in one page). */
@@ -141,45 +141,6 @@ static const char oom_json[] =
 static void blob_release(void *cls)
 {
     blob_unref(cls);
-}
-
-/* ---- replies ---------------------------------------------------------- */
-
-/* Empties rep of any body or blob it held. */
-static void reply_clear(struct http_reply *rep)
-{
-    free(rep->body);
-    rep->body = NULL;
-    rep->len = 0;
-    blob_unref(rep->blob);
-    rep->blob = NULL;
-}
-
-int http_reply_json(struct http_reply *rep, int status, json_t *json)
-{
-    char *text = json ? json_dumps(json, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
-
-    json_decref(json);
-    if (!text)
-        return -ENOMEM;
-    reply_clear(rep);
-    rep->status = status;
-    rep->content_type = JSON_TYPE;
-    rep->body = text;
-    rep->len = strlen(text);
-    return 0;
-}
-
-int http_reply_error(struct http_reply *rep, int status, const char *code, const char *message,
-                     const char *field)
-{
-    json_t *err = json_pack("{s:s, s:s}", "code", code, "message", message ? message : code);
-
-    if (err && field && json_object_set_new(err, "field", json_string(field)) < 0) {
-        json_decref(err);
-        err = NULL;
-    }
-    return http_reply_json(rep, status, err ? json_pack("{s:o}", "error", err) : NULL);
 }
 
 /* ---- request accessors ------------------------------------------------ */
@@ -372,7 +333,7 @@ static int reply_blob(const struct http_request *req, struct http_reply *rep,
     if (rep->blob) {
         *out = rep->blob;
         rep->blob = NULL;
-        reply_clear(rep);
+        http_reply_clear(rep);
         return 0;
     }
     body = rep->body ? rep->body : strdup(""); /* a 204 */
@@ -484,7 +445,7 @@ static enum MHD_Result send_reply(struct http_request *req, struct http_reply *r
     int gz, not_modified;
 
     if (!reply_valid(rep)) {
-        reply_clear(rep);
+        http_reply_clear(rep);
         if (http_reply_error(rep, MHD_HTTP_INTERNAL_SERVER_ERROR, "internal",
                              "the handler gave no answer", NULL) < 0)
             return send_oom(req);
@@ -771,6 +732,18 @@ static enum MHD_Result serve_static(struct http_request *req)
 }
 
 /* ---- the request cycle ------------------------------------------------ */
+/* What MHD says when it answers a request by itself (a request line or
+ * headers beyond its buffer, an HTTP version it refuses), before any
+ * callback of ours has the request. */
+#define MHD_ANSWERED "Error processing request (HTTP response code is %u"
+
+/* The status of MHD's last such answer on this thread, for the access-log
+ * line of its connection (on_connection). MHD's callbacks give no
+ * connection to the log, but each connection is read, answered and closed
+ * by one thread; the slot is taken back when that connection closes. If
+ * another connection of the thread closes first with nothing logged, it
+ * takes the status instead: only lines of refused connections can swap. */
+static _Thread_local unsigned mhd_answered;
 
 /* Whether the raw target's path hides what decoding would turn into a
  * separator or a terminator (%2f, %00), which the decoded path can no
@@ -838,9 +811,10 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
         log_request(req, ci ? (int)ci->http_status : 0, 0,
                     t < sizeof why / sizeof *why && why[t] ? why[t] : "(ended)");
     }
+    mhd_answered = 0; /* an answer to this request, logged with it */
     if (req->track)
         conns_phase(req->track, CONN_HEADERS); /* the next request's clock */
-    reply_clear(&req->pool_rep);
+    http_reply_clear(&req->pool_rep);
     free(req->body);
     free(req->raw_uri);
     free(req);
@@ -866,9 +840,11 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
         if (fd && conns_add(s->conns, fd->connect_fd, ip, &t) == 0)
             *socket_context = t;
     } else if (code == MHD_CONNECTION_NOTIFY_CLOSED && *socket_context) {
-        conns_remove(s->conns, *socket_context);
+        conns_remove(s->conns, *socket_context, mhd_answered);
         *socket_context = NULL;
     }
+    if (code == MHD_CONNECTION_NOTIFY_CLOSED)
+        mhd_answered = 0;
 }
 
 /* Appends upload data to the body, or counts it as dropped once the body
@@ -973,7 +949,7 @@ static enum MHD_Result serve_api(struct http_request *req)
         return send_reply(req, &req->pool_rep);
     req->srv->handler(req->srv->ctx, req, &rep);
     if (rep.deferred) {
-        reply_clear(&rep);
+        http_reply_clear(&rep);
         return to_pool(req);
     }
     return send_reply(req, &rep);
@@ -1131,6 +1107,13 @@ static void on_mhd_log(void *cls, const char *fmt, va_list ap)
     char msg[512], more[64] = "";
     int i, oldest = 0;
 
+    if (strncmp(fmt, MHD_ANSWERED, sizeof MHD_ANSWERED - 1) == 0) {
+        va_list status;
+
+        va_copy(status, ap);
+        mhd_answered = va_arg(status, unsigned);
+        va_end(status);
+    }
     pthread_mutex_lock(&s->log_lock);
     for (i = 0; i < LOG_KINDS && s->log_kinds[i].fmt != fmt; i++)
         if (s->log_kinds[i].second < s->log_kinds[oldest].second)
