@@ -12,7 +12,7 @@ RUN make build/zhestd
 FROM debian:12
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends libmicrohttpd12 libjansson4 libsqlite3-0 zlib1g libssl3 libexpat1 \
-    libhunspell-1.7-0 hunspell-uk \
+    libhunspell-1.7-0 hunspell-uk libmeshoptimizer2d \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --home-dir /var/lib/zhest --create-home zhest
 COPY --from=build /src/build/zhestd /usr/local/bin/zhestd

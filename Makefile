@@ -6,7 +6,8 @@ CFLAGS  ?= -O2 -g
 VERSION  = 0.1.0
 CFLAGS  += -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -Iserver -DZHEST_VERSION=\"$(VERSION)\"
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lpthread -lm
+# libmeshoptimizer (the compressed GLB) has no pkg-config file.
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lmeshoptimizer -lpthread -lm
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 PORT    ?= 8080
@@ -16,7 +17,8 @@ DB      ?= var/zhest.db
 # Debian packages: what the daemon builds with, what the tests add, and the
 # optional load tools of the benchmarks.
 APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlite3-dev \
-            zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk libexpat1-dev
+            zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk libexpat1-dev \
+            libmeshoptimizer-dev
 APT_TEST  = libcmocka-dev chromium clang libclang-rt-14-dev wrk
 APT_BENCH = wrk nginx-light sqlite3
 
@@ -38,7 +40,7 @@ FUZZ_SMOKE_SECONDS ?= 4
 .PHONY: all deps deps-build deps-node deps-bench run test unit node-deps node-test bench clean docker \
         fuzz fuzz-smoke stress
 
-all: build/zhestd
+all: build/zhestd $(WEB_VENDOR)
 
 # Keep the sanitizer objects between runs: every test binary shares them.
 .SECONDARY: $(SAN_OBJS) $(FUZZ_OBJS)
@@ -72,8 +74,16 @@ deps-bench:
 node-deps: tests/node_modules/.package-lock.json
 
 tests/node_modules/.package-lock.json: tests/package.json tests/package-lock.json
+	@command -v npm >/dev/null || $(MAKE) --no-print-directory APT_TEST="nodejs npm" deps-node
 	cd tests && npm ci --no-audit --no-fund
 	@touch $@
+
+# The page's meshopt decoder (the compressed GLB), as the meshoptimizer npm
+# package ships it: copied, not bundled.
+WEB_VENDOR = web/vendor/meshopt_decoder.mjs
+$(WEB_VENDOR): tests/node_modules/.package-lock.json
+	@mkdir -p $(@D)
+	cp tests/node_modules/meshoptimizer/meshopt_decoder.mjs $@
 
 build/obj/%.o: server/%.c $(HDRS)
 	@mkdir -p $(@D)
@@ -133,7 +143,7 @@ build/bench_%: tests/bench/bench_%.c $(OBJS)
 var:
 	mkdir -p $@
 
-run: deps-build build/zhestd | var
+run: deps-build build/zhestd $(WEB_VENDOR) | var
 	./build/zhestd --bind $(BIND) --port $(PORT) --db $(DB)
 
 # Node tests first (API over a real daemon, the glTF validator, the browser),
@@ -142,7 +152,7 @@ test: deps node-deps build/zhestd node-test fuzz-smoke unit
 
 # API tests against a real daemon, the web modules against the shared test
 # vectors, and the page in headless Chromium.
-node-test: build/zhestd node-deps
+node-test: build/zhestd node-deps $(WEB_VENDOR)
 	node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
 
 # Every suite runs, even after one fails; the run fails if any did.
@@ -152,7 +162,7 @@ unit: $(UNIT)
 
 # Figures only, no assertions: C kernels and synthesis, HTTP with wrk (and
 # nginx for comparison), and the page in headless Chromium.
-bench: deps deps-bench node-deps build/zhestd $(BENCH)
+bench: deps deps-bench node-deps build/zhestd $(WEB_VENDOR) $(BENCH)
 	@for b in $(BENCH); do echo "== $$b"; ./$$b; done
 	@for b in tests/bench/*.mjs; do echo "== $$b"; node $$b; done
 	@echo "== tests/bench/synth_compare.sh"; tests/bench/synth_compare.sh
@@ -161,7 +171,7 @@ bench: deps deps-bench node-deps build/zhestd $(BENCH)
 # STRESS_SECONDS (60) on a motion, a sentence and a search, then
 # STRESS_CYCLES (40) kill -9 cycles over a write client. Figures printed;
 # fails on errors under load or a lost acknowledged write.
-stress: deps-bench node-deps build/zhestd
+stress: deps-bench node-deps build/zhestd $(WEB_VENDOR)
 	node tests/stress/stress.mjs
 
 docker:

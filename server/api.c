@@ -42,13 +42,15 @@
 #define KEPT_BYTES (16u << 20)  /* planned transitions and sign motions kept, per avatar */
 #define JSON_TYPE "application/json; charset=utf-8"
 
-/* An avatar with its two responses that never change while it does, and
- * the transitions planned and the sign motions read on it. */
+/* An avatar with its responses that never change while it does (the GLB
+ * plain and compressed), and the transitions planned and the sign motions
+ * read on it. */
 struct api_avatar {
     struct avatar avatar;
     struct collide_body collide;
     struct blob *json;
     struct blob *glb;
+    struct blob *glb_meshopt;
     struct cache *kept;
     struct seq_memo memo; /* the plans in kept */
 };
@@ -146,6 +148,14 @@ static int avatar_blobs(struct api_avatar *aa)
     if (rc < 0)
         return rc;
     rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, &aa->glb);
+    if (rc < 0) {
+        free(glb);
+        return rc;
+    }
+    rc = glb_write_meshopt(&aa->avatar, &glb, &len);
+    if (rc < 0)
+        return rc;
+    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, &aa->glb_meshopt);
     if (rc < 0)
         free(glb);
     return rc;
@@ -317,6 +327,8 @@ void api_free(struct api *a)
             blob_unref(a->avatars[i].json);
         if (a->avatars[i].glb)
             blob_unref(a->avatars[i].glb);
+        if (a->avatars[i].glb_meshopt)
+            blob_unref(a->avatars[i].glb_meshopt);
         cache_free(a->avatars[i].kept);
     }
     /* The calling thread's connection; the workers' closed as they ended. */
@@ -391,9 +403,12 @@ static void get_avatars(struct route_args *r)
     http_reply_json(r->rep, 200, json_pack("{s:o*}", "avatars", list));
 }
 
+/* model.glb is compressed unless ?compress=none asks for the plain floats
+ * (for tools without a meshopt decoder). */
 static void get_avatar(struct route_args *r)
 {
     const struct api_avatar *aa = find_avatar(r->api, r->seg[1]);
+    const char *compress = http_query(r->req, "compress");
 
     if (!aa) {
         http_reply_error(r->rep, 404, "unknown_avatar", "no avatar has this id", "id");
@@ -401,8 +416,13 @@ static void get_avatar(struct route_args *r)
     }
     if (r->nseg == 2)
         reply_blob(r->rep, aa->json, JSON_TYPE);
-    else
+    else if (!compress || strcmp(compress, "meshopt") == 0)
+        reply_blob(r->rep, aa->glb_meshopt, "model/gltf-binary");
+    else if (strcmp(compress, "none") == 0)
         reply_blob(r->rep, aa->glb, "model/gltf-binary");
+    else
+        http_reply_error(r->rep, 400, "invalid", "compress is meshopt (the default) or none",
+                         "compress");
 }
 
 static void get_inventory(struct route_args *r)

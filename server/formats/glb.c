@@ -7,6 +7,7 @@
 
 #include <jansson.h>
 
+#include "formats/meshopt.h"
 #include "formats/vrm.h"
 
 /* Vertex data is copied into the BIN chunk as it lies in memory, and glTF
@@ -28,18 +29,54 @@
 
 #define WEIGHT_SUM_TOLERANCE 1e-3f
 
-enum component { CT_UBYTE = 5121, CT_UINT = 5125, CT_FLOAT = 5126 };
+enum component {
+    CT_BYTE = 5120,
+    CT_UBYTE = 5121,
+    CT_USHORT = 5123,
+    CT_UINT = 5125,
+    CT_FLOAT = 5126
+};
 enum view_target { TARGET_NONE = 0, TARGET_ARRAY = 34962, TARGET_ELEMENTS = 34963 };
 enum { MODE_TRIANGLES = 4 };
 
+/* Mantissa bits of the exponential filter: positions to about 0.1 mm (2 m
+ * tall avatars, one exponent per vertex), morph offsets (a few mm) far
+ * finer; octahedral normals to about a degree. */
+#define POSITION_BITS 15
+#define MORPH_BITS 10
+#define NORMAL_BITS 8
+
 /* The BIN chunk being filled and the bufferViews and accessors that
- * describe it, one view per accessor. */
+ * describe it, one view per accessor. When `meshopt` is set, vertex and
+ * index data go into the BIN chunk compressed, and their views describe
+ * the decoded bytes in the fallback buffer (buffer 1, `fallback` bytes long,
+ * never sent), as EXT_meshopt_compression lays it out. */
 struct builder {
     json_t *views;
     json_t *accessors;
     uint8_t *bin;
     size_t len;
     size_t cap;
+    int meshopt;
+    size_t fallback;
+    uint32_t nverts;
+    uint32_t *enc;   /* scratch of the compressed form: 3 words a vertex, */
+    float *dec;      /* 3 floats a vertex, */
+    uint8_t *joints; /* 4 bytes a vertex */
+};
+
+/* The elements of one accessor as its view stores them: `stride` bytes
+ * apart (the element size in the plain form), decoded through `filter`.
+ * Indices are uint32 in memory whatever the stride they are sent in. */
+struct elems {
+    const void *data;
+    size_t count;
+    int ctype;
+    int ncomp;
+    int normalized;
+    size_t stride;
+    int target;
+    enum mopt_filter filter;
 };
 
 static size_t pad4(size_t n)
@@ -233,7 +270,7 @@ static int bin_append(struct builder *b, const void *data, size_t n, size_t *off
 
 static size_t component_size(int ctype)
 {
-    return ctype == CT_UBYTE ? 1 : 4;
+    return ctype == CT_UBYTE || ctype == CT_BYTE ? 1 : ctype == CT_USHORT ? 2 : 4;
 }
 
 static const char *type_name(int ncomp)
@@ -252,34 +289,95 @@ static const char *type_name(int ncomp)
     }
 }
 
-/* Appends `count` elements of `ncomp` components of type `ctype` to the BIN
- * data, with a bufferView of their own (bound to `target` unless it is
- * TARGET_NONE) and an accessor, whose index is *index. Tightly packed views
- * of one accessor each need no byteStride. Returns 0 or -ENOMEM. */
-static int add_accessor(struct builder *b, const void *data, size_t count, int ctype, int ncomp,
-                        int target, int *index)
+/* The bufferView of e's bytes, plain: appended to the BIN data as they
+ * are. Returns 0 or -ENOMEM. */
+static int add_plain_view(struct builder *b, const struct elems *e, json_t **view)
 {
-    size_t bytes = count * (size_t)ncomp * component_size(ctype);
-    size_t view = json_array_size(b->views);
-    json_t *v;
+    size_t bytes = e->count * e->stride;
     size_t offset;
+    int err = bin_append(b, e->data, bytes, &offset);
+
+    if (err)
+        return err;
+    return attach(b->views, NULL,
+                  json_pack("{s:i, s:I, s:I}", "buffer", 0, "byteOffset", (json_int_t)offset,
+                            "byteLength", (json_int_t)bytes),
+                  view);
+}
+
+/* The bufferView of e's bytes, compressed: the codec's output appended to
+ * the BIN data, the view itself in the fallback buffer. Vertex data say
+ * their stride (elements may be padded to 4 bytes). Returns 0, -EINVAL or
+ * -ENOMEM. */
+static int add_meshopt_view(struct builder *b, const struct elems *e, json_t **view)
+{
+    size_t bytes = e->count * e->stride, offset, n;
+    int indices = e->target == TARGET_ELEMENTS;
+    const char *filter = mopt_filter_name(e->filter);
+    uint8_t *packed = NULL;
+    json_t *ext;
     int err;
 
-    err = bin_append(b, data, bytes, &offset);
+    err = indices ? mopt_triangles(e->data, e->count, b->nverts, &packed, &n)
+                  : mopt_attributes(e->data, e->count, e->stride, &packed, &n);
+    if (!err)
+        err = bin_append(b, packed, n, &offset);
+    free(packed);
     if (err)
         return err;
     if (attach(b->views, NULL,
-               json_pack("{s:i, s:I, s:I}", "buffer", 0, "byteOffset", (json_int_t)offset,
+               json_pack("{s:i, s:I, s:I}", "buffer", 1, "byteOffset", (json_int_t)b->fallback,
                          "byteLength", (json_int_t)bytes),
-               &v))
+               view) ||
+        (e->target == TARGET_ARRAY &&
+         attach(*view, "byteStride", json_integer((json_int_t)e->stride), NULL)) ||
+        attach(*view, "extensions", json_object(), &ext) ||
+        attach(ext, "EXT_meshopt_compression",
+               json_pack("{s:i, s:I, s:I, s:I, s:I, s:s}", "buffer", 0, "byteOffset",
+                         (json_int_t)offset, "byteLength", (json_int_t)n, "byteStride",
+                         (json_int_t)e->stride, "count", (json_int_t)e->count, "mode",
+                         indices ? "TRIANGLES" : "ATTRIBUTES"),
+               &ext) ||
+        (filter && attach(ext, "filter", json_string(filter), NULL)))
         return -ENOMEM;
-    if (target != TARGET_NONE && attach(v, "target", json_integer(target), NULL))
+    b->fallback += pad4(bytes);
+    return 0;
+}
+
+/* Appends e to the BIN data, with a bufferView of its own (bound to its
+ * target unless that is TARGET_NONE) and an accessor, whose index is
+ * *index. Views of one accessor each need no byteStride unless their
+ * elements are padded. Matrices stay plain in either form. Returns 0,
+ * -EINVAL or -ENOMEM. */
+static int add_elems(struct builder *b, const struct elems *e, int *index)
+{
+    size_t view = json_array_size(b->views);
+    json_t *v, *acc;
+    int err = b->meshopt && e->target != TARGET_NONE ? add_meshopt_view(b, e, &v)
+                                                      : add_plain_view(b, e, &v);
+
+    if (err)
+        return err;
+    if (e->target != TARGET_NONE && attach(v, "target", json_integer(e->target), NULL))
         return -ENOMEM;
     *index = (int)json_array_size(b->accessors);
-    return attach(b->accessors, NULL,
-                  json_pack("{s:I, s:i, s:I, s:s}", "bufferView", (json_int_t)view, "componentType",
-                            ctype, "count", (json_int_t)count, "type", type_name(ncomp)),
-                  NULL);
+    if (attach(b->accessors, NULL,
+               json_pack("{s:I, s:i, s:I, s:s}", "bufferView", (json_int_t)view, "componentType",
+                         e->ctype, "count", (json_int_t)e->count, "type", type_name(e->ncomp)),
+               &acc))
+        return -ENOMEM;
+    return e->normalized ? attach(acc, "normalized", json_true(), NULL) : 0;
+}
+
+/* add_elems for tightly packed, unfiltered elements of `ncomp` components
+ * of type `ctype`. Returns 0, -EINVAL or -ENOMEM. */
+static int add_accessor(struct builder *b, const void *data, size_t count, int ctype, int ncomp,
+                        int target, int *index)
+{
+    struct elems e = {data, count, ctype, ncomp, 0, (size_t)ncomp * component_size(ctype), target,
+                      MOPT_FILTER_NONE};
+
+    return add_elems(b, &e, index);
 }
 
 /* Sets the accessor's min and max to the per-component bounds of `count`
@@ -313,17 +411,41 @@ static int add_floats(struct builder *b, const float *data, size_t count, int nc
     return err;
 }
 
-/* A float vertex attribute named `name` in the attributes object `attrs`
- * (of a primitive or a morph target). Returns 0 or -ENOMEM. */
-static int add_attribute(struct builder *b, json_t *attrs, const char *name, const float *data,
-                         uint32_t nverts, int ncomp, int bounds)
+/* e as the vertex attribute `name` of `attrs` (of a primitive or a morph
+ * target). Returns 0, -EINVAL or -ENOMEM. */
+static int add_named(struct builder *b, json_t *attrs, const char *name, const struct elems *e)
 {
     int index;
-    int err = add_floats(b, data, nverts, ncomp, TARGET_ARRAY, bounds, &index);
+    int err = add_elems(b, e, &index);
 
     if (err)
         return err;
     return attach(attrs, name, json_integer(index), NULL);
+}
+
+/* A float vertex attribute of `ncomp` (at most 3) components, with min/max
+ * when `bounds` is set. The compressed form sends it through the
+ * exponential filter with `bits` of mantissa, and its bounds are those of
+ * the values as decoded. Returns 0, -EINVAL or -ENOMEM. */
+static int add_attribute(struct builder *b, json_t *attrs, const char *name, const float *data,
+                         int ncomp, int bounds, int bits)
+{
+    struct elems e = {data,         b->nverts,    CT_FLOAT, ncomp, 0, (size_t)ncomp * sizeof(float),
+                      TARGET_ARRAY, MOPT_FILTER_NONE};
+    const float *exact = data;
+    int err;
+
+    if (b->meshopt) {
+        mopt_exp(data, b->nverts, ncomp, bits, b->enc, b->dec);
+        e.data = b->enc;
+        e.filter = MOPT_FILTER_EXPONENTIAL;
+        exact = b->dec;
+    }
+    err = add_named(b, attrs, name, &e);
+    if (!err && bounds)
+        err = put_bounds(json_array_get(b->accessors, json_array_size(b->accessors) - 1), exact,
+                         b->nverts, ncomp);
+    return err;
 }
 
 /* JOINTS_0 as the avatar has it, except that slots without weight name
@@ -346,29 +468,83 @@ static int add_joints(struct builder *b, const struct mesh *m, json_t *attrs)
     return err;
 }
 
-static int add_vertex_attributes(struct builder *b, const struct mesh *m, json_t *attrs)
+/* The plain form's attributes after POSITION: floats as the avatar has
+ * them. */
+static int add_float_attributes(struct builder *b, const struct mesh *m, json_t *attrs)
 {
     const struct {
         const char *name;
         const float *data;
         int ncomp;
-        int bounds;
     } table[] = {
-        {"POSITION", m->pos, 3, 1},
-        {"NORMAL", m->nrm, 3, 0},
-        {"TEXCOORD_0", m->uv, 2, 0},
-        {"COLOR_0", m->color, 3, 0},
-        {"WEIGHTS_0", m->weights, MESH_INFLUENCES, 0},
+        {"NORMAL", m->nrm, 3},
+        {"TEXCOORD_0", m->uv, 2},
+        {"COLOR_0", m->color, 3},
+        {"WEIGHTS_0", m->weights, MESH_INFLUENCES},
     };
 
     for (size_t i = 0; i < sizeof(table) / sizeof(table[0]); i++) {
-        int err = add_attribute(b, attrs, table[i].name, table[i].data, m->nverts, table[i].ncomp,
-                                table[i].bounds);
+        int index;
+        int err = add_floats(b, table[i].data, m->nverts, table[i].ncomp, TARGET_ARRAY, 0, &index);
 
+        if (!err)
+            err = attach(attrs, table[i].name, json_integer(index), NULL);
         if (err)
             return err;
     }
     return add_joints(b, m, attrs);
+}
+
+static int all_unit(const float *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!(v[i] >= 0 && v[i] <= 1))
+            return 0;
+    return 1;
+}
+
+/* The compressed form's attributes after POSITION, as normalised integers
+ * (each vertex padded to 4 bytes): octahedral normals, 16-bit texture
+ * coordinates (filtered floats when they leave [0, 1]), 8-bit colours,
+ * 16-bit weights that sum to exactly 1 and their joints. */
+static int add_quantized_attributes(struct builder *b, const struct mesh *m, json_t *attrs)
+{
+    size_t nv = m->nverts;
+    struct elems normal = {b->enc, nv, CT_BYTE, 3, 1, 4, TARGET_ARRAY, MOPT_FILTER_OCTAHEDRAL};
+    struct elems uv = {b->enc, nv, CT_USHORT, 2, 1, 4, TARGET_ARRAY, MOPT_FILTER_NONE};
+    struct elems color = {b->enc, nv, CT_UBYTE, 3, 1, 4, TARGET_ARRAY, MOPT_FILTER_NONE};
+    struct elems weights = {b->enc, nv, CT_USHORT, 4, 1, 8, TARGET_ARRAY, MOPT_FILTER_NONE};
+    struct elems joints = {b->joints, nv, CT_UBYTE, 4, 0, 4, TARGET_ARRAY, MOPT_FILTER_NONE};
+    int err;
+
+    mopt_oct8(m->nrm, nv, NORMAL_BITS, (int8_t *)b->enc);
+    err = add_named(b, attrs, "NORMAL", &normal);
+    if (err)
+        return err;
+    if (all_unit(m->uv, 2 * nv)) {
+        mopt_unorm16(m->uv, 2 * nv, (uint16_t *)b->enc);
+        err = add_named(b, attrs, "TEXCOORD_0", &uv);
+    } else {
+        err = add_attribute(b, attrs, "TEXCOORD_0", m->uv, 2, 0, POSITION_BITS);
+    }
+    if (err)
+        return err;
+    mopt_rgb8(m->color, nv, (uint8_t *)b->enc);
+    err = add_named(b, attrs, "COLOR_0", &color);
+    if (err)
+        return err;
+    mopt_weights16(m->weights, m->joints, nv, (uint16_t *)b->enc, b->joints);
+    err = add_named(b, attrs, "WEIGHTS_0", &weights);
+    return err ? err : add_named(b, attrs, "JOINTS_0", &joints);
+}
+
+static int add_vertex_attributes(struct builder *b, const struct mesh *m, json_t *attrs)
+{
+    int err = add_attribute(b, attrs, "POSITION", m->pos, 3, 1, POSITION_BITS);
+
+    if (err)
+        return err;
+    return b->meshopt ? add_quantized_attributes(b, m, attrs) : add_float_attributes(b, m, attrs);
 }
 
 /* One POSITION target per morph, default weights 0, and the names in
@@ -392,7 +568,7 @@ static int add_morphs(struct builder *b, const struct mesh *m, json_t *mesh, jso
             attach(weights, NULL, json_real(0), NULL) ||
             attach(names, NULL, json_stringn(name, strnlen(name, MESH_MORPH_NAME_MAX)), NULL))
             return -ENOMEM;
-        err = add_attribute(b, target, "POSITION", m->morph_pos + i * stride, m->nverts, 3, 1);
+        err = add_attribute(b, target, "POSITION", m->morph_pos + i * stride, 3, 1, MORPH_BITS);
         if (err)
             return err;
     }
@@ -413,6 +589,11 @@ static int add_mesh(const struct avatar *a, struct builder *b, json_t *root)
 {
     const struct mesh *m = &a->mesh;
     json_t *meshes, *mesh, *prim;
+    /* 16-bit indices suffice for most meshes; the decoder widens nothing. */
+    int narrow = b->meshopt && m->nverts <= UINT16_MAX + 1u;
+    struct elems index_elems = {m->idx,          3 * (size_t)m->ntris, narrow ? CT_USHORT : CT_UINT,
+                                1,               0,
+                                narrow ? 2u : 4u, TARGET_ELEMENTS,     MOPT_FILTER_NONE};
     int indices, err;
 
     if (attach(root, "meshes", json_array(), &meshes) ||
@@ -425,7 +606,7 @@ static int add_mesh(const struct avatar *a, struct builder *b, json_t *root)
     err = add_vertex_attributes(b, m, json_object_get(prim, "attributes"));
     if (err)
         return err;
-    err = add_accessor(b, m->idx, 3 * (size_t)m->ntris, CT_UINT, 1, TARGET_ELEMENTS, &indices);
+    err = add_elems(b, &index_elems, &indices);
     if (err)
         return err;
     if (attach(prim, "indices", json_integer(indices), NULL))
@@ -551,12 +732,33 @@ static int add_vrm(const struct avatar *a, json_t *root)
     return 0;
 }
 
+/* The compressed form needs both extensions to be read at all, and its
+ * views' fallback buffer, which holds nothing and is never sent. Returns 0
+ * or -ENOMEM. */
+static int add_meshopt_use(const struct builder *b, json_t *root, json_t *buffers)
+{
+    json_t *used = json_object_get(root, "extensionsUsed");
+
+    if (!used && attach(root, "extensionsUsed", json_array(), &used))
+        return -ENOMEM;
+    if (json_array_append_new(used, json_string("EXT_meshopt_compression")) ||
+        json_array_append_new(used, json_string("KHR_mesh_quantization")) ||
+        attach(root, "extensionsRequired",
+               json_pack("[s, s]", "EXT_meshopt_compression", "KHR_mesh_quantization"), NULL) ||
+        attach(buffers, NULL,
+               json_pack("{s:I, s:{s:{s:b}}}", "byteLength", (json_int_t)b->fallback, "extensions",
+                         "EXT_meshopt_compression", "fallback", 1),
+               NULL))
+        return -ENOMEM;
+    return 0;
+}
+
 /* The glTF document of a checked avatar, filling b with its binary data. On
  * success *out is a new reference owned by the caller. Returns 0 or a
  * negative errno. */
 static int build_json(const struct avatar *a, struct builder *b, json_t **out)
 {
-    json_t *root = json_object();
+    json_t *root = json_object(), *buffers = NULL;
     int err = root ? 0 : -ENOMEM;
 
     if (!err)
@@ -572,8 +774,10 @@ static int build_json(const struct avatar *a, struct builder *b, json_t **out)
     if (!err && (attach(root, "accessors", json_incref(b->accessors), NULL) ||
                  attach(root, "bufferViews", json_incref(b->views), NULL) ||
                  attach(root, "buffers", json_pack("[{s:I}]", "byteLength", (json_int_t)b->len),
-                        NULL)))
+                        &buffers)))
         err = -ENOMEM;
+    if (!err && b->meshopt)
+        err = add_meshopt_use(b, root, buffers);
     if (err) {
         json_decref(root);
         return err;
@@ -623,9 +827,10 @@ int glb_pack(const char *json, const uint8_t *bin, size_t binlen, uint8_t **out,
     return 0;
 }
 
-int glb_write(const struct avatar *a, uint8_t **out, size_t *len)
+/* glb_write and glb_write_meshopt. */
+static int write_form(const struct avatar *a, int meshopt, uint8_t **out, size_t *len)
 {
-    struct builder b = {0};
+    struct builder b = {.meshopt = meshopt};
     json_t *root = NULL;
     char *json = NULL;
     int err;
@@ -635,9 +840,16 @@ int glb_write(const struct avatar *a, uint8_t **out, size_t *len)
     err = check_avatar(a);
     if (err)
         return err;
+    b.nverts = a->mesh.nverts;
     b.views = json_array();
     b.accessors = json_array();
     err = b.views && b.accessors ? 0 : -ENOMEM;
+    if (!err && meshopt) {
+        b.enc = malloc(3 * sizeof(uint32_t) * b.nverts);
+        b.dec = malloc(3 * sizeof(float) * b.nverts);
+        b.joints = malloc(MESH_INFLUENCES * (size_t)b.nverts);
+        err = b.enc && b.dec && b.joints ? 0 : -ENOMEM;
+    }
     if (err)
         goto cleanup;
     err = build_json(a, &b, &root);
@@ -651,5 +863,18 @@ cleanup:
     json_decref(b.views);
     json_decref(b.accessors);
     free(b.bin);
+    free(b.enc);
+    free(b.dec);
+    free(b.joints);
     return err;
+}
+
+int glb_write(const struct avatar *a, uint8_t **out, size_t *len)
+{
+    return write_form(a, 0, out, len);
+}
+
+int glb_write_meshopt(const struct avatar *a, uint8_t **out, size_t *len)
+{
+    return write_form(a, 1, out, len);
 }

@@ -35,6 +35,18 @@
  * as joint 0. */
 int glb_write(const struct avatar *a, uint8_t **out, size_t *len);
 
+/* glb_write's avatar in its compressed form, for the wire: the same
+ * document, except that vertex and index data are quantised and
+ * compressed (EXT_meshopt_compression and KHR_mesh_quantization, both
+ * required): POSITION and morph offsets as floats through the exponential
+ * filter (about 0.1 mm), NORMAL as octahedral bytes, TEXCOORD_0, COLOR_0
+ * and WEIGHTS_0 as normalised integers (WEIGHTS_0 16-bit, each group
+ * summing to exactly 1), 16-bit indices when the mesh has at most 65,536
+ * vertices; vertex order and triangle order are kept. Inverse bind
+ * matrices stay plain floats. Same returns and ownership as glb_write,
+ * and -EINVAL also when the codec refuses the data. */
+int glb_write_meshopt(const struct avatar *a, uint8_t **out, size_t *len);
+
 /* The GLB container of a glTF document: header, the JSON text padded with
  * spaces, the binary chunk (binlen bytes) padded with zeros. On success
  * *out is malloc'd, owned by the caller. Returns 0, -EINVAL beyond 4 GiB,

@@ -60,7 +60,7 @@
  * inline (the embed page's and the player's shadow root); the dictionary and
  * the editor are never framed, the embed page is made to be. */
 #define CSP_PAGE \
-    "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; " \
+    "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self' 'unsafe-inline'; " \
     "img-src 'self' data: blob:; connect-src 'self'; object-src 'none'; base-uri 'none'; " \
     "form-action 'self'"
 #define EMBED_PAGE "/embed.html"

@@ -139,7 +139,8 @@ describe('pages and writes', () => {
     for (const p of ['/', '/index.html', '/editor.html']) {
       const r = await get(`${server.url}${p}`);
       assert.equal(r.status, 200, p);
-      assert.match(csp(r), /script-src 'self'(;|$)/, p);
+      // WebAssembly (the page's meshopt decoder) may compile; no JavaScript eval.
+      assert.match(csp(r), /script-src 'self' 'wasm-unsafe-eval'(;|$)/, p);
       assert.doesNotMatch(csp(r), /script-src[^;]*unsafe-inline/, p);
       assert.match(csp(r), /frame-ancestors 'none'/, p);
       assert.equal(r.headers['x-frame-options'], 'DENY', p);

@@ -1,6 +1,7 @@
 // The exports in the field's own clients, in headless Chromium: three.js's
-// GLTFLoader with @pixiv/three-vrm's VRMLoaderPlugin on the avatar's GLB
-// (a VRM 1.0 humanoid of 55 bones), three.js's AnimationMixer on
+// GLTFLoader (with three's own copy of the meshopt decoder, for the
+// compressed GLB) with @pixiv/three-vrm's VRMLoaderPlugin on the avatar's
+// GLB (a VRM 1.0 humanoid of 55 bones), three.js's AnimationMixer on
 // animation.glb, and @pixiv/three-vrm-animation on animation.vrma applied
 // to that VRM. Bone positions are compared with the page's own forward
 // kinematics (web/js/skeleton.js) of the same angles. three and three-vrm
@@ -56,9 +57,10 @@ test('three-vrm loads the avatar as a VRM 1.0 humanoid of 55 bones in the pose o
   const r = await page.evaluate(async (frame) => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
     const { VRMLoaderPlugin } = await import('@pixiv/three-vrm');
     const sk = await import('/js/skeleton.js');
-    const loader = new GLTFLoader();
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
     loader.register((parser) => new VRMLoaderPlugin(parser));
     const gltf = await loader.loadAsync('/api/v1/avatars/default/model.glb');
     const vrm = gltf.userData.vrm;
@@ -198,14 +200,59 @@ for (const [what, glb, json] of [
   });
 }
 
+test('GLTFLoader with its MeshoptDecoder reads the compressed GLB as the plain one, within 0.5 mm', async () => {
+  const r = await page.evaluate(async () => {
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+    const url = '/api/v1/avatars/default/model.glb';
+    const [packed, plain] = await Promise.all([loader.loadAsync(url), loader.loadAsync(`${url}?compress=none`)]);
+    const geometry = (g) => g.scene.getObjectByProperty('type', 'SkinnedMesh').geometry;
+    const a = geometry(plain);
+    const b = geometry(packed);
+    // Largest distance between the vertices of two (possibly interleaved) attributes.
+    const worst = (x, y) => {
+      let w = 0;
+      for (let i = 0; i < x.count; i++) {
+        w = Math.max(w, Math.hypot(x.getX(i) - y.getX(i), x.getY(i) - y.getY(i), x.getZ(i) - y.getZ(i)));
+      }
+      return w;
+    };
+    let normal = 1;
+    for (let i = 0; i < a.attributes.normal.count; i++) {
+      const [p, q] = [a, b].map((g) => [g.attributes.normal.getX(i), g.attributes.normal.getY(i), g.attributes.normal.getZ(i)]);
+      normal = Math.min(normal, (p[0] * q[0] + p[1] * q[1] + p[2] * q[2]) / Math.hypot(...p) / Math.hypot(...q));
+    }
+    return {
+      counts: [a, b].map((g) => g.attributes.position.count),
+      targets: [a, b].map((g) => g.morphAttributes.position.length),
+      index: [a, b].map((g) => g.index.count),
+      position: worst(a.attributes.position, b.attributes.position),
+      morph: Math.max(...a.morphAttributes.position.map((m, t) => worst(m, b.morphAttributes.position[t]))),
+      normalDegrees: (Math.acos(Math.min(1, normal)) * 180) / Math.PI,
+    };
+  });
+  console.log(`three.js, compressed vs plain: position ${(r.position * 1000).toFixed(3)} mm, ` +
+              `morph ${(r.morph * 1000).toFixed(3)} mm, normal ${r.normalDegrees.toFixed(2)} deg`);
+  assert.equal(r.counts[0], r.counts[1]);
+  assert.ok(r.counts[0] > 10000);
+  assert.equal(r.targets[0], r.targets[1]);
+  assert.ok(r.targets[0] >= 20);
+  assert.equal(r.index[0], r.index[1]);
+  assert.ok(r.position < 0.5e-3 && r.morph < 0.5e-3, `${r.position} m, ${r.morph} m`);
+  assert.ok(r.normalDegrees < 2, `${r.normalDegrees} degrees`);
+  assert.deepEqual(problems, []);
+});
+
 test('three-vrm-animation plays animation.vrma on the VRM in the pose and face of the Motion JSON', async () => {
   const r = await page.evaluate(async () => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
     const { VRMLoaderPlugin } = await import('@pixiv/three-vrm');
     const { VRMAnimationLoaderPlugin, createVRMAnimationClip } = await import('@pixiv/three-vrm-animation');
     const sk = await import('/js/skeleton.js');
-    const loader = new GLTFLoader();
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
     loader.register((parser) => new VRMLoaderPlugin(parser));
     loader.register((parser) => new VRMAnimationLoaderPlugin(parser));
     const [model, vrma, motion, avatar] = await Promise.all([

@@ -28,7 +28,8 @@ async function getJson(url, { method = 'GET', body } = {}) {
 // The measuring context of the server's default avatar.
 export async function avatarContext(base) {
   const avatar = (await getJson(`${base}/avatars/default`)).body;
-  const glb = (await request(`${base}/avatars/default/model.glb`)).body;
+  // The plain floats: this reader is independent of the page's and has no meshopt decoder.
+  const glb = (await request(`${base}/avatars/default/model.glb?compress=none`)).body;
   const inventory = (await getJson(`${base}/inventory`)).body;
   return { ctx: makeContext(avatar.skeleton.bones, parseGlb(glb), inventory), inventory };
 }

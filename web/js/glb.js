@@ -3,8 +3,16 @@
  * tightly packed typed array, honouring byteOffset, byteStride, componentType
  * and normalized, so the page does not depend on how the writer lays out its
  * buffer. Only the GLB's own binary chunk is read: the page fetches nothing
- * else at runtime.
+ * else at runtime. Views compressed with EXT_meshopt_compression (the
+ * server's default form, with KHR_mesh_quantization's integer attributes)
+ * are decoded once by the meshoptimizer package's decoder, which the build
+ * copies into web/vendor/.
  */
+import { MeshoptDecoder } from '../vendor/meshopt_decoder.mjs';
+
+const MESHOPT = 'EXT_meshopt_compression';
+/** The extensions this reader understands when a file requires them. */
+const UNDERSTOOD = new Set([MESHOPT, 'KHR_mesh_quantization']);
 
 const MAGIC = 0x46546c67; // "glTF"
 const CHUNK_JSON = 0x4e4f534a;
@@ -45,6 +53,42 @@ export function parseGlb(buffer) {
 }
 
 /**
+ * parseGlb, then each EXT_meshopt_compression view decoded into a buffer of
+ * its own (gltf.views[i], a DataView of the view's bytes).
+ * @param {ArrayBuffer} buffer
+ * @returns {Promise<{json: object, bin: DataView, views: (DataView|undefined)[]}>}
+ */
+export async function loadGlb(buffer) {
+  const gltf = parseGlb(buffer);
+  const unknown = (gltf.json.extensionsRequired || []).filter((e) => !UNDERSTOOD.has(e));
+  if (unknown.length) throw new Error(`GLB requires ${unknown.join(', ')}`);
+  const views = [];
+  const packed = (gltf.json.bufferViews || []).map((bv) => bv.extensions?.[MESHOPT]);
+  if (packed.some(Boolean)) await MeshoptDecoder.ready;
+  packed.forEach((ext, i) => {
+    if (!ext) return;
+    if (!gltf.bin || ext.buffer !== 0) throw new Error(`bufferView ${i}: compressed data outside the GLB binary chunk`);
+    const source = new Uint8Array(gltf.bin.buffer, gltf.bin.byteOffset + (ext.byteOffset || 0), ext.byteLength);
+    const target = new Uint8Array(ext.count * ext.byteStride);
+    MeshoptDecoder.decodeGltfBuffer(target, ext.count, ext.byteStride, source, ext.mode, ext.filter);
+    views[i] = new DataView(target.buffer);
+  });
+  return { ...gltf, views };
+}
+
+/** The bytes of bufferView `i`: decoded, or a window on the binary chunk. */
+function viewData(gltf, i, accessor) {
+  const bv = gltf.json.bufferViews[i];
+  if (gltf.views?.[i]) return gltf.views[i];
+  if (bv.buffer !== 0 || !gltf.bin) throw new Error(`accessor ${accessor}: data outside the GLB binary chunk`);
+  if ((bv.byteOffset || 0) + bv.byteLength > gltf.bin.byteLength) throw new Error(`accessor ${accessor}: runs past its buffer view`);
+  return new DataView(gltf.bin.buffer, gltf.bin.byteOffset + (bv.byteOffset || 0), bv.byteLength);
+}
+
+/** Whether typed arrays read the file's little-endian numbers as they lie. */
+const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
+
+/**
  * Accessor `index` as a packed typed array of count × width elements: its
  * own component type, or Float32Array when it is normalized.
  */
@@ -57,13 +101,16 @@ export function readAccessor(gltf, index) {
   const out = new (acc.normalized ? Float32Array : comp.Array)(acc.count * width);
   if (acc.bufferView === undefined) return out; // all zeros, as glTF specifies
   const bv = gltf.json.bufferViews[acc.bufferView];
-  if (bv.buffer !== 0 || !gltf.bin) throw new Error(`accessor ${index}: data outside the GLB binary chunk`);
+  const data = viewData(gltf, acc.bufferView, index);
   const stride = bv.byteStride || comp.size * width;
-  const start = (bv.byteOffset || 0) + (acc.byteOffset || 0);
+  const start = acc.byteOffset || 0;
   const end = start + stride * (acc.count - 1) + comp.size * width;
-  if (acc.count > 0 && (end > (bv.byteOffset || 0) + bv.byteLength || end > gltf.bin.byteLength))
-    throw new Error(`accessor ${index}: runs past its buffer view`);
-  const get = gltf.bin[comp.get].bind(gltf.bin);
+  if (acc.count > 0 && end > data.byteLength) throw new Error(`accessor ${index}: runs past its buffer view`);
+  const at = data.byteOffset + start;
+  if (LITTLE_ENDIAN && !acc.normalized && stride === comp.size * width && at % comp.size === 0) {
+    return new comp.Array(data.buffer, at, acc.count * width).slice();
+  }
+  const get = data[comp.get].bind(data);
   for (let e = 0; e < acc.count; e++) {
     for (let k = 0; k < width; k++) {
       const v = get(start + e * stride + k * comp.size, true);

@@ -38,7 +38,7 @@ function rgb(gltf, index, count) {
 }
 
 /**
- * @param {{json: object, bin: DataView}} gltf from parseGlb
+ * @param {{json: object, bin: DataView}} gltf from parseGlb or loadGlb
  * @param {ReturnType<import('./skeleton.js').createSkeleton>} skeleton
  * @returns the mesh in the bind pose: positions, normals, uvs, colors
  *   (Float32Array), indices (Uint32Array), joints (skeleton bone indices,

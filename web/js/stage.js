@@ -10,7 +10,7 @@
  */
 import { OrbitCamera, attachOrbitControls } from './camera.js';
 import { handTrack } from './follow.js';
-import { parseGlb } from './glb.js';
+import { loadGlb } from './glb.js';
 import { readSkinnedMesh } from './model.js';
 import { bindMotion } from './motion.js';
 import { Player } from './player.js';
@@ -83,7 +83,7 @@ export class Stage {
   async loadAvatar(api, id) {
     const info = await api.getAvatar(id || (await api.listAvatars())[0]?.id || 'default');
     const skeleton = createSkeleton(info.skeleton);
-    const mesh = readSkinnedMesh(parseGlb(await api.getModel(info.model)), skeleton);
+    const mesh = readSkinnedMesh(await loadGlb(await api.getModel(info.model)), skeleton);
     const image = mesh.image && (await createImageBitmap(new Blob([mesh.image.bytes], { type: mesh.image.mimeType })));
     // An empty search lists the posture first.
     const [first] = (await api.searchSigns({ limit: 1 })).signs;
