@@ -73,3 +73,34 @@ test('morphs apply before skinning, so the offset turns with the bone', () => {
   skin.update(null, [0.5]);
   close(skin.positions.subarray(3, 6), [2, 0.25, 0], 'half-weight morph at rest');
 });
+
+test('a frame of skinning (walk, morphs, joint matrices) constructs no typed array', () => {
+  const { skeleton, skin } = load();
+  const pose = poseFromDegrees(skeleton, { arm: [10, 20, 90] });
+  const weights = new Float32Array([0.25]);
+  skin.update(pose, weights);
+  // Count every typed array made while frames play, through the globals the
+  // modules name (new Float32Array, Float32Array.from, ...).
+  const made = [];
+  const real = { Float32Array: globalThis.Float32Array, Uint32Array: globalThis.Uint32Array };
+  for (const [name, Base] of Object.entries(real)) {
+    globalThis[name] = class extends Base {
+      constructor(...args) {
+        super(...args);
+        made.push(name);
+      }
+    };
+  }
+  try {
+    for (let f = 0; f < 3; f++) {
+      pose[3] += 0.1;
+      weights[0] = f / 4;
+      skin.update(pose, weights);
+      skin.joints(pose);
+    }
+  } finally {
+    Object.assign(globalThis, real);
+  }
+  assert.deepEqual(made, []);
+  close(skin.positions.subarray(0, 3), POSITIONS.slice(0, 3), 'the root vertex is where the root bone holds it');
+});

@@ -30,18 +30,20 @@ function axisRotation(out, axis, rad) {
   return out;
 }
 
+/** eulerMatrix's scratch: per-frame code allocates nothing. */
+const AXIS = new Float32Array(16);
+
 /**
  * The rotation matrix of the angles (x, y, z) in radians applied in `order`.
  * @param {Float32Array} out a 4x4 matrix
  * @param {string} order one of ORDERS
- * @param {ArrayLike<number>} angles [x, y, z] in radians
+ * @param {ArrayLike<number>} angles [x, y, z] in radians, from index `at` on
  */
-export function eulerMatrix(out, order, angles) {
-  const axis = new Float32Array(16);
+export function eulerMatrix(out, order, angles, at = 0) {
   identity(out);
-  for (const letter of order) {
-    const a = letter.charCodeAt(0) - 88; // 'X' -> 0, 'Y' -> 1, 'Z' -> 2
-    multiply(out, out, axisRotation(axis, a, angles[a]));
+  for (let k = 0; k < order.length; k++) {
+    const a = order.charCodeAt(k) - 88; // 'X' -> 0, 'Y' -> 1, 'Z' -> 2
+    multiply(out, out, axisRotation(AXIS, a, angles[at + a]));
   }
   return out;
 }

@@ -17,9 +17,12 @@ export function identity(out) {
   return out;
 }
 
+/** Where multiply builds its product, so that `out` may alias an input. */
+const PRODUCT = new Float32Array(16);
+
 /** out = a · b (apply b first, then a, to column vectors). */
 export function multiply(out, a, b) {
-  const r = new Float32Array(16);
+  const r = PRODUCT;
   for (let c = 0; c < 4; c++) {
     for (let row = 0; row < 4; row++) {
       r[4 * c + row] =

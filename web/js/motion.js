@@ -6,6 +6,9 @@
  */
 import { DEG } from './euler.js';
 
+/** The weights of a frame that has none (shared: frames allocate nothing). */
+const NO_WEIGHTS = Object.freeze([]);
+
 /**
  * @param {object} motion {fps, bones, frames, morphs:{names, frames}, segments}
  * @param {{index: Map<string, number>, bones: object[]}} skeleton
@@ -23,20 +26,18 @@ export function bindMotion(motion, skeleton, morphNames) {
   function pose(f, out) {
     const row = motion.frames[clamp(f)];
     out.fill(0);
-    boneSlots.forEach((bone, c) => {
-      if (bone < 0) return;
-      for (let k = 0; k < 3; k++) out[3 * bone + k] = row[3 * c + k] * DEG;
-    });
+    for (let c = 0; c < boneSlots.length; c++) {
+      const bone = boneSlots[c];
+      if (bone >= 0) for (let k = 0; k < 3; k++) out[3 * bone + k] = row[3 * c + k] * DEG;
+    }
     return out;
   }
 
   /** Writes frame f's morph weights (mesh order) into `out`. */
   function morphs(f, out) {
-    const row = morphFrames[clamp(f)] || [];
+    const row = morphFrames[clamp(f)] || NO_WEIGHTS;
     out.fill(0);
-    morphSlots.forEach((m, c) => {
-      if (m >= 0) out[m] = row[c] ?? 0;
-    });
+    for (let c = 0; c < morphSlots.length; c++) if (morphSlots[c] >= 0) out[morphSlots[c]] = row[c] ?? 0;
     return out;
   }
 

@@ -46,16 +46,20 @@ export function poseFromDegrees(skeleton, anglesByName) {
  * next walk.
  */
 export function walk(skeleton, pose, visit) {
-  const { bones, scratch } = skeleton;
-  const rot = create();
-  const step = (i, parentMatrix) => {
-    const g = fromTranslation(scratch[i], bones[i].offset);
-    if (pose) multiply(g, g, eulerMatrix(rot, bones[i].order, pose.subarray(3 * i, 3 * i + 3)));
-    if (parentMatrix) multiply(g, parentMatrix, g);
-    visit(i, g);
-    for (const c of bones[i].children) step(c, g);
-  };
-  for (const r of skeleton.roots) step(r, null);
+  for (let r = 0; r < skeleton.roots.length; r++) step(skeleton, pose, visit, skeleton.roots[r], null);
+}
+
+/** walk's rotation scratch: a frame's walk allocates nothing. */
+const ROTATION = create();
+
+/** Skin(node, matrix) at bone i under the global matrix parentMatrix (null at a root). */
+function step(skeleton, pose, visit, i, parentMatrix) {
+  const bone = skeleton.bones[i];
+  const g = fromTranslation(skeleton.scratch[i], bone.offset);
+  if (pose) multiply(g, g, eulerMatrix(ROTATION, bone.order, pose, 3 * i));
+  if (parentMatrix) multiply(g, parentMatrix, g);
+  visit(i, g);
+  for (let c = 0; c < bone.children.length; c++) step(skeleton, pose, visit, bone.children[c], g);
 }
 
 /** Every bone's global matrix G_i for `pose` (fresh copies, owned by the caller). */

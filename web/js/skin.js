@@ -29,10 +29,6 @@ function influenceLists(mesh, boneCount) {
   return lists.map((l) => ({ vertices: Uint32Array.from(l.vertices), weights: Float32Array.from(l.weights) }));
 }
 
-function sameWeights(a, b) {
-  if (a === null || b === null) return a === b;
-  return a.length === b.length && a.every((w, i) => w === b[i]);
-}
 
 /**
  * A skinner for `mesh` (from readSkinnedMesh) on `skeleton`. Its positions
@@ -46,28 +42,42 @@ export function createSkin(mesh, skeleton) {
   const jm = create();
 
   const jointMatrices = new Float32Array(16 * skeleton.bones.length);
-  let lastWeights = null; // the weights "morphed" holds (null: none, as created)
+  // The weights "morphed" holds; none as created. Kept in place: a frame
+  // allocates nothing.
+  const lastWeights = new Float32Array(mesh.morphs.length);
+  let hasWeights = false;
+
+  /** Whether `weights` (null: none) are those "morphed" holds. */
+  function holds(weights) {
+    if (!weights) return !hasWeights;
+    if (!hasWeights || weights.length !== lastWeights.length) return false;
+    for (let i = 0; i < weights.length; i++) if (lastWeights[i] !== Math.fround(weights[i])) return false;
+    return true;
+  }
 
   /**
    * V' = V + Σ w_m · TM_m; weights are indexed like mesh.morphs (null: none).
    * Returns false, doing nothing, when the weights are those of the last call.
    */
   function morph(weights) {
-    const key = weights ? Float32Array.from(weights) : null;
-    if (sameWeights(lastWeights, key)) return false;
-    lastWeights = key;
+    if (holds(weights)) return false;
+    hasWeights = weights !== null && weights !== undefined;
+    if (hasWeights) lastWeights.set(weights);
     morphed.set(mesh.positions);
-    mesh.morphs.forEach((m, i) => {
-      const w = weights ? weights[i] : 0;
-      if (w === 0) return;
-      for (let k = 0; k < morphed.length; k++) morphed[k] += w * m.offsets[k];
-    });
+    for (let i = 0; hasWeights && i < mesh.morphs.length; i++) {
+      const w = weights[i];
+      const offsets = mesh.morphs[i].offsets;
+      if (w === 0) continue;
+      for (let k = 0; k < morphed.length; k++) morphed[k] += w * offsets[k];
+    }
     return true;
   }
 
+  const jointOf = (i, g) => jointMatrices.set(multiply(jm, g, mesh.inverseBind[i]), 16 * i);
+
   /** JM_i · BM_i^-1 of every bone for `pose`, 16 floats each (column-major), in skeleton order. */
   function joints(pose) {
-    walk(skeleton, pose, (i, g) => jointMatrices.set(multiply(jm, g, mesh.inverseBind[i]), 16 * i));
+    walk(skeleton, pose, jointOf);
     return jointMatrices;
   }
 
@@ -97,6 +107,10 @@ export function createSkin(mesh, skeleton) {
     }
   }
 
+  const skinBone = (i, g) => {
+    if (lists[i].vertices.length) accumulate(lists[i], multiply(jm, g, mesh.inverseBind[i]));
+  };
+
   /**
    * Poses the mesh. `pose` as in skeleton.js (null: rest); `morphWeights`
    * one weight per mesh morph, or null for none.
@@ -105,9 +119,7 @@ export function createSkin(mesh, skeleton) {
     morph(morphWeights);
     positions.fill(0);
     normals.fill(0);
-    walk(skeleton, pose, (i, g) => {
-      if (lists[i].vertices.length) accumulate(lists[i], multiply(jm, g, mesh.inverseBind[i]));
-    });
+    walk(skeleton, pose, skinBone);
     renormalise();
   }
 
