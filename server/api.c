@@ -127,13 +127,27 @@ static json_t *avatar_json(const struct avatar *av)
                      (int)av->mesh.ntris);
 }
 
+/* A GLB form of the avatar (glb_write or glb_write_meshopt) as a blob. */
+static int glb_blob(const struct avatar *av,
+                    int (*write)(const struct avatar *, uint8_t **, size_t *), struct blob **out)
+{
+    uint8_t *glb = NULL;
+    size_t len;
+    int rc = write(av, &glb, &len);
+
+    if (rc < 0)
+        return rc;
+    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, out);
+    if (rc < 0)
+        free(glb);
+    return rc;
+}
+
 /* Builds the cached responses of one avatar. */
 static int avatar_blobs(struct api_avatar *aa)
 {
     json_t *j = avatar_json(&aa->avatar);
     char *text = j ? json_dumps(j, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
-    uint8_t *glb = NULL;
-    size_t len;
     int rc;
 
     json_decref(j);
@@ -144,21 +158,8 @@ static int avatar_blobs(struct api_avatar *aa)
         free(text);
         return rc;
     }
-    rc = glb_write(&aa->avatar, &glb, &len);
-    if (rc < 0)
-        return rc;
-    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, &aa->glb);
-    if (rc < 0) {
-        free(glb);
-        return rc;
-    }
-    rc = glb_write_meshopt(&aa->avatar, &glb, &len);
-    if (rc < 0)
-        return rc;
-    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, &aa->glb_meshopt);
-    if (rc < 0)
-        free(glb);
-    return rc;
+    rc = glb_blob(&aa->avatar, glb_write, &aa->glb);
+    return rc < 0 ? rc : glb_blob(&aa->avatar, glb_write_meshopt, &aa->glb_meshopt);
 }
 
 static int load_inventory(struct api *a, struct store *st, char *err, size_t errlen)

@@ -18,9 +18,9 @@ export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd
 const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 90000;
 const STOP_TIMEOUT_MS = 10000;
 
-// Starts zhestd on a free port with a fresh database in a temporary
-// folder. opts.args are appended, so they override the defaults (the last
-// --web wins). Resolves to { url, port, tmp, stop(), stderr() }; stop()
+// Starts zhestd (opts.zhestd, or the build under test) on a free port with
+// a fresh database in a temporary folder. opts.args are appended, so they
+// override the defaults (the last --web wins). Resolves to { url, port, tmp, stop(), stderr() }; stop()
 // sends SIGTERM, waits for the exit, removes the folder, and rejects unless
 // the daemon exited with code 0.
 export async function startServer(opts = {}) {
@@ -32,7 +32,7 @@ export async function startServer(opts = {}) {
     '--schema', process.env.ZHEST_SCHEMA || path.join(repoRoot, 'schema'),
     ...(opts.args ?? []),
   ];
-  const child = spawn(zhestd, args, { stdio: ['ignore', 'ignore', 'pipe'] });
+  const child = spawn(opts.zhestd ?? zhestd, args, { stdio: ['ignore', 'ignore', 'pipe'] });
   let log = '';
   child.stderr.setEncoding('utf8');
   child.stderr.on('data', (s) => { log += s; });

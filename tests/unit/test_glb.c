@@ -15,6 +15,8 @@
 
 #include <jansson.h>
 
+#include <meshoptimizer.h>
+
 #include "formats/glb.h"
 
 #define NV 5
@@ -81,13 +83,16 @@ static uint32_t u32(const uint8_t *p)
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
-/* Writes `a`, checks the container and parses the JSON chunk. */
-static void write_and_parse(const struct avatar *a, struct glb *g)
+/* Writes `a` with `write` (glb_write or glb_write_meshopt), checks the
+ * container and parses the JSON chunk. */
+static void write_form_and_parse(const struct avatar *a,
+                                 int (*write)(const struct avatar *, uint8_t **, size_t *),
+                                 struct glb *g)
 {
     uint32_t json_len;
     json_error_t jerr;
 
-    assert_int_equal(glb_write(a, &g->data, &g->len), 0);
+    assert_int_equal(write(a, &g->data, &g->len), 0);
     assert_true(g->len >= 28);
     assert_int_equal(u32(g->data), 0x46546C67);
     assert_int_equal(u32(g->data + 4), 2);
@@ -105,6 +110,11 @@ static void write_and_parse(const struct avatar *a, struct glb *g)
     g->doc = json_loadb((const char *)g->data + 20, json_len, 0, &jerr);
     if (!g->doc)
         fail_msg("JSON chunk: %s", jerr.text);
+}
+
+static void write_and_parse(const struct avatar *a, struct glb *g)
+{
+    write_form_and_parse(a, glb_write, g);
 }
 
 static int setup(void **state)
@@ -412,12 +422,121 @@ static void test_without_morphs(void **state)
     free(g.data);
 }
 
+/* The compressed form's accessor i decoded with libmeshoptimizer's own
+ * decoder into out (count * byteStride bytes); returns the stride. */
+static size_t decode_view(const struct glb *g, json_int_t i, const char *mode, void *out)
+{
+    json_t *acc = get(g->doc, "accessors", i);
+    json_t *view = get(g->doc, "bufferViews", int_of(acc, "bufferView"));
+    json_t *ext = json_object_get(json_object_get(view, "extensions"), "EXT_meshopt_compression");
+    const char *filter = json_string_value(json_object_get(ext, "filter"));
+    size_t count = (size_t)int_of(ext, "count"), stride = (size_t)int_of(ext, "byteStride");
+    const uint8_t *src = g->bin + int_of(ext, "byteOffset");
+    size_t n = (size_t)int_of(ext, "byteLength");
+
+    assert_non_null(ext);
+    assert_int_equal(int_of(view, "buffer"), 1);
+    assert_int_equal(int_of(ext, "buffer"), 0);
+    assert_int_equal(int_of(view, "byteLength"), count * stride);
+    assert_int_equal(int_of(acc, "count"), count);
+    assert_string_equal(json_string_value(json_object_get(ext, "mode")), mode);
+    if (strcmp(mode, "TRIANGLES") == 0) {
+        assert_int_equal(meshopt_decodeIndexBuffer(out, count, stride, src, n), 0);
+        return stride;
+    }
+    assert_int_equal(int_of(view, "byteStride"), stride);
+    assert_int_equal(meshopt_decodeVertexBuffer(out, count, stride, src, n), 0);
+    if (filter && strcmp(filter, "EXPONENTIAL") == 0)
+        meshopt_decodeFilterExp(out, count, stride);
+    else if (filter && strcmp(filter, "OCTAHEDRAL") == 0)
+        meshopt_decodeFilterOct(out, count, stride);
+    else
+        assert_null(filter);
+    return stride;
+}
+
+static void test_meshopt_form(void **state)
+{
+    struct avatar a;
+    struct glb g = {0};
+    float p[3 * NV], m[3 * NV];
+    int8_t n[4 * NV];
+    uint16_t w[4 * NV], tri[3 * NT];
+    uint8_t j[4 * NV];
+    json_t *targets, *fallback;
+
+    (void)state;
+    make_avatar(&a);
+    write_form_and_parse(&a, glb_write_meshopt, &g);
+    assert_string_equal(json_string_value(get(g.doc, "extensionsRequired", 0)), "EXT_meshopt_compression");
+    assert_string_equal(json_string_value(get(g.doc, "extensionsRequired", 1)), "KHR_mesh_quantization");
+    fallback = get(g.doc, "buffers", 1);
+    assert_null(json_object_get(fallback, "uri"));
+    assert_true(json_is_true(json_object_get(
+        json_object_get(json_object_get(fallback, "extensions"), "EXT_meshopt_compression"), "fallback")));
+
+    /* Positions to 2^-14 of each vertex's largest coordinate, and bounds
+     * that are the decoded values exactly. */
+    assert_int_equal(decode_view(&g, attribute(g.doc, "POSITION"), "ATTRIBUTES", p), 12);
+    for (int i = 0; i < 3 * NV; i++)
+        assert_float_equal(p[i], pos[i], 1.3f / 16384);
+    assert_true((float)json_number_value(json_array_get(
+                    json_object_get(get(g.doc, "accessors", attribute(g.doc, "POSITION")), "max"), 1)) ==
+                p[7]);
+
+    /* Morph offsets: zeros stay exact zeros beside small offsets. */
+    targets = json_object_get(primitive(g.doc), "targets");
+    decode_view(&g, int_of(json_array_get(targets, 0), "POSITION"), "ATTRIBUTES", m);
+    for (int i = 0; i < 3 * NV; i++) {
+        if (morph_pos[i] == 0)
+            assert_true(m[i] == 0);
+        else
+            assert_float_equal(m[i], morph_pos[i], fabsf(morph_pos[i]) / 256);
+    }
+
+    /* Octahedral normals: +Z as (0, 0, 127) normalised bytes. */
+    assert_int_equal(decode_view(&g, attribute(g.doc, "NORMAL"), "ATTRIBUTES", n), 4);
+    assert_int_equal(int_of(get(g.doc, "accessors", attribute(g.doc, "NORMAL")), "componentType"), 5120);
+    for (int v = 0; v < NV; v++) {
+        assert_int_equal(n[4 * v], 0);
+        assert_int_equal(n[4 * v + 2], 127);
+    }
+
+    /* 16-bit weights summing to exactly 65535; a weightless slot names joint 0. */
+    assert_int_equal(decode_view(&g, attribute(g.doc, "WEIGHTS_0"), "ATTRIBUTES", w), 8);
+    decode_view(&g, attribute(g.doc, "JOINTS_0"), "ATTRIBUTES", j);
+    for (int v = 0; v < NV; v++) {
+        long sum = 0;
+
+        for (int k = 0; k < 4; k++) {
+            sum += w[4 * v + k];
+            assert_true(fabsf(w[4 * v + k] / 65535.0f - weights[4 * v + k]) <= 1.0f / 65535);
+            assert_int_equal(j[4 * v + k], w[4 * v + k] ? joints[4 * v + k] : 0);
+        }
+        assert_int_equal(sum, 65535);
+    }
+
+    /* 16-bit indices: each triangle's corners, in the same cyclic order. */
+    assert_int_equal(int_of(get(g.doc, "accessors", int_of(primitive(g.doc), "indices")), "componentType"), 5123);
+    assert_int_equal(decode_view(&g, int_of(primitive(g.doc), "indices"), "TRIANGLES", tri), 2);
+    for (int t = 0; t < NT; t++) {
+        int r = tri[3 * t] == idx[3 * t] ? 0 : tri[3 * t + 1] == idx[3 * t] ? 1 : 2;
+
+        for (int k = 0; k < 3; k++)
+            assert_int_equal(tri[3 * t + (r + k) % 3], idx[3 * t + k]);
+    }
+    json_decref(g.doc);
+    free(g.data);
+}
+
 static void assert_invalid(const struct avatar *a)
 {
     uint8_t *out = NULL;
     size_t len = 0;
 
     assert_int_equal(glb_write(a, &out, &len), -EINVAL);
+    assert_null(out);
+    assert_int_equal(glb_write_meshopt(a, &out, &len), -EINVAL);
     assert_null(out);
 }
 
@@ -498,6 +617,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_material, setup, teardown),
         cmocka_unit_test_setup_teardown(test_deterministic, setup, teardown),
         cmocka_unit_test(test_without_morphs),
+        cmocka_unit_test(test_meshopt_form),
         cmocka_unit_test(test_invalid_avatars),
     };
 
