@@ -107,6 +107,14 @@ button { font: inherit; padding: 0.3rem 0.8rem; border: 1px solid #1f5fbf; borde
       m.setLang(this.getAttribute('lang') || 'uk');
       this.setAttribute('role', 'figure');
       this.setAttribute('aria-label', m.t('embed.label'));
+      // The network first: once the list names the avatar, its description,
+      // mesh and posture and the attributes' clip are all asked for before
+      // WebGL is set up (which holds the thread for a while).
+      const listed = await m.listedAvatar(m.api, this.getAttribute('avatar'));
+      const avatar = m.fetchAvatar(m.api, listed);
+      const motion = this.attributesMotion(listed.id);
+      avatar.catch(() => {}); // both awaited below
+      motion?.catch(() => {});
       const canvas = this.root.querySelector('canvas');
       canvas.setAttribute('aria-label', m.t('stage.canvas'));
       this.tracker = new m.SegmentTracker({
@@ -123,8 +131,9 @@ button { font: inherit; padding: 0.3rem 0.8rem; border: 1px solid #1f5fbf; borde
       });
       this.root.querySelector('.play').addEventListener('click', () => this.toggle());
       this.applyOptions();
-      await this.stage.loadAvatar(m.api, this.getAttribute('avatar'));
-      await this.loadFromAttributes();
+      this.stage.setAvatar(await avatar);
+      const clip = await motion;
+      if (clip) this.loadMotion(clip);
       if (this.hasAttribute('autoplay')) this.stage.player.play();
     }
 
@@ -146,17 +155,33 @@ button { font: inherit; padding: 0.3rem 0.8rem; border: 1px solid #1f5fbf; borde
       this.syncButton();
     }
 
-    loadFromAttributes() {
+    /** The motion of the attributes' signs or text on avatar `id`, being fetched (null without either). */
+    attributesMotion(id) {
       const signs = this.getAttribute('signs');
       const text = this.getAttribute('text');
-      if (signs) return this.load({ signs: signs.split(',').map((s) => s.trim()).filter(Boolean) });
-      if (text) return this.load({ text });
+      if (signs) return this.fetchMotion({ signs: signs.split(',').map((s) => s.trim()).filter(Boolean) }, id);
+      if (text) return this.fetchMotion({ text }, id);
+      return null;
+    }
+
+    async loadFromAttributes() {
+      const motion = this.attributesMotion(this.stage.avatar.id);
+      if (motion) this.loadMotion(await motion);
+    }
+
+    /** The sentence's motion ({signs} or {text}) on avatar `id`. */
+    fetchMotion(what, id) {
+      const hand = this.getAttribute('hand') || undefined;
+      return this.m.api.getSequence({ ...what, avatar: id, hand });
     }
 
     /** Fetches the sentence's motion and loads it, stopped at its first frame. */
     async load(what) {
-      const hand = this.getAttribute('hand') || undefined;
-      const motion = await this.m.api.getSequence({ ...what, avatar: this.stage.avatar.id, hand });
+      this.loadMotion(await this.fetchMotion(what, this.stage.avatar.id));
+    }
+
+    /** Loads a fetched motion into the stage, stopped at its first frame. */
+    loadMotion(motion) {
       const clip = this.stage.load(motion);
       this.tracker.reset(clip.segments);
       this.caption('');

@@ -107,8 +107,20 @@ export function readAccessor(gltf, index) {
   const end = start + stride * (acc.count - 1) + comp.size * width;
   if (acc.count > 0 && end > data.byteLength) throw new Error(`accessor ${index}: runs past its buffer view`);
   const at = data.byteOffset + start;
-  if (LITTLE_ENDIAN && !acc.normalized && stride === comp.size * width && at % comp.size === 0) {
-    return new comp.Array(data.buffer, at, acc.count * width).slice();
+  // Aligned data (all the server writes) is read through a typed array of
+  // its own type, a copy when packed, at memory speed.
+  if (LITTLE_ENDIAN && at % comp.size === 0 && stride % comp.size === 0) {
+    const step = stride / comp.size;
+    const src = new comp.Array(data.buffer, at, acc.count > 0 ? step * (acc.count - 1) + width : 0);
+    if (!acc.normalized && step === width) return src.slice();
+    const scale = acc.normalized ? 1 / comp.max : 1;
+    for (let e = 0; e < acc.count; e++) {
+      for (let k = 0; k < width; k++) {
+        const v = src[e * step + k] * scale;
+        out[e * width + k] = v < -1 && acc.normalized ? -1 : v;
+      }
+    }
+    return out;
   }
   const get = data[comp.get].bind(data);
   for (let e = 0; e < acc.count; e++) {

@@ -68,7 +68,9 @@ export function readSkinnedMesh(gltf, skeleton) {
     if (bone === undefined) throw new Error(`GLB joint ${name} is not a bone of the skeleton`);
     return bone;
   });
-  const joints = Uint8Array.from(readAccessor(gltf, at.JOINTS_0), (j) => boneOfJoint[j]);
+  const glbJoints = readAccessor(gltf, at.JOINTS_0);
+  const joints = new Uint8Array(glbJoints.length);
+  for (let i = 0; i < joints.length; i++) joints[i] = boneOfJoint[glbJoints[i]];
 
   const inverseBind = skeleton.bones.map(() => create());
   if (skin.inverseBindMatrices !== undefined) {

@@ -13,22 +13,44 @@
 import { create, multiply } from './mat4.js';
 import { walk } from './skeleton.js';
 
-/** Skin_i of the paper: per bone, the vertices it moves and their weights. */
+/**
+ * Each morph's nonzero offsets as (component index, value) pairs: a face
+ * morph moves a few hundred of the mesh's vertices, so a frame adds only
+ * those.
+ */
+function sparseMorphs(mesh) {
+  return mesh.morphs.map(({ offsets }) => {
+    let n = 0;
+    for (let k = 0; k < offsets.length; k++) if (offsets[k] !== 0) n++;
+    const at = new Uint32Array(n);
+    const values = new Float32Array(n);
+    for (let k = 0, e = 0; k < offsets.length; k++) {
+      if (offsets[k] !== 0) {
+        at[e] = k;
+        values[e++] = offsets[k];
+      }
+    }
+    return { at, values };
+  });
+}
+
+/** Skin_i of the paper: per bone, the vertices it moves and their weights (counted, then filled). */
 function influenceLists(mesh, boneCount) {
-  const lists = Array.from({ length: boneCount }, () => ({ vertices: [], weights: [] }));
+  const counts = new Uint32Array(boneCount);
+  for (let i = 0; i < 4 * mesh.count; i++) if (mesh.weights[i] > 0) counts[mesh.joints[i]]++;
+  const lists = Array.from(counts, (n) => ({ vertices: new Uint32Array(n), weights: new Float32Array(n), n: 0 }));
   for (let v = 0; v < mesh.count; v++) {
     for (let k = 0; k < 4; k++) {
       const w = mesh.weights[4 * v + k];
       if (w > 0) {
         const list = lists[mesh.joints[4 * v + k]];
-        list.vertices.push(v);
-        list.weights.push(w);
+        list.vertices[list.n] = v;
+        list.weights[list.n++] = w;
       }
     }
   }
-  return lists.map((l) => ({ vertices: Uint32Array.from(l.vertices), weights: Float32Array.from(l.weights) }));
+  return lists.map(({ vertices, weights }) => ({ vertices, weights }));
 }
-
 
 /**
  * A skinner for `mesh` (from readSkinnedMesh) on `skeleton`. Its positions
@@ -36,6 +58,7 @@ function influenceLists(mesh, boneCount) {
  */
 export function createSkin(mesh, skeleton) {
   const lists = influenceLists(mesh, skeleton.bones.length);
+  const sparse = sparseMorphs(mesh);
   const morphed = Float32Array.from(mesh.positions);
   const positions = new Float32Array(mesh.positions.length);
   const normals = new Float32Array(mesh.normals.length);
@@ -64,11 +87,11 @@ export function createSkin(mesh, skeleton) {
     hasWeights = weights !== null && weights !== undefined;
     if (hasWeights) lastWeights.set(weights);
     morphed.set(mesh.positions);
-    for (let i = 0; hasWeights && i < mesh.morphs.length; i++) {
+    for (let i = 0; hasWeights && i < sparse.length; i++) {
       const w = weights[i];
-      const offsets = mesh.morphs[i].offsets;
+      const { at, values } = sparse[i];
       if (w === 0) continue;
-      for (let k = 0; k < morphed.length; k++) morphed[k] += w * offsets[k];
+      for (let e = 0; e < at.length; e++) morphed[at[e]] += w * values[e];
     }
     return true;
   }
@@ -100,7 +123,8 @@ export function createSkin(mesh, skeleton) {
 
   function renormalise() {
     for (let o = 0; o < normals.length; o += 3) {
-      const len = Math.hypot(normals[o], normals[o + 1], normals[o + 2]) || 1;
+      // Math.sqrt, not Math.hypot: hypot is several times slower per call.
+      const len = Math.sqrt(normals[o] * normals[o] + normals[o + 1] * normals[o + 1] + normals[o + 2] * normals[o + 2]) || 1;
       normals[o] /= len;
       normals[o + 1] /= len;
       normals[o + 2] /= len;

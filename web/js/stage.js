@@ -18,6 +18,36 @@ import { Renderer } from './renderer.js';
 import { createSkeleton } from './skeleton.js';
 import { createSkin } from './skin.js';
 
+/**
+ * Avatar `id` as `api` lists it, {id, model} (the first one listed when no
+ * id is given; {id, model: null} for one the list lacks, which the API
+ * then refuses by name).
+ */
+export async function listedAvatar(api, id) {
+  const list = await api.listAvatars();
+  return (id ? list.find((a) => a.id === id) : list[0]) || { id: id || 'default', model: null };
+}
+
+/**
+ * A listed avatar (listedAvatar) through `api`: its description, skeleton,
+ * decoded mesh (and texture) and neutral posture, all fetched at once. Needs
+ * no stage, so that a page may start it before its WebGL is set up.
+ */
+export async function fetchAvatar(api, listed) {
+  const described = api.getAvatar(listed.id);
+  const glb = listed.model ? api.getModel(listed.model) : described.then((info) => api.getModel(info.model));
+  // An empty search lists the posture first.
+  const posture = api.searchSigns({ limit: 1 }).then(({ signs: [first] }) =>
+    first?.kind === 'posture' ? api.getMotion(first.id, listed.id) : null);
+  glb.catch(() => {}); // each awaited below
+  posture.catch(() => {});
+  const info = await described;
+  const skeleton = createSkeleton(info.skeleton);
+  const mesh = readSkinnedMesh(await loadGlb(await glb), skeleton);
+  const image = mesh.image && (await createImageBitmap(new Blob([mesh.image.bytes], { type: mesh.image.mimeType })));
+  return { info, skeleton, mesh, image, rest: await posture };
+}
+
 export class Stage {
   /**
    * @param {HTMLCanvasElement} canvas
@@ -81,13 +111,11 @@ export class Stage {
    * posture through `api` (createApi); nothing is drawn until both are there.
    */
   async loadAvatar(api, id) {
-    const info = await api.getAvatar(id || (await api.listAvatars())[0]?.id || 'default');
-    const skeleton = createSkeleton(info.skeleton);
-    const mesh = readSkinnedMesh(await loadGlb(await api.getModel(info.model)), skeleton);
-    const image = mesh.image && (await createImageBitmap(new Blob([mesh.image.bytes], { type: mesh.image.mimeType })));
-    // An empty search lists the posture first.
-    const [first] = (await api.searchSigns({ limit: 1 })).signs;
-    const rest = first?.kind === 'posture' ? await api.getMotion(first.id, info.id) : null;
+    this.setAvatar(await fetchAvatar(api, await listedAvatar(api, id)));
+  }
+
+  /** Shows an avatar from fetchAvatar, in its neutral posture. */
+  setAvatar({ info, skeleton, mesh, image, rest }) {
     this.rest = rest && bindMotion(rest, skeleton, mesh.morphs.map((m) => m.name));
     this.renderer.setMesh(mesh, image);
     this.avatar = {
