@@ -110,7 +110,21 @@ console.log(`machine load (1/5/15 min) before: ${load()}; ${os.cpus().length} co
 const old = oldBuild();
 const srv = await startServer();
 const oldSrv = await startServer({ zhestd: old.bin, args: ['--web', path.join(old.dir, 'web'), '--schema', path.join(old.dir, 'schema')] });
-const browser = await launch();
+let browser = await launch();
+
+/** firstMovingFrame, tried again (in a new browser if it died) when a run fails. */
+async function measured(b, conditions) {
+  for (let attempt = 1; ; attempt++) {
+    try {
+      return await firstMovingFrame(browser, b.srv, b.sign, conditions);
+    } catch (err) {
+      if (attempt === 3) throw err;
+      console.log(`  (${b.name}: a run failed, tried again: ${err.message.split('\n')[0]})`);
+      if (!browser.isConnected()) browser = await launch();
+    }
+  }
+}
+
 try {
   await wireFigures(srv);
   const builds = [
@@ -123,7 +137,7 @@ try {
     const bytes = builds.map(() => []);
     for (let r = 0; r < RUNS; r++) {
       for (const [i, b] of builds.entries()) {
-        const m = await firstMovingFrame(browser, b.srv, b.sign, link.conditions);
+        const m = await measured(b, link.conditions);
         times[i].push(m.ms);
         bytes[i].push(m.bytes);
       }
