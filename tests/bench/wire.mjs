@@ -34,8 +34,21 @@ const load = () => os.loadavg().map((x) => x.toFixed(2)).join(' ');
 const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 const kb = (n) => `${(n / 1000).toFixed(1)} KB`;
 
-/** The old tree's daemon and web/, built once per commit under build/bench-old/. */
+/**
+ * The old tree's daemon and web/, built once per commit under
+ * build/bench-old/; null (the comparison skipped) when it cannot be had,
+ * say in a shallow clone.
+ */
 function oldBuild() {
+  try {
+    return buildOld();
+  } catch (err) {
+    console.log(`old build ${OLD_REF}: skipped (${err.message.split('\n')[0]})`);
+    return null;
+  }
+}
+
+function buildOld() {
   const commit = execFileSync('git', ['-C', repoRoot, 'rev-parse', '--short', OLD_REF], { encoding: 'utf8' }).trim();
   const dir = path.join(repoRoot, 'build', 'bench-old', commit);
   const bin = path.join(dir, 'build', 'zhestd');
@@ -109,7 +122,7 @@ async function signId(srv) {
 console.log(`machine load (1/5/15 min) before: ${load()}; ${os.cpus().length} cores`);
 const old = oldBuild();
 const srv = await startServer();
-const oldSrv = await startServer({ zhestd: old.bin, args: ['--web', path.join(old.dir, 'web'), '--schema', path.join(old.dir, 'schema')] });
+const oldSrv = old && await startServer({ zhestd: old.bin, args: ['--web', path.join(old.dir, 'web'), '--schema', path.join(old.dir, 'schema')] });
 let browser = await launch();
 
 /** firstMovingFrame, tried again (in a new browser if it died) when a run fails. */
@@ -127,10 +140,8 @@ async function measured(b, conditions) {
 
 try {
   await wireFigures(srv);
-  const builds = [
-    { name: 'new', srv, sign: await signId(srv) },
-    { name: `old (${old.commit})`, srv: oldSrv, sign: await signId(oldSrv) },
-  ];
+  const builds = [{ name: 'new', srv, sign: await signId(srv) }];
+  if (old) builds.push({ name: `old (${old.commit})`, srv: oldSrv, sign: await signId(oldSrv) });
   console.log(`embed, first moving frame with a cold cache (headless Chromium, SwiftShader), median of ${RUNS} runs each:`);
   for (const link of LINKS) {
     const times = builds.map(() => []);
@@ -145,11 +156,11 @@ try {
     const [tNew, tOld] = times.map(median);
     builds.forEach((b, i) => console.log(`  ${link.name}, ${b.name}: ${median(times[i]).toFixed(0)} ms ` +
       `(runs ${times[i].map((t) => t.toFixed(0)).join(', ')}), ${kb(median(bytes[i]))} fetched by then`));
-    console.log(`  ${link.name}: ratio new / old ${(tNew / tOld).toFixed(2)} (target 0.5 or less)`);
+    if (old) console.log(`  ${link.name}: ratio new / old ${(tNew / tOld).toFixed(2)} (target 0.5 or less)`);
   }
 } finally {
   await browser.close();
   await srv.stop();
-  await oldSrv.stop();
+  await oldSrv?.stop();
 }
 console.log(`machine load after: ${load()}`);
