@@ -114,7 +114,10 @@ export class Stage {
     this.setAvatar(await fetchAvatar(api, await listedAvatar(api, id)));
   }
 
-  /** Shows an avatar from fetchAvatar, in its neutral posture. */
+  /**
+   * Shows an avatar from fetchAvatar, in its neutral posture, on the next
+   * animation frame: a clip loaded before then is drawn instead, once.
+   */
   setAvatar({ info, skeleton, mesh, image, rest }) {
     this.rest = rest && bindMotion(rest, skeleton, mesh.morphs.map((m) => m.name));
     this.renderer.setMesh(mesh, image);
@@ -126,7 +129,8 @@ export class Stage {
       pose: new Float32Array(3 * skeleton.bones.length),
       weights: new Float32Array(mesh.morphs.length),
     };
-    this.show(0);
+    this.frame = 0;
+    this.requestDraw();
   }
 
   /** Binds Motion JSON to the avatar and loads it into the player, stopped at frame 0. */
@@ -181,11 +185,14 @@ export class Stage {
     return this.track.frames[f] || null;
   }
 
-  /** Redraws on the next animation frame, once however many times it is asked; never off screen. */
+  /**
+   * Redraws on the next animation frame, once however many times it is
+   * asked, and not at all when a draw came first; never off screen.
+   */
   requestDraw() {
     if (this.drawQueued || !this.visible) return;
     this.drawQueued = true;
-    requestAnimationFrame(() => this.draw());
+    requestAnimationFrame(() => this.drawQueued && this.draw());
   }
 
   setView(name) {
