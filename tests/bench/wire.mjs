@@ -108,7 +108,7 @@ async function firstMovingFrame(browser, srv, sign, conditions) {
     await page.goto(`${srv.url}/bench/host.html`);
     const frame = page.frames().find((f) => f.url().includes('/embed.html'));
     await frame.waitForFunction(() => window.firstMoving !== undefined, null, { timeout: 180000, polling: 50 });
-    return frame.evaluate(() => ({ ms: window.firstMoving, bytes: window.bytesBefore }));
+    return await frame.evaluate(() => ({ ms: window.firstMoving, bytes: window.bytesBefore }));
   } finally {
     await context.close();
   }
