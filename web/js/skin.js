@@ -13,25 +13,43 @@
 import { create, multiply } from './mat4.js';
 import { walk } from './skeleton.js';
 
-/** Skin_i of the paper: per bone, the vertices it moves and their weights. */
+/**
+ * Each morph's nonzero offsets as (component index, value) pairs: a face
+ * morph moves a few hundred of the mesh's vertices, so a frame adds only
+ * those.
+ */
+function sparseMorphs(mesh) {
+  return mesh.morphs.map(({ offsets }) => {
+    let n = 0;
+    for (let k = 0; k < offsets.length; k++) if (offsets[k] !== 0) n++;
+    const at = new Uint32Array(n);
+    const values = new Float32Array(n);
+    for (let k = 0, e = 0; k < offsets.length; k++) {
+      if (offsets[k] !== 0) {
+        at[e] = k;
+        values[e++] = offsets[k];
+      }
+    }
+    return { at, values };
+  });
+}
+
+/** Skin_i of the paper: per bone, the vertices it moves and their weights (counted, then filled). */
 function influenceLists(mesh, boneCount) {
-  const lists = Array.from({ length: boneCount }, () => ({ vertices: [], weights: [] }));
+  const counts = new Uint32Array(boneCount);
+  for (let i = 0; i < 4 * mesh.count; i++) if (mesh.weights[i] > 0) counts[mesh.joints[i]]++;
+  const lists = Array.from(counts, (n) => ({ vertices: new Uint32Array(n), weights: new Float32Array(n), n: 0 }));
   for (let v = 0; v < mesh.count; v++) {
     for (let k = 0; k < 4; k++) {
       const w = mesh.weights[4 * v + k];
       if (w > 0) {
         const list = lists[mesh.joints[4 * v + k]];
-        list.vertices.push(v);
-        list.weights.push(w);
+        list.vertices[list.n] = v;
+        list.weights[list.n++] = w;
       }
     }
   }
-  return lists.map((l) => ({ vertices: Uint32Array.from(l.vertices), weights: Float32Array.from(l.weights) }));
-}
-
-function sameWeights(a, b) {
-  if (a === null || b === null) return a === b;
-  return a.length === b.length && a.every((w, i) => w === b[i]);
+  return lists.map(({ vertices, weights }) => ({ vertices, weights }));
 }
 
 /**
@@ -40,34 +58,49 @@ function sameWeights(a, b) {
  */
 export function createSkin(mesh, skeleton) {
   const lists = influenceLists(mesh, skeleton.bones.length);
+  const sparse = sparseMorphs(mesh);
   const morphed = Float32Array.from(mesh.positions);
   const positions = new Float32Array(mesh.positions.length);
   const normals = new Float32Array(mesh.normals.length);
   const jm = create();
 
   const jointMatrices = new Float32Array(16 * skeleton.bones.length);
-  let lastWeights = null; // the weights "morphed" holds (null: none, as created)
+  // The weights "morphed" holds; none as created. Kept in place: a frame
+  // allocates nothing.
+  const lastWeights = new Float32Array(mesh.morphs.length);
+  let hasWeights = false;
+
+  /** Whether `weights` (null: none) are those "morphed" holds. */
+  function holds(weights) {
+    if (!weights) return !hasWeights;
+    if (!hasWeights || weights.length !== lastWeights.length) return false;
+    for (let i = 0; i < weights.length; i++) if (lastWeights[i] !== Math.fround(weights[i])) return false;
+    return true;
+  }
 
   /**
    * V' = V + Σ w_m · TM_m; weights are indexed like mesh.morphs (null: none).
    * Returns false, doing nothing, when the weights are those of the last call.
    */
   function morph(weights) {
-    const key = weights ? Float32Array.from(weights) : null;
-    if (sameWeights(lastWeights, key)) return false;
-    lastWeights = key;
+    if (holds(weights)) return false;
+    hasWeights = weights !== null && weights !== undefined;
+    if (hasWeights) lastWeights.set(weights);
     morphed.set(mesh.positions);
-    mesh.morphs.forEach((m, i) => {
-      const w = weights ? weights[i] : 0;
-      if (w === 0) return;
-      for (let k = 0; k < morphed.length; k++) morphed[k] += w * m.offsets[k];
-    });
+    for (let i = 0; hasWeights && i < sparse.length; i++) {
+      const w = weights[i];
+      const { at, values } = sparse[i];
+      if (w === 0) continue;
+      for (let e = 0; e < at.length; e++) morphed[at[e]] += w * values[e];
+    }
     return true;
   }
 
+  const jointOf = (i, g) => jointMatrices.set(multiply(jm, g, mesh.inverseBind[i]), 16 * i);
+
   /** JM_i · BM_i^-1 of every bone for `pose`, 16 floats each (column-major), in skeleton order. */
   function joints(pose) {
-    walk(skeleton, pose, (i, g) => jointMatrices.set(multiply(jm, g, mesh.inverseBind[i]), 16 * i));
+    walk(skeleton, pose, jointOf);
     return jointMatrices;
   }
 
@@ -90,12 +123,17 @@ export function createSkin(mesh, skeleton) {
 
   function renormalise() {
     for (let o = 0; o < normals.length; o += 3) {
-      const len = Math.hypot(normals[o], normals[o + 1], normals[o + 2]) || 1;
+      // Math.sqrt, not Math.hypot: hypot is several times slower per call.
+      const len = Math.sqrt(normals[o] * normals[o] + normals[o + 1] * normals[o + 1] + normals[o + 2] * normals[o + 2]) || 1;
       normals[o] /= len;
       normals[o + 1] /= len;
       normals[o + 2] /= len;
     }
   }
+
+  const skinBone = (i, g) => {
+    if (lists[i].vertices.length) accumulate(lists[i], multiply(jm, g, mesh.inverseBind[i]));
+  };
 
   /**
    * Poses the mesh. `pose` as in skeleton.js (null: rest); `morphWeights`
@@ -105,9 +143,7 @@ export function createSkin(mesh, skeleton) {
     morph(morphWeights);
     positions.fill(0);
     normals.fill(0);
-    walk(skeleton, pose, (i, g) => {
-      if (lists[i].vertices.length) accumulate(lists[i], multiply(jm, g, mesh.inverseBind[i]));
-    });
+    walk(skeleton, pose, skinBone);
     renormalise();
   }
 
