@@ -1482,6 +1482,33 @@ static void seq_parts(struct seq_req *q)
     }
 }
 
+/* The motion of sign i, which the request wrote itself (SiGML; id < 0):
+ * made now, kept only within the answer. Answers 400 naming the sign when
+ * it cannot be made. */
+static int made_motion(struct route_args *r, struct seq_req *q, int i, struct blob **out)
+{
+    const struct store_sign *s = &q->sen.signs[i];
+    float neutral[SKEL_MAX_BONES * 3];
+    struct desc_error err;
+    struct motion m;
+    char msg[DESC_MESSAGE_MAX + DESC_FIELD_MAX + STORE_GLOSS_MAX + 32];
+    int rc = sign_neutral(q->st, &q->aa->avatar, neutral);
+
+    if (rc == 0)
+        rc = sign_motion(s, &q->api->inv, &q->aa->collide, neutral, NULL, &m, &err);
+    if (rc == -EINVAL || rc == -ERANGE) {
+        snprintf(msg, sizeof(msg), "sign %d%s%s%s: %s: %s", i + 1, s->gloss[0] ? " (" : "", s->gloss,
+                 s->gloss[0] ? ")" : "", err.field, err.message);
+        bad_input(r, "sigml", msg);
+        return rc;
+    }
+    if (rc == 0) {
+        rc = motion_freeze(&m, out);
+        motion_free(&m);
+    }
+    return rc < 0 ? -EIO : 0; /* not the request's fault: 503 */
+}
+
 /* Finds (or reads, or makes) the motion of every distinct sign of the
  * sentence. */
 static int seq_motions(struct route_args *r, struct seq_req *q)
@@ -1492,7 +1519,11 @@ static int seq_motions(struct route_args *r, struct seq_req *q)
         if (q->motion_of[i] < next)
             continue; /* a sign met before */
         next++;
-        rc = kept_motion(q->api, q->st, &q->sen.signs[i], q->aa, &q->motions[q->motion_of[i]]);
+        rc = q->sen.signs[i].id < 0
+                 ? made_motion(r, q, i, &q->motions[q->motion_of[i]])
+                 : kept_motion(q->api, q->st, &q->sen.signs[i], q->aa, &q->motions[q->motion_of[i]]);
+        if (rc < 0 && q->sen.signs[i].id < 0 && rc != -EIO)
+            return rc; /* made_motion answered */
         if (rc < 0) {
             http_reply_error(r->rep, 503, "no_motion", "a sign of the sentence has no motion now",
                              NULL);
@@ -1721,14 +1752,15 @@ static const char *opt_string(const json_t *body, const char *key)
 /* POST /api/v1/sequence {"signs": [...]} or {"text": "..."}, with options. */
 static void post_sequence(struct route_args *r)
 {
-    static const char *const known[] = {"signs", "text", "fps", "speed", "hand", "transition", "avatar"};
+    static const char *const known[] = {"signs", "text", "sigml", "fps", "speed", "hand", "transition",
+                                        "avatar"};
     struct seq_req *q = NULL;
     struct seq_ask ask;
     struct cache_key key;
     size_t len, i;
     const char *text = http_body(r->req, &len), *name;
     json_error_t jerr;
-    json_t *body = json_loadb(text ? text : "", len, JSON_REJECT_DUPLICATES, &jerr), *signs, *v;
+    json_t *body = json_loadb(text ? text : "", len, JSON_REJECT_DUPLICATES, &jerr), *signs, *sigml, *v;
     char fps[16] = "", speed[32] = "", *array = NULL;
     int rc = 0, keyed;
 
@@ -1758,9 +1790,12 @@ static void post_sequence(struct route_args *r)
                          opt_string(body, "hand"), opt_string(body, "transition"),
                          opt_string(body, "avatar"));
     signs = json_object_get(body, "signs");
-    text = json_string_value(json_object_get(body, "text"));
-    if (rc == 0 && !!signs == !!json_object_get(body, "text"))
-        rc = bad_input(r, "signs", "give either signs or text");
+    sigml = json_object_get(body, "sigml");
+    text = json_string_value(json_object_get(body, sigml ? "sigml" : "text"));
+    if (rc == 0 && !!signs + !!json_object_get(body, "text") + !!sigml != 1)
+        rc = bad_input(r, "signs", "give one of signs, text and sigml");
+    else if (rc == 0 && sigml && !text)
+        rc = bad_input(r, "sigml", "a SiGML document of <hns_sign>s, as a string");
     else if (rc == 0 && signs && (!json_is_array(signs) || json_array_size(signs) == 0))
         rc = bad_input(r, "signs", "a non-empty array of sign ids, words or glosses");
     else if (rc == 0 && signs && json_array_size(signs) > SEQ_MAX_SIGNS) {
@@ -1768,14 +1803,15 @@ static void post_sequence(struct route_args *r)
         rc = -E2BIG;
     } else if (rc == 0 && !signs && !text) {
         rc = bad_input(r, "text", "a string of Ukrainian text");
-    } else if (rc == 0 && !signs && strlen(text) > SEQ_MAX_TEXT) {
+    } else if (rc == 0 && !signs && !sigml && strlen(text) > SEQ_MAX_TEXT) {
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
     }
     /* The array compact, so that spacing in the body does not matter. */
     if (rc == 0 && signs && !(array = json_dumps(signs, JSON_COMPACT)))
         rc = -ENOMEM;
-    keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : "text", signs ? array : text, &key) == 0;
+    keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : sigml ? "sigml" : "text", signs ? array : text,
+                               &key) == 0;
     free(array);
     if (rc < 0 || (keyed && seq_cached(r, &key)) || !(q = seq_new(r, &ask))) {
         json_decref(body);
@@ -1786,7 +1822,9 @@ static void post_sequence(struct route_args *r)
             break;
         rc = seq_refused(r, q, sentence_sign(&q->sen, v, i));
     }
-    if (rc == 0 && !signs)
+    if (rc == 0 && sigml)
+        rc = seq_refused(r, q, sentence_sigml(&q->sen, text, json_string_length(sigml), &r->api->inv));
+    else if (rc == 0 && !signs)
         rc = seq_refused(r, q, sentence_text(&q->sen, text));
     if (rc == 0)
         seq_answer(r, q, keyed ? &key : NULL);

@@ -15,6 +15,7 @@
 #include "store/auth.h"
 #include "store/clip.h"
 #include "store/record.h"
+#include "store/sigimport.h"
 #include "net/http.h"
 #include "notation/morph.h"
 #include "store/store.h"
@@ -320,8 +321,11 @@ static const char clip_usage[] =
 static const char sign_usage[] =
     "usage: zhestd sign import FILE.bvh --gloss G --word W [--word W2 ...] [--provenance TEXT]\n"
     "                          [--avatar ID] [--db PATH] [--schema DIR]\n"
+    "       zhestd sign import FILE.sigml [--provenance TEXT] [--avatar ID] [--db PATH] [--schema DIR]\n"
     "  stores a motion capture (BVH) as a recorded sign: retargeted to the avatar's\n"
-    "  skeleton, resampled to 30 fps, root translation dropped; prints the sign's id\n";
+    "  skeleton, resampled to 30 fps, root translation dropped; prints the sign's id\n"
+    "  or stores every <hns_sign> of a SiGML document (HamNoSys 4), its gloss as its word,\n"
+    "  all or none; prints each sign's id, gloss and how many symbols were approximated\n";
 
 #define ADMIN_MAX_WORDS 32
 
@@ -507,6 +511,24 @@ done:
     return 0;
 }
 
+/* zhestd sign import FILE.sigml: prints each new sign's id and gloss. */
+static int import_sigml(const struct admin_options *o, struct store *st, const struct avatar *a,
+                        const char *text, size_t len)
+{
+    struct sigimport_result *res = malloc(sizeof(*res));
+    char err[512] = "";
+    int rc = res ? sigimport_file(st, a, text, len, o->args[1], o->provenance, res, err, sizeof err)
+                 : -ENOMEM;
+
+    if (rc < 0)
+        fprintf(stderr, "zhestd: sign: %s: %s\n", o->args[1], err[0] ? err : strerror(-rc));
+    for (int i = 0; rc == 0 && i < res->nsigns; i++)
+        printf("%lld\t%s\t%d approximated\n", (long long)res->signs[i].id, res->signs[i].gloss,
+               res->signs[i].napprox);
+    free(res);
+    return rc;
+}
+
 /* zhestd sign import FILE.bvh: prints the new sign's id. */
 static int cmd_sign(int argc, char **argv)
 {
@@ -517,7 +539,7 @@ static int cmd_sign(int argc, char **argv)
     char err[256] = "", *text = NULL;
     size_t len = 0;
     int64_t id = 0;
-    int rc = parse_admin_options(argc, argv, sign_usage, &o);
+    int sigml, rc = parse_admin_options(argc, argv, sign_usage, &o);
 
     if (rc != 0)
         return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
@@ -530,9 +552,22 @@ static int cmd_sign(int argc, char **argv)
         fprintf(stderr, "zhestd: sign: %s: %s\n", o.args[1], strerror(-rc));
         return EXIT_USAGE;
     }
+    sigml = strlen(o.args[1]) > 6 && strcmp(o.args[1] + strlen(o.args[1]) - 6, ".sigml") == 0;
+    if (sigml && (o.gloss || o.nwords)) {
+        fputs("zhestd: sign: a SiGML file names its signs: no --gloss or --word\n", stderr);
+        free(text);
+        return EXIT_USAGE;
+    }
     rc = open_admin_store(&o, &st, err, sizeof err);
     if (rc == 0 && (rc = store_avatar_get(st, o.avatar, &a)) < 0)
         snprintf(err, sizeof err, "no avatar %s (start zhestd once to make the default)", o.avatar);
+    if (rc == 0 && sigml) {
+        rc = import_sigml(&o, st, &a, text, len);
+        avatar_free(&a);
+        store_close(st);
+        free(text);
+        return rc == 0 ? EXIT_SUCCESS : rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
+    }
     if (rc == 0) {
         struct record_sign in = {.gloss = o.gloss, .words = o.words, .nwords = o.nwords,
                                  .source = o.args[1], .note = o.provenance};
@@ -558,7 +593,7 @@ int main(int argc, char **argv)
         {"serve", cmd_serve, "run the HTTP service (the default)"},
         {"token", cmd_token, "create, list or revoke API tokens for authoring"},
         {"clip", cmd_clip, "import a recorded transition; re-estimates koef"},
-        {"sign", cmd_sign, "import a recorded sign from a BVH motion capture"},
+        {"sign", cmd_sign, "import a recorded sign (BVH) or the signs of a SiGML document"},
     };
 
     /* The first word names a subcommand unless it is an option. */

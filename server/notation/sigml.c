@@ -50,7 +50,13 @@ static void rfail(struct reader *r, const char *fmt, ...)
     if (r->failed)
         return;
     r->failed = 1;
-    n = snprintf(r->err, r->errlen, "line %lu: ", (unsigned long)XML_GetCurrentLineNumber(r->xp));
+    /* the sign by number and gloss, for documents of many signs */
+    if (r->sign)
+        n = snprintf(r->err, r->errlen, "line %lu, sign %d%s%s%s: ",
+                     (unsigned long)XML_GetCurrentLineNumber(r->xp), r->doc->nsigns,
+                     r->sign->gloss[0] ? " (" : "", r->sign->gloss, r->sign->gloss[0] ? ")" : "");
+    else
+        n = snprintf(r->err, r->errlen, "line %lu: ", (unsigned long)XML_GetCurrentLineNumber(r->xp));
     va_start(ap, fmt);
     if (n > 0 && (size_t)n < r->errlen)
         vsnprintf(r->err + n, r->errlen - (size_t)n, fmt, ap);
@@ -107,7 +113,8 @@ static void XMLCALL on_start(void *ud, const XML_Char *el, const XML_Char **a)
         const char *gloss = attr(a, "gloss");
 
         if (strcmp(el, "hns_sign")) {
-            rfail(r, "<%s> in <sigml>: only <hns_sign> signs are read", el);
+            rfail(r, "sign %d: <%s> in <sigml>: only <hns_sign> signs are read%s", d->nsigns + 1, el,
+                  strcmp(el, "hamgestural_sign") ? "" : " (gestural SiGML is not; write the sign's HamNoSys)");
             return;
         }
         if (d->nsigns == SIGML_MAX_SIGNS) {
@@ -149,6 +156,8 @@ static void XMLCALL on_end(void *ud, const XML_Char *el)
     (void)el;
     if (r->depth == 3)
         r->in = IN_NONE;
+    else if (r->depth == 2)
+        r->sign = NULL;
     r->depth--;
 }
 

@@ -3,8 +3,10 @@
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "notation/sigml.h"
 #include "notation/text.h"
 
 #define WORD_BYTES (4 * SENTENCE_WORD_CHARS + 1)
@@ -260,4 +262,59 @@ int sentence_text(struct sentence *s, const char *text)
     if (nread == 0)
         return fail(s, -EINVAL, 400, "invalid", "text", "the text has no words");
     return 0;
+}
+
+/* Sign i of doc as an entry made on the spot, with its word. */
+static int sigml_entry(struct sentence *s, const struct sigml_doc *doc, int i, const struct inventory *inv)
+{
+    const struct sigml_sign *g = &doc->signs[i];
+    struct store_sign *e = &s->signs[s->nsigns];
+    json_t *notes = json_array(), *d = NULL;
+    struct hns_error herr;
+    int rc = notes ? sigml_sign_description(g, inv, &d, notes, &herr) : -ENOMEM;
+
+    if (rc == -EINVAL) {
+        json_decref(notes);
+        return fail(s, rc, 400, "invalid", "sigml", "sign %d%s%s%s: symbol %d%s%s%s: %s", i + 1,
+                    g->gloss[0] ? " (" : "", g->gloss, g->gloss[0] ? ")" : "", herr.pos,
+                    herr.name[0] ? " (" : "", herr.name, herr.name[0] ? ")" : "", herr.message);
+    }
+    memset(e, 0, sizeof(*e));
+    e->id = -(1 + (int64_t)i);
+    snprintf(e->gloss, sizeof(e->gloss), "%s", g->gloss);
+    snprintf(e->kind, sizeof(e->kind), "sign");
+    e->description = rc == 0 ? json_dumps(d, JSON_COMPACT | JSON_REAL_PRECISION(7)) : NULL;
+    if (e->description)
+        rc = json_array_append_new(s->words, json_pack("{s:s, s:s, s:O}", "text", g->gloss, "how",
+                                                       "sigml", "approximations", notes));
+    json_decref(d);
+    json_decref(notes);
+    if (rc < 0 || !e->description) {
+        store_sign_clear(e);
+        return fail(s, -ENOMEM, 503, "unavailable", "sigml", "out of memory");
+    }
+    s->word[s->nsigns] = i;
+    s->letter[s->nsigns] = 0;
+    s->nsigns++;
+    return 0;
+}
+
+int sentence_sigml(struct sentence *s, const char *xml, size_t len, const struct inventory *inv)
+{
+    struct sigml_doc doc;
+    char err[256];
+    int rc = sigml_parse(xml, len, &doc, err, sizeof(err));
+
+    if (rc == -EINVAL)
+        return fail(s, rc, 400, "invalid", "sigml", "%s", err);
+    if (rc < 0)
+        return fail(s, rc, 503, "unavailable", "sigml", "out of memory");
+    /* SIGML_MAX_SIGNS (100) is below SENTENCE_MAX_SIGNS: the parser bounds it */
+    s->words = json_array();
+    if (!s->words)
+        rc = fail(s, -ENOMEM, 503, "unavailable", "sigml", "out of memory");
+    for (int i = 0; rc == 0 && i < doc.nsigns; i++)
+        rc = sigml_entry(s, &doc, i, inv);
+    sigml_free(&doc);
+    return rc;
 }

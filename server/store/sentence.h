@@ -13,6 +13,7 @@
 #include <jansson.h>
 
 #include "engine/sequence.h"
+#include "notation/inv.h"
 #include "notation/morph.h"
 #include "store/store.h"
 
@@ -57,5 +58,14 @@ int sentence_sign(struct sentence *s, const json_t *item, size_t i);
  * longer than SENTENCE_WORD_CHARS letters or has a letter with no sign,
  * too many signs, the store cannot be read). */
 int sentence_text(struct sentence *s, const char *text);
+
+/* Adds the signs of a SiGML document (len bytes of xml, notation/sigml.h):
+ * each <hns_sign> becomes an entry made on the spot, not stored: id
+ * -(1 + its index), kind "sign", its gloss and its description as JSON
+ * text, read against inv. s->words gets one {"text": gloss, "how":
+ * "sigml", "approximations": [...]} per sign, and each sign renders its
+ * own. Returns 0, or < 0 with s->err set (field "sigml", the message
+ * naming the sign by number and gloss and the symbol by position). */
+int sentence_sigml(struct sentence *s, const char *xml, size_t len, const struct inventory *inv);
 
 #endif

@@ -1,10 +1,12 @@
 // HamNoSys and SiGML over the API: POST /api/v1/synthesize and /signs with
-// {"hamnosys"} or {"sigml"},
-// GET /api/v1/signs/{id} with its HamNoSys and /signs/{id}.sigml, against a
-// real zhestd with a fresh database.
+// {"hamnosys"} or {"sigml"}, POST /api/v1/sequence with a SiGML document,
+// GET /api/v1/signs/{id} with its HamNoSys and /signs/{id}.sigml, and
+// `zhestd sign import FILE.sigml`, against a real zhestd with a fresh
+// database.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { startServer, zhestd, repoRoot } from './lib.mjs';
 
@@ -105,6 +107,57 @@ test('synthesize takes SiGML with its non-manual tier', async () => {
   assert.match(bad.body.error.message, /line 2.*hamfoo/);
 });
 
+test('a SiGML document of several signs is a sentence, each sign with what it became', async () => {
+  // ОДИН: index finger up, palm left, at the chest; КОЛО: flat hand, fingers away, palm down, a
+  // circle towards the body; ЗУБИ at the teeth, which the notation has only as the mouth's level
+  const sigml = `<sigml>${sign('ОДИН', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
+    `${sign('КОЛО', ['hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcirclei'])}` +
+    `${sign('ЗУБИ', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamteeth', 'hamtouch'])}</sigml>`;
+  const r = await call('POST', '/api/v1/sequence', { body: { sigml } });
+  assert.equal(r.status, 200);
+  const signs = r.body.segments.filter((s) => s.kind === 'sign');
+  assert.deepEqual(signs.map((s) => s.gloss), ['ОДИН', 'КОЛО', 'ЗУБИ']);
+  assert.deepEqual(signs.map((s) => s.word), [0, 1, 2]);
+  assert.ok(signs.every((s) => s.sign === undefined), 'made from the notation: no stored sign id');
+  assert.ok(signs[1].end - signs[1].start > signs[0].end - signs[0].start, 'the circle takes longer');
+  assert.deepEqual(r.body.words.map((w) => [w.text, w.how]), [['ОДИН', 'sigml'], ['КОЛО', 'sigml'], ['ЗУБИ', 'sigml']]);
+  assert.deepEqual(r.body.words[0].approximations, []);
+  assert.deepEqual(r.body.words[1].approximations, []);
+  assert.deepEqual(r.body.words[2].approximations.map((a) => [a.position, a.symbol]), [[3, 'hamteeth']]);
+
+  // the cache: the same document is the same answer; another last sign, another answer
+  const again = await call('POST', '/api/v1/sequence', { body: { sigml } });
+  assert.equal(again.headers.get('content-location'), r.headers.get('content-location'));
+  const other = await call('POST', '/api/v1/sequence', {
+    body: { sigml: sigml.replace('hamteeth', 'hamchin') },
+  });
+  assert.equal(other.status, 200);
+  assert.notEqual(other.headers.get('content-location'), r.headers.get('content-location'));
+  assert.deepEqual(other.body.words[2].approximations, []);
+});
+
+test('a SiGML sentence that cannot be read names the sign and the symbol', async () => {
+  const good = sign('ОДИН', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamchest']);
+  const refused = async (sigml, re, extra = {}) => {
+    const r = await call('POST', '/api/v1/sequence', { body: { sigml, ...extra } });
+    assert.equal(r.status, 400, JSON.stringify(r.body));
+    assert.equal(r.body.error.field, Object.keys(extra).length ? 'signs' : 'sigml');
+    assert.match(r.body.error.message, re);
+  };
+  // the second sign has no finger direction before its palm: symbol 1 of sign 2
+  await refused(`<sigml>${good}${sign('ДВА', ['hamflathand', 'hampalmd', 'hamchest'])}</sigml>`,
+    /^sign 2 \(ДВА\): symbol 1 \(hampalmd\)/);
+  // an element that is no HamNoSys symbol, in sign 3
+  await refused(`<sigml>${good}${good}${sign('ТРИ', ['hamflathand', 'hamfoo'])}</sigml>`,
+    /sign 3 \(ТРИ\): <hamfoo>/);
+  await refused(`<sigml><hamgestural_sign gloss="X"/></sigml>`, /sign 1: <hamgestural_sign>/);
+  await refused('<sigml>', /line 1/);
+  await refused(`<sigml>${good}</sigml>`, /one of signs, text and sigml/, { text: 'так' });
+  const num = await call('POST', '/api/v1/sequence', { body: { sigml: 5 } });
+  assert.equal(num.status, 400);
+  assert.equal(num.body.error.field, 'sigml');
+});
+
 test('a sign stored from SiGML keeps its notation and reads back in HamNoSys and SiGML', async () => {
   const sigml = `<sigml>${sign('ТЕСТ-Х', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamlrat', 'hamshoulders',
     'hammoved'], '<hnm_eyebrows tag="FU"/>')}</sigml>`;
@@ -143,4 +196,55 @@ test('every seed sign with a description has its HamNoSys; hand-keyed ones have 
   const x = await call('GET', `/api/v1/signs/${posture.id}.sigml`);
   assert.equal(x.status, 404);
   assert.equal((await call('GET', '/api/v1/signs/99999.sigml')).status, 404);
+});
+
+test('zhestd sign import FILE.sigml stores every sign with its provenance, or none', async () => {
+  const db = path.join(srv.tmp, 'zhest.db'), schema = path.join(repoRoot, 'schema');
+  const run = (name, xml, ...args) => {
+    const file = path.join(srv.tmp, name);
+    writeFileSync(file, xml);
+    return spawnSync(zhestd, ['sign', 'import', file, ...args, '--db', db, '--schema', schema], { encoding: 'utf8' });
+  };
+  const two = `<sigml>${sign('ІМПОРТ-А', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamlrat', 'hamshoulders'])}` +
+    `${sign('ІМПОРТ-Б', ['hamflathand', 'hamextfingero', 'hampalmd', 'hamnose', 'hamtouch'])}</sigml>`;
+  const r = run('two.sigml', two, '--provenance', 'written by the test');
+  assert.equal(r.status, 0, r.stderr);
+  const lines = r.stdout.trim().split('\n').map((l) => l.split('\t'));
+  assert.deepEqual(lines.map((l) => [l[1], l[2]]), [['ІМПОРТ-А', '0 approximated'], ['ІМПОРТ-Б', '1 approximated']]);
+  const a = (await call('GET', `/api/v1/signs/${lines[0][0]}`)).body;
+  assert.equal(a.gloss, 'ІМПОРТ-А');
+  assert.deepEqual(a.words, ['імпорт-а']);
+  assert.match(a.provenance, /^imported from SiGML: .*two\.sigml, sign 1 of 2 \(HamNoSys 4\)\. written by the test$/);
+  const d = a.description.phases[0].dominant;
+  assert.deepEqual([d.handshape, d.fingers, d.palm, d.location.level, d.location.side], ['index', 'up', 'left', 'neck_shoulders', 'right']);
+  const b = (await call('GET', `/api/v1/signs/${lines[1][0]}`)).body;
+  assert.match(b.provenance, /sign 2 of 2 \(HamNoSys 4\); approximated: hamnose \(location: /);
+  const seq = await call('GET', `/api/v1/sequence?signs=${encodeURIComponent('імпорт-а')}`);
+  assert.equal(seq.status, 200);
+  assert.equal(seq.body.segments.find((s) => s.kind === 'sign').sign, Number(lines[0][0]));
+
+  // refusals, each naming the sign; nothing of the document is stored
+  const count = async () => (await call('GET', '/api/v1/signs?q=&limit=1')).body.total;
+  const before = await count();
+  const bad = run('bad.sigml', `<sigml>${sign('ІМПОРТ-В', ['hamfist', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
+    `${sign('ІМПОРТ-Г', ['hamfist', 'hampalml'])}</sigml>`);
+  assert.equal(bad.status, 2);
+  assert.match(bad.stderr, /bad\.sigml: sign 2 \(ІМПОРТ-Г\): symbol 1 \(hampalml\)/);
+  const again = run('again.sigml', two);
+  assert.equal(again.status, 2);
+  assert.match(again.stderr, /sign 1 \(ІМПОРТ-А\): the dictionary has a sign for "імпорт-а" already/);
+  const twice = run('twice.sigml', `<sigml>${sign('ІМПОРТ-Д', ['hamfist', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
+    `${sign('імпорт-д', ['hamfist', 'hamextfingeru', 'hampalml', 'hamchest'])}</sigml>`);
+  assert.equal(twice.status, 2);
+  assert.match(twice.stderr, /sign 2 \(імпорт-д\): the same gloss as a sign before it/);
+  const noGloss = run('nogloss.sigml', '<sigml><hns_sign><hamnosys_manual><hamfist/><hamextfingeru/><hampalml/></hamnosys_manual></hns_sign></sigml>');
+  assert.equal(noGloss.status, 2);
+  assert.match(noGloss.stderr, /sign 1: no gloss/);
+  const notXml = run('not.sigml', 'hello');
+  assert.equal(notXml.status, 2);
+  assert.match(notXml.stderr, /not\.sigml: line 1/);
+  const withWord = run('w.sigml', two, '--word', 'x');
+  assert.equal(withWord.status, 2);
+  assert.match(withWord.stderr, /a SiGML file names its signs/);
+  assert.equal(await count(), before);
 });
