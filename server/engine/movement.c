@@ -212,6 +212,14 @@ static const struct kind directions[MOVE_N] = {
     [MOVE_ALTERNATE_UP_DOWN] = DIRECTION(0, 1, 0, sine, 1),
     [MOVE_SELF] = DIRECTION(0, 0, -1, minjerk, 0),
     [MOVE_AWAY] = DIRECTION(0, 0, 1, minjerk, 0),
+    [MOVE_AWAY_LEFT] = DIRECTION(DIAG, 0, DIAG, minjerk, 0),
+    [MOVE_AWAY_RIGHT] = DIRECTION(-DIAG, 0, DIAG, minjerk, 0),
+    [MOVE_SELF_LEFT] = DIRECTION(DIAG, 0, -DIAG, minjerk, 0),
+    [MOVE_SELF_RIGHT] = DIRECTION(-DIAG, 0, -DIAG, minjerk, 0),
+    [MOVE_UP_AWAY] = DIRECTION(0, DIAG, DIAG, minjerk, 0),
+    [MOVE_UP_SELF] = DIRECTION(0, DIAG, -DIAG, minjerk, 0),
+    [MOVE_DOWN_AWAY] = DIRECTION(0, -DIAG, DIAG, minjerk, 0),
+    [MOVE_DOWN_SELF] = DIRECTION(0, -DIAG, -DIAG, minjerk, 0),
 };
 
 static const struct kind paths[PATH_N] = {

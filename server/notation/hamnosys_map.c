@@ -134,15 +134,20 @@ static char dir_letter(const char *id)
     return 0;
 }
 
-/* Movement diagonals in the frontal plane that the native notation has. */
+/* The movement diagonals (all twelve that HamNoSys has) and their native
+ * ids, for reading and writing. */
+static const char *const move_diagonals[][2] = {
+    {"ul", "up_left"},   {"ur", "up_right"},   {"dl", "down_left"}, {"dr", "down_right"},
+    {"ol", "away_left"}, {"or", "away_right"}, {"il", "self_left"}, {"ir", "self_right"},
+    {"uo", "up_away"},   {"ui", "up_self"},    {"do", "down_away"}, {"di", "down_self"},
+};
+#define NMOVE_DIAGONALS ((int)(sizeof(move_diagonals) / sizeof(move_diagonals[0])))
+
 static const char *move_diagonal(const char *d)
 {
-    static const char *const m[][2] = {{"ul", "up_left"}, {"ur", "up_right"},
-                                       {"dl", "down_left"}, {"dr", "down_right"}};
-
-    for (int i = 0; i < 4; i++)
-        if (!strcmp(m[i][0], d))
-            return m[i][1];
+    for (int i = 0; i < NMOVE_DIAGONALS; i++)
+        if (!strcmp(move_diagonals[i][0], d))
+            return move_diagonals[i][1];
     return NULL;
 }
 
@@ -1487,8 +1492,6 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         {"stepped", "hamseqbegin hammovel hammoved hamseqend hamrepeatcontinueseveral"},
     };
     static const char *const moves[][2] = {
-        {"up_left", "hammoveul"}, {"up_right", "hammoveur"}, {"down_left", "hammovedl"},
-        {"down_right", "hammovedr"},
         {"together_horizontal", "hamparbegin hammovel hamplus hammover hamparend"},
         {"apart_horizontal", "hamparbegin hammover hamplus hammovel hamparend"},
         {"together_vertical", "hamparbegin hammoved hamplus hammoveu hamparend"},
@@ -1506,6 +1509,12 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
     for (size_t i = 0; dir && i < sizeof(moves) / sizeof(moves[0]); i++)
         if (!strcmp(moves[i][0], dir)) {
             put(w, moves[i][1]);
+            dir = NULL;
+        }
+    for (int i = 0; dir && i < NMOVE_DIAGONALS; i++)
+        if (!strcmp(move_diagonals[i][1], dir)) {
+            snprintf(name, sizeof(name), "hammove%s", move_diagonals[i][0]);
+            put(w, name);
             dir = NULL;
         }
     if (dir) {

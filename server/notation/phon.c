@@ -24,7 +24,9 @@ static const char *const side[] = {"left", "centre", "right"};
 static const char *const move[] = {"left",      "right",      "up",          "down",
                                    "up_left",   "up_right",   "down_right",  "down_left",
                                    "together_horizontal", "apart_horizontal", "together_vertical",
-                                   "apart_vertical", "alternate_up_down", "self", "away"};
+                                   "apart_vertical", "alternate_up_down", "self", "away",
+                                   "away_left", "away_right", "self_left", "self_right",
+                                   "up_away", "up_self", "down_away", "down_self"};
 static const char *const path[] = {"semicircle_down", "semicircle_up", "semicircle_away",
                                    "semicircle_self", "circle_cw",     "circle_ccw",
                                    "rhombus",         "wave_shallow",  "wave_deep",

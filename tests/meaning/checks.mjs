@@ -209,6 +209,8 @@ const PATH_TRAVEL = {
 const MOVE_DIRS = {
   ...DIRS,
   up_left: [1, 1, 0], up_right: [-1, 1, 0], down_left: [1, -1, 0], down_right: [-1, -1, 0],
+  away_left: [1, 0, 1], away_right: [-1, 0, 1], self_left: [1, 0, -1], self_right: [-1, 0, -1],
+  up_away: [0, 1, 1], up_self: [0, 1, -1], down_away: [0, -1, 1], down_self: [0, -1, -1],
   together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0],
 };
 const BOTH_HANDS = new Set(['together_horizontal', 'apart_horizontal']);

@@ -329,14 +329,14 @@ static void test_meaning_movement(void **state)
     assert_int_equal(json_array_size(notes), 0);
 
     /* what has no counterpart is listed by position and symbol */
-    d = read_names("hamflathand hamextfingerur hampalmd hamnose hammoveol", notes);
-    assert_int_equal(json_array_size(notes), 3);
+    d = read_names("hamflathand hamextfingerur hampalmd hamnose hammoveuo", notes);
+    assert_int_equal(json_array_size(notes), 2);
     assert_int_equal(json_integer_value(json_object_get(json_array_get(notes, 0), "position")), 1);
     assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 0), "symbol")), "hamextfingerur");
     assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 1), "symbol")), "hamnose");
-    assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 2), "symbol")), "hammoveol");
     assert_string_equal(dom(d, 0, "fingers"), "up");
-    assert_string_equal(mv(d, "direction"), "away");
+    /* a straight movement up and away (HamNoSys "uo"): the native diagonal */
+    assert_string_equal(mv(d, "direction"), "up_away");
     json_decref(d);
     json_decref(notes);
 }

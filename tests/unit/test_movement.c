@@ -170,6 +170,11 @@ static const struct {
     {MOVE_TOGETHER_V, {0, -1, 0}, {0, 1, 0}}, {MOVE_APART_V, {0, 1, 0}, {0, -1, 0}},
     {MOVE_ALTERNATE_UP_DOWN, {0, 1, 0}, {0, -1, 0}},
     {MOVE_SELF, {0, 0, -1}, {0, 0, -1}},     {MOVE_AWAY, {0, 0, 1}, {0, 0, 1}},
+    /* out of the frontal plane: half way between two axes */
+    {MOVE_AWAY_LEFT, {D, 0, D}, {-D, 0, D}},   {MOVE_AWAY_RIGHT, {-D, 0, D}, {D, 0, D}},
+    {MOVE_SELF_LEFT, {D, 0, -D}, {-D, 0, -D}}, {MOVE_SELF_RIGHT, {-D, 0, -D}, {D, 0, -D}},
+    {MOVE_UP_AWAY, {0, D, D}, {0, D, D}},      {MOVE_UP_SELF, {0, D, -D}, {0, D, -D}},
+    {MOVE_DOWN_AWAY, {0, -D, D}, {0, -D, D}},  {MOVE_DOWN_SELF, {0, -D, -D}, {0, -D, -D}},
 };
 
 static void test_directions_end_along_their_vector(void **state)
