@@ -371,16 +371,53 @@ float movement_duration(const struct desc_movement *m)
     return motion_time(&k, m) + hold_time(&k, m);
 }
 
+/* Where along a closed path its starting point m->start lies (0 to 1): the
+ * eighth of a lap whose point, seen from the centre (half way to the point
+ * half a lap on), goes that way; 0 for the path's own start. */
+static float start_offset(const struct kind *k, const struct desc_movement *m)
+{
+    vec3 a, b, centre, v;
+    float best = -2.0f, at = 0.0f;
+
+    if (m->start <= 0 || m->start > MOVE_N || !k->closed)
+        return 0.0f;
+    kind_point(k, 0.0f, a);
+    kind_point(k, 0.5f, b);
+    glm_vec3_center(a, b, centre);
+    for (int i = 0; i < 8; i++) {
+        float d;
+
+        kind_point(k, (float)i / 8.0f, v);
+        glm_vec3_sub(v, centre, v);
+        glm_vec3_normalize(v);
+        d = glm_vec3_dot(v, (float *)directions[m->start - 1].arg);
+        if (d > best) {
+            best = d;
+            at = (float)i / 8.0f;
+        }
+    }
+    return at;
+}
+
 /* On error `out` is left as it was. */
 int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
     struct kind k;
-    vec3 p;
+    vec3 p, p0;
+    float s0, s;
 
     if (movement_kind(m, &k) || !out || !(hand == 1.0f || hand == -1.0f) ||
         !(t >= -T_SLACK && t <= 1.0f + T_SLACK))
         return -EINVAL;
-    kind_point(&k, traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f)), p);
+    /* a circle from another starting point: the same circle, displaced so
+     * that the hand leaves from its key state */
+    s0 = start_offset(&k, m);
+    s = traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f)) + s0;
+    if (s0 > 0.0f)
+        s -= floorf(s); /* laps wrap */
+    kind_point(&k, s, p);
+    kind_point(&k, s0, p0);
+    glm_vec3_sub(p, p0, p);
     glm_vec3_scale(p, m->size, p);
     vec3 mirror = {hand, k.y_hand ? hand : 1.0f, 1.0f};
     glm_vec3_mul(p, mirror, out);

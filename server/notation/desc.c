@@ -217,10 +217,40 @@ static int read_hand(struct ctx *c, const json_t *parent, const char *key, const
     return rc;
 }
 
+/* A circle's starting point (HamNoSys's clock positions): one of the eight
+ * points of its plane, seen from its centre. */
+static int read_start(struct ctx *c, const json_t *mv, struct desc_movement *m)
+{
+    static const struct {
+        int path;
+        const char *points[8];
+    } planes[] = {
+        {PATH_CIRCLE_CW, {"up", "up_left", "left", "down_left", "down", "down_right", "right", "up_right"}},
+        {PATH_CIRCLE_CCW, {"up", "up_left", "left", "down_left", "down", "down_right", "right", "up_right"}},
+        {PATH_CIRCLE_H_CW, {"away", "away_left", "left", "self_left", "self", "self_right", "right", "away_right"}},
+        {PATH_CIRCLE_H_CCW, {"away", "away_left", "left", "self_left", "self", "self_right", "right", "away_right"}},
+        {PATH_CIRCLE_FORWARD, {"up", "up_away", "away", "down_away", "down", "down_self", "self", "up_self"}},
+        {PATH_CIRCLE_BACKWARD, {"up", "up_away", "away", "down_away", "down", "down_self", "self", "up_self"}},
+    };
+    const char *id = json_string_value(json_object_get(mv, "start"));
+
+    m->start = 0;
+    if (!json_object_get(mv, "start"))
+        return 0;
+    for (size_t i = 0; id && i < sizeof(planes) / sizeof(planes[0]); i++)
+        for (int k = 0; planes[i].path == m->path && k < 8; k++)
+            if (!strcmp(planes[i].points[k], id)) {
+                m->start = 1 + phon_find(PHON_MOVE, id);
+                return 0;
+            }
+    return fail_at(c, "start", "a circle's starting point: a direction in the circle's plane "
+                   "(up, up_left, ... for circle_cw; away, away_left, ... horizontally; up, up_away, ... sagittally)");
+}
+
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)
 {
     static const char *const keys[] = {"direction", "path", "size", "repeat", "speed", "wrist",
-                                       NULL};
+                                       "start", NULL};
     const json_t *j;
     char saved[DESC_FIELD_MAX];
     double size, repeat;
@@ -252,6 +282,8 @@ static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *
         rc = read_number(c, j, "repeat", 1, 6, 1, &repeat);
     if (rc == 0 && repeat != floor(repeat))
         rc = fail_at(c, "repeat", "must be a whole number from 1 to 6");
+    if (rc == 0)
+        rc = read_start(c, j, &p->movement);
     p->movement.size = (float)size;
     p->movement.repeat = (int)repeat;
     p->has_movement = rc == 0 && !has_wrist;

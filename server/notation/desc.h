@@ -24,6 +24,8 @@ struct desc_movement {
     float size;    /* metres: the distance of a direction, the diameter of a circle, ... */
     int repeat;    /* 1..6 */
     int speed;     /* enum phon_speed */
+    int start;     /* a circle's starting point: 1 + the enum phon_move seen from its centre;
+                    * 0 (as zeroed structs have it): the path's own start */
 };
 
 struct desc_hand {

@@ -806,18 +806,67 @@ static const char *const circles[][2] = {
     {"d", "circle_horizontal_cw"}, {"l", "circle_forward"}, {"r", "circle_backward"},
 };
 
+/* Clock positions, where a circle starts, are seen as palm glyphs are:
+ * a frontal circle from the front (the clock's up is up, its left the
+ * signer's left), a horizontal one from above (its up is away from the
+ * body), a sagittal one from the side (its left is away). Per plane: the
+ * point at the clock's up, down, left and right, and the native path's own
+ * start. */
+static const struct clock_plane {
+    const char *paths[2];
+    const char *u, *d, *l, *r, *own;
+} clock_planes[] = {
+    {{"circle_cw", "circle_ccw"}, "up", "down", "left", "right", "up"},
+    {{"circle_horizontal_cw", "circle_horizontal_ccw"}, "away", "self", "left", "right", "self"},
+    {{"circle_forward", "circle_backward"}, "up", "down", "away", "self", "up"},
+};
+
+static const struct clock_plane *clock_plane(const char *path)
+{
+    for (int i = 0; path && i < 3; i++)
+        if (!strcmp(clock_planes[i].paths[0], path) || !strcmp(clock_planes[i].paths[1], path))
+            return &clock_planes[i];
+    return NULL;
+}
+
+/* The starting point (a movement direction id) of clock letters c ("ul")
+ * in plane pl, into out. */
+static void clock_start(const struct clock_plane *pl, const char *c, char *out, size_t len)
+{
+    const char *v = NULL, *h = NULL;
+
+    for (; *c; c++)
+        if (*c == 'u' || *c == 'd')
+            v = *c == 'u' ? pl->u : pl->d;
+        else if (*c == 'l' || *c == 'r')
+            h = *c == 'l' ? pl->l : pl->r;
+    snprintf(out, len, "%s%s%s", v ? v : "", v && h ? "_" : "", h ? h : "");
+}
+
 static void read_circle(struct reader *r, int nd, json_t *mv)
 {
     const char *d = dir_suffix(name_of(r, nd), "hamcircle");
+    const struct clock_plane *pl;
+    int clocks = 0;
+    char start[32];
 
     for (int i = 0; i < 6; i++)
         if (d[0] == circles[i][0][0])
             json_object_set_new(mv, "path", json_string(circles[i][1]));
     if (d[1])
         note(r, nd, "%s", json_string_value(json_object_get(mv, "path")));
-    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next)
-        if (cls_of(r, c) == HC_CLOCK && strcmp(name_of(r, c), "hamclocku"))
-            note(r, c, "the circle starts at its top");
+    pl = clock_plane(json_string_value(json_object_get(mv, "path")));
+    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next) {
+        if (cls_of(r, c) != HC_CLOCK)
+            continue;
+        if (clocks++ || !strcmp(name_of(r, c), "hamclockfull")) {
+            note(r, c, "a whole circle from its starting point");
+            continue;
+        }
+        clock_start(pl, dir_suffix(name_of(r, c), "hamclock"), start, sizeof(start));
+        if (strcmp(start, pl->own))
+            json_object_set_new(mv, "start", json_string(start));
+    }
 }
 
 static int read_action(struct reader *r, int nd);
@@ -1472,6 +1521,22 @@ static const char *palm_of(const json_t *hand, const struct relation *rel, int o
     return str(hand, "palm", "away");
 }
 
+/* A circle's starting point as the clock position that names it. */
+static void write_clock(struct writer *w, const struct clock_plane *pl, const char *start)
+{
+    static const char *const clock[] = {"u", "ul", "l", "dl", "d", "dr", "r", "ur"};
+    char name[HNS_NAME_MAX], got[32];
+
+    for (int i = 0; pl && start && i < 8; i++) {
+        clock_start(pl, clock[i], got, sizeof(got));
+        if (!strcmp(got, start)) {
+            snprintf(name, sizeof(name), "hamclock%s", clock[i]);
+            put(w, name);
+            return;
+        }
+    }
+}
+
 static void write_movement(struct writer *w, const json_t *mv, const char *field)
 {
     static const char *const paths[][2] = {
@@ -1524,6 +1589,7 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
     for (size_t i = 0; path && i < sizeof(paths) / sizeof(paths[0]); i++)
         if (!strcmp(paths[i][0], path))
             put(w, paths[i][1]);
+    write_clock(w, clock_plane(path), str(mv, "start", NULL));
     for (size_t i = 0; wrist && i < 3; i++)
         if (!strcmp(wrists[i][0], wrist))
             put(w, wrists[i][1]);

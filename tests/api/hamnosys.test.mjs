@@ -20,7 +20,7 @@ const code = {
   hamextfingerur: 0xE021, hampalmu: 0xE038, hampalmd: 0xE03C, hampalml: 0xE03E, hamchest: 0xE052,
   hamnose: 0xE045, hamtouch: 0xE0D1, hammoveo: 0xE089, hammoved: 0xE084, hamsmallmod: 0xE0C6,
   hamrepeatfromstart: 0xE0D8, hamcirclei: 0xE093, hamseqbegin: 0xE0E0, hamlrat: 0xE059,
-  hamshoulders: 0xE051,
+  hamshoulders: 0xE051, hamcircleo: 0xE092, hamclockl: 0xE0B2, hammoveol: 0xE088,
 };
 const ham = (...names) => String.fromCodePoint(...names.map((n) => code[n]));
 const sign = (gloss, manual, nonmanual = '') =>
@@ -105,6 +105,33 @@ test('synthesize takes SiGML with its non-manual tier', async () => {
   assert.equal(bad.status, 400);
   assert.equal(bad.body.error.field, 'sigml');
   assert.match(bad.body.error.message, /line 2.*hamfoo/);
+});
+
+test('a circle starts where its clock position says, and a straight movement may leave the frontal plane', async () => {
+  // a circle about the axis away from the body, starting at its point on the signer's left: the
+  // hand sets off from its key state, half a lap later it is a diameter (0.1 m) to the right
+  const r = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcircleo', 'hamclockl') },
+  });
+  assert.equal(r.status, 200);
+  assert.deepEqual(r.body.description.phases[0].movement, { path: 'circle_ccw', start: 'left' });
+  assert.deepEqual(r.body.approximations, []);
+  const d = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hammoveol') },
+  });
+  assert.equal(d.body.description.phases[0].movement.direction, 'away_left');
+  assert.deepEqual(d.body.approximations, []);
+  const circle = (start) => ({ hands: 1, phases: [{ dominant: { handshape: 'flat', palm: 'down', fingers: 'away',
+    location: { level: 'chest', side: 'right', contact: false } }, movement: { path: 'circle_cw', start } }] });
+  const bad = await call('POST', '/api/v1/synthesize', { body: { description: circle('away') } });
+  assert.equal(bad.status, 400);
+  assert.equal(bad.body.error.field, 'description.phases[0].movement.start');
+  const straight = circle('left');
+  straight.phases[0].movement = { direction: 'up', start: 'left' };
+  const onLine = await call('POST', '/api/v1/synthesize', { body: { description: straight } });
+  assert.equal(onLine.status, 400);
+  assert.equal(onLine.body.error.field, 'description.phases[0].movement.start');
+  assert.equal((await call('POST', '/api/v1/synthesize', { body: { description: circle('down_left') } })).status, 200);
 });
 
 test('a SiGML document of several signs is a sentence, each sign with what it became', async () => {

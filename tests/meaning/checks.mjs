@@ -231,6 +231,11 @@ function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
       if (back > 0.03 || len(far) < size * 0.5) {
         push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path}: ends ${cm(back)} cm from its start, reaches ${cm(len(far))} cm`, wanted: `closed (≤ 3 cm), reaching ≥ ${cm(size * 0.5)} cm` });
       }
+      // a circle's farthest point lies across it from the point it starts at
+      const opposite = mv.start && MOVE_DIRS[mv.start]?.map((x, k) => (k === 0 && side === 'left' ? x : -x));
+      if (opposite && angleDeg(far, opposite) > ANGLE_TOL) {
+        push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path} from ${mv.start}: the farthest point ${fmtDir(far.map((x) => x / (len(far) || 1)))}`, wanted: `across from ${mv.start} within ${ANGLE_TOL}°` });
+      }
       continue;
     }
     let want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];

@@ -321,6 +321,44 @@ static void test_meaning_movement(void **state)
     assert_string_equal(json_string_value(json_object_get(d, "symmetry")), "mirror");
     assert_string_equal(mv(d, "direction"), "together_horizontal");
     json_decref(d);
+    /* clock positions: where a circle starts, seen from the front (frontal
+     * circles), from above (horizontal: the clock's up is away from the body)
+     * and from the side (sagittal: its left is away); its top, for a frontal
+     * circle, is the native start */
+    {
+        static const char *const clocks[][3] = {
+            {"hamcircleo hamclockl", "circle_ccw", "left"},
+            {"hamcirclei hamclockdr", "circle_cw", "down_right"},
+            {"hamcircleu hamclocku", "circle_horizontal_ccw", "away"},
+            {"hamcircled hamclockul", "circle_horizontal_cw", "away_left"},
+            {"hamcirclel hamclockl", "circle_forward", "away"},
+            {"hamcircler hamclockdr", "circle_backward", "down_self"},
+            {"hamcirclei hamclocku", "circle_cw", NULL},
+            {"hamcircleu hamclockd", "circle_horizontal_ccw", NULL},
+        };
+        char names[128], hns[HNSMAP_MAX];
+
+        for (size_t i = 0; i < sizeof(clocks) / sizeof(clocks[0]); i++) {
+            json_t *back, *wn = json_array();
+            struct hns_error e;
+
+            snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", clocks[i][0]);
+            d = read_names(names, notes);
+            assert_string_equal(mv(d, "path"), clocks[i][1]);
+            if (clocks[i][2])
+                assert_string_equal(mv(d, "start"), clocks[i][2]);
+            else
+                assert_null(mv(d, "start"));
+            /* and written back as the same clock position */
+            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
+            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
+            assert_true(json_equal(d, back));
+            assert_int_equal(json_array_size(wn), 0);
+            json_decref(back);
+            json_decref(wn);
+            json_decref(d);
+        }
+    }
     /* a change of handshape is a second key state */
     d = read_names("hamflathand hamextfingero hampalmd hamchest hammoved hamreplace hamfist", notes);
     assert_int_equal(json_array_size(json_object_get(d, "phases")), 2);

@@ -23,7 +23,7 @@ static const float hands[2] = {1.0f, -1.0f};
 
 static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
-    return (struct desc_movement){direction, path, size, repeat, speed};
+    return (struct desc_movement){direction, path, size, repeat, speed, 0};
 }
 
 /* Kind i of all of them: the directions, then the paths. */
@@ -326,6 +326,48 @@ static void test_circle_winding(void **state)
 
         at(&cw, 1, 0.1f, q);
         assert_true(glm_vec3_dot(q, right) > 0);
+    }
+}
+
+/* A circle from another starting point (HamNoSys's clock positions): the
+ * hand leaves from its key state, half a lap later it is at the point
+ * opposite the start, a diameter away, and a lap ends where it began; the
+ * path's own start changes nothing. */
+static void test_circle_start(void **state)
+{
+    static const struct {
+        int path, start;
+        float half[3]; /* where half a lap takes the hand, in diameters */
+    } c[] = {
+        {PATH_CIRCLE_CW, MOVE_LEFT, {-1, 0, 0}},   {PATH_CIRCLE_CCW, MOVE_DOWN, {0, 1, 0}},
+        {PATH_CIRCLE_CW, MOVE_UP_RIGHT, {D, -D, 0}}, {PATH_CIRCLE_H_CW, MOVE_AWAY, {0, 0, -1}},
+        {PATH_CIRCLE_FORWARD, MOVE_SELF, {0, 0, 1}},
+    };
+    vec3 p;
+
+    (void)state;
+    for (size_t k = 0; k < sizeof(c) / sizeof(c[0]); k++) {
+        struct desc_movement m = mv(-1, c[k].path, SIZE, 1, SPEED_NORMAL);
+
+        m.start = 1 + c[k].start;
+        at(&m, 1, 0.0f, p);
+        assert_near3(p, 0, 0, 0, 1e-6f);
+        at(&m, 1, 0.5f, p);
+        assert_near3(p, SIZE * c[k].half[0], SIZE * c[k].half[1], SIZE * c[k].half[2], 1e-4f);
+        at(&m, 1, 1.0f, p);
+        assert_near3(p, 0, 0, 0, 1e-5f);
+        /* the left hand's circle is the mirror image */
+        at(&m, -1, 0.5f, p);
+        assert_near3(p, -SIZE * c[k].half[0], SIZE * c[k].half[1], SIZE * c[k].half[2], 1e-4f);
+    }
+    for (int t = 0; t <= 10; t++) {
+        struct desc_movement own = mv(-1, PATH_CIRCLE_CW, SIZE, 2, SPEED_NORMAL), top = own;
+        vec3 q;
+
+        top.start = 1 + MOVE_UP;
+        at(&own, 1, t / 10.0f, p);
+        at(&top, 1, t / 10.0f, q);
+        assert_near3(q, p[0], p[1], p[2], 1e-6f);
     }
 }
 
@@ -807,6 +849,7 @@ int main(void)
         cmocka_unit_test(test_closed),
         cmocka_unit_test(test_circle_radius),
         cmocka_unit_test(test_circle_winding),
+        cmocka_unit_test(test_circle_start),
         cmocka_unit_test(test_circle_planes),
         cmocka_unit_test(test_semicircles),
         cmocka_unit_test(test_rhombus),
