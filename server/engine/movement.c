@@ -399,6 +399,28 @@ static float start_offset(const struct kind *k, const struct desc_movement *m)
     return at;
 }
 
+/* An arc or a wave sent another way (m->travel) than its own, +X: p
+ * turned with +X onto it about the axis at right angles to both (the
+ * level ways keep the bulge and the waves vertical), or mirrored for the
+ * opposite way. */
+static void travel_turn(const struct desc_movement *m, vec3 p)
+{
+    vec3 x = {1.0f, 0.0f, 0.0f}, t, axis;
+
+    if (m->travel <= 0 || m->travel > MOVE_N)
+        return;
+    glm_vec3_copy((float *)directions[m->travel - 1].arg, t);
+    if (glm_vec3_dot(x, t) < -0.999f) {
+        p[0] = -p[0];
+        return;
+    }
+    glm_vec3_cross(x, t, axis);
+    if (glm_vec3_norm(axis) < 1e-6f)
+        return;
+    glm_vec3_normalize(axis);
+    glm_vec3_rotate(p, acosf(glm_clamp(glm_vec3_dot(x, t), -1.0f, 1.0f)), axis);
+}
+
 /* On error `out` is left as it was. */
 int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
@@ -418,6 +440,7 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
     kind_point(&k, s, p);
     kind_point(&k, s0, p0);
     glm_vec3_sub(p, p0, p);
+    travel_turn(m, p);
     glm_vec3_scale(p, m->size, p);
     vec3 mirror = {hand, k.y_hand ? hand : 1.0f, 1.0f};
     glm_vec3_mul(p, mirror, out);

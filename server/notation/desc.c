@@ -247,10 +247,32 @@ static int read_start(struct ctx *c, const json_t *mv, struct desc_movement *m)
                    "(up, up_left, ... for circle_cw; away, away_left, ... horizontally; up, up_away, ... sagittally)");
 }
 
+/* The way an arc or a wave travels (its own: to the signer's left): a
+ * level direction, at right angles to the arc's bulge and the waves. */
+static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
+{
+    static const char *const level[] = {"left", "right", "away", "self",
+                                        "away_left", "away_right", "self_left", "self_right"};
+    const char *id = json_string_value(json_object_get(mv, "travel"));
+    int arc = m->path == PATH_SEMICIRCLE_UP || m->path == PATH_SEMICIRCLE_DOWN ||
+              m->path == PATH_WAVE_SHALLOW || m->path == PATH_WAVE_DEEP;
+
+    m->travel = 0;
+    if (!json_object_get(mv, "travel"))
+        return 0;
+    for (size_t i = 0; arc && id && i < sizeof(level) / sizeof(level[0]); i++)
+        if (!strcmp(level[i], id)) {
+            m->travel = 1 + phon_find(PHON_MOVE, id);
+            return 0;
+        }
+    return fail_at(c, "travel", "the way a semicircle_up/down or a wave travels: left, right, away, self, "
+                   "away_left, away_right, self_left or self_right");
+}
+
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)
 {
     static const char *const keys[] = {"direction", "path", "size", "repeat", "speed", "wrist",
-                                       "start", NULL};
+                                       "start", "travel", NULL};
     const json_t *j;
     char saved[DESC_FIELD_MAX];
     double size, repeat;
@@ -284,6 +306,8 @@ static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *
         rc = fail_at(c, "repeat", "must be a whole number from 1 to 6");
     if (rc == 0)
         rc = read_start(c, j, &p->movement);
+    if (rc == 0)
+        rc = read_travel(c, j, &p->movement);
     p->movement.size = (float)size;
     p->movement.repeat = (int)repeat;
     p->has_movement = rc == 0 && !has_wrist;

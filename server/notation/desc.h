@@ -26,6 +26,7 @@ struct desc_movement {
     int speed;     /* enum phon_speed */
     int start;     /* a circle's starting point: 1 + the enum phon_move seen from its centre;
                     * 0 (as zeroed structs have it): the path's own start */
+    int travel;    /* the way an arc or a wave travels: 1 + enum phon_move; 0: its own (left) */
 };
 
 struct desc_hand {

@@ -783,9 +783,13 @@ static void read_straight(struct reader *r, int nd, json_t *mv)
             note(r, c, "wave_deep");
     }
     if (path) {
-        const char *travel = !strcmp(path, "curve") ? "ul" : "l";
+        const char *own = !strcmp(path, "curve") ? "ul" : "l";
+        /* arcs and waves travel any level way (a native "travel") */
+        int level = strcmp(path, "curve") && !strchr(d, 'u') && !strchr(d, 'd') && dir;
 
-        if (strcmp(d, travel))
+        if (level && strcmp(d, own))
+            json_object_set_new(mv, "travel", json_string(dir));
+        else if (strcmp(d, own))
             note(r, nd, "%s, travelling to the signer's left", path);
         json_object_set_new(mv, "path", json_string(path));
         return;
@@ -1521,6 +1525,18 @@ static const char *palm_of(const json_t *hand, const struct relation *rel, int o
     return str(hand, "palm", "away");
 }
 
+/* The HamNoSys letters of a one-handed movement direction id ("u", "ol"). */
+static void move_letters(const char *id, char out[3])
+{
+    for (int i = 0; i < NMOVE_DIAGONALS; i++)
+        if (!strcmp(move_diagonals[i][1], id)) {
+            snprintf(out, 3, "%s", move_diagonals[i][0]);
+            return;
+        }
+    out[0] = dir_letter(id);
+    out[1] = '\0';
+}
+
 /* A circle's starting point as the clock position that names it. */
 static void write_clock(struct writer *w, const struct clock_plane *pl, const char *start)
 {
@@ -1576,15 +1592,24 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
             put(w, moves[i][1]);
             dir = NULL;
         }
-    for (int i = 0; dir && i < NMOVE_DIAGONALS; i++)
-        if (!strcmp(move_diagonals[i][1], dir)) {
-            snprintf(name, sizeof(name), "hammove%s", move_diagonals[i][0]);
-            put(w, name);
-            dir = NULL;
-        }
     if (dir) {
-        snprintf(name, sizeof(name), "hammove%c", dir_letter(dir));
+        char letters[3];
+
+        move_letters(dir, letters);
+        snprintf(name, sizeof(name), "hammove%s", letters);
         put(w, name);
+    }
+    if (path && str(mv, "travel", NULL)) { /* an arc or a wave another way: its own modifier */
+        char letters[3];
+
+        move_letters(str(mv, "travel", NULL), letters);
+        snprintf(name, sizeof(name), "hammove%s", letters);
+        put(w, name);
+        put(w, !strcmp(path, "semicircle_up")     ? "hamarcu"
+               : !strcmp(path, "semicircle_down") ? "hamarcd"
+               : !strcmp(path, "wave_shallow")    ? "hamwavy"
+                                                  : "hamzigzag");
+        path = NULL;
     }
     for (size_t i = 0; path && i < sizeof(paths) / sizeof(paths[0]); i++)
         if (!strcmp(paths[i][0], path))

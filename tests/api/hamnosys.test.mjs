@@ -20,7 +20,8 @@ const code = {
   hamextfingerur: 0xE021, hampalmu: 0xE038, hampalmd: 0xE03C, hampalml: 0xE03E, hamchest: 0xE052,
   hamnose: 0xE045, hamtouch: 0xE0D1, hammoveo: 0xE089, hammoved: 0xE084, hamsmallmod: 0xE0C6,
   hamrepeatfromstart: 0xE0D8, hamcirclei: 0xE093, hamseqbegin: 0xE0E0, hamlrat: 0xE059,
-  hamshoulders: 0xE051, hamcircleo: 0xE092, hamclockl: 0xE0B2, hammoveol: 0xE088,
+  hamshoulders: 0xE051, hamcircleo: 0xE092, hamclockl: 0xE0B2, hammoveol: 0xE088, hammover: 0xE082, hammoveu: 0xE080,
+  hamarcu: 0xE0BA,
 };
 const ham = (...names) => String.fromCodePoint(...names.map((n) => code[n]));
 const sign = (gloss, manual, nonmanual = '') =>
@@ -107,7 +108,7 @@ test('synthesize takes SiGML with its non-manual tier', async () => {
   assert.match(bad.body.error.message, /line 2.*hamfoo/);
 });
 
-test('a circle starts where its clock position says, and a straight movement may leave the frontal plane', async () => {
+test('a circle starts where its clock position says, an arc travels any level way, a straight movement may leave the frontal plane', async () => {
   // a circle about the axis away from the body, starting at its point on the signer's left: the
   // hand sets off from its key state, half a lap later it is a diameter (0.1 m) to the right
   const r = await call('POST', '/api/v1/synthesize', {
@@ -132,6 +133,22 @@ test('a circle starts where its clock position says, and a straight movement may
   assert.equal(onLine.status, 400);
   assert.equal(onLine.body.error.field, 'description.phases[0].movement.start');
   assert.equal((await call('POST', '/api/v1/synthesize', { body: { description: circle('down_left') } })).status, 200);
+  // an arc after a movement to the signer's right travels right; a bulge that goes the way it
+  // travels has no native path
+  const arc = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hammover', 'hamarcu') },
+  });
+  assert.deepEqual(arc.body.description.phases[0].movement, { path: 'semicircle_up', travel: 'right' });
+  assert.deepEqual(arc.body.approximations, []);
+  const upArc = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hammoveu', 'hamarcu') },
+  });
+  assert.deepEqual(upArc.body.approximations.map((a) => a.symbol), ['hammoveu']);
+  const wrongWay = circle('left');
+  wrongWay.phases[0].movement = { path: 'semicircle_up', travel: 'up' };
+  const refused = await call('POST', '/api/v1/synthesize', { body: { description: wrongWay } });
+  assert.equal(refused.status, 400);
+  assert.equal(refused.body.error.field, 'description.phases[0].movement.travel');
 });
 
 test('a SiGML document of several signs is a sentence, each sign with what it became', async () => {

@@ -238,7 +238,8 @@ function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
       }
       continue;
     }
-    let want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];
+    // an arc or a wave sent another way ("travel") goes that way
+    let want = mv.path ? (mv.travel ? MOVE_DIRS[mv.travel] : PATH_TRAVEL[mv.path]) : MOVE_DIRS[mv.direction];
     if (!want) continue;
     if (side === 'left' && (symmetry !== 'parallel' || BOTH_HANDS.has(mv.direction))) want = [-want[0], want[1], want[2]];
     const err = angleDeg(far, want);

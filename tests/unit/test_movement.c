@@ -23,7 +23,7 @@ static const float hands[2] = {1.0f, -1.0f};
 
 static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
-    return (struct desc_movement){direction, path, size, repeat, speed, 0};
+    return (struct desc_movement){direction, path, size, repeat, speed, 0, 0};
 }
 
 /* Kind i of all of them: the directions, then the paths. */
@@ -368,6 +368,49 @@ static void test_circle_start(void **state)
         at(&own, 1, t / 10.0f, p);
         at(&top, 1, t / 10.0f, q);
         assert_near3(q, p[0], p[1], p[2], 1e-6f);
+    }
+}
+
+/* An arc or a wave sent another way: it ends a size away that way, the
+ * arc's top half way there, the bulge and the waves still vertical; the
+ * left hand's is the mirror image. */
+static void test_travel(void **state)
+{
+    static const struct {
+        int path, travel;
+        float end[3], mid[3]; /* in sizes */
+    } c[] = {
+        {PATH_SEMICIRCLE_UP, MOVE_AWAY, {0, 0, 1}, {0, 0.5f, 0.5f}},
+        {PATH_SEMICIRCLE_DOWN, MOVE_RIGHT, {-1, 0, 0}, {-0.5f, -0.5f, 0}},
+        {PATH_SEMICIRCLE_UP, MOVE_AWAY_LEFT, {D, 0, D}, {D / 2, 0.5f, D / 2}},
+        {PATH_SEMICIRCLE_UP, MOVE_LEFT, {1, 0, 0}, {0.5f, 0.5f, 0}},
+    };
+    vec3 p;
+
+    (void)state;
+    for (size_t k = 0; k < sizeof(c) / sizeof(c[0]); k++)
+        for (int h = 0; h < 2; h++) {
+            struct desc_movement m = mv(-1, c[k].path, SIZE, 1, SPEED_NORMAL);
+
+            m.travel = 1 + c[k].travel;
+            at(&m, hands[h], 1.0f, p);
+            assert_near3(p, hands[h] * SIZE * c[k].end[0], SIZE * c[k].end[1], SIZE * c[k].end[2], 1e-5f);
+            at(&m, hands[h], 0.5f, p);
+            assert_near3(p, hands[h] * SIZE * c[k].mid[0], SIZE * c[k].mid[1], SIZE * c[k].mid[2], 1e-4f);
+        }
+    {
+        struct desc_movement w = mv(-1, PATH_WAVE_SHALLOW, SIZE, 1, SPEED_NORMAL);
+        float high = 0.0f;
+
+        w.travel = 1 + MOVE_SELF;
+        at(&w, 1, 1.0f, p);
+        assert_near3(p, 0, 0, -SIZE, 1e-4f);
+        for (int i = 0; i <= 40; i++) {
+            at(&w, 1, i / 40.0f, p);
+            assert_float_equal(p[0], 0, 1e-5f);
+            high = fmaxf(high, fabsf(p[1]));
+        }
+        assert_true(high > 0.1f * SIZE);
     }
 }
 
@@ -850,6 +893,7 @@ int main(void)
         cmocka_unit_test(test_circle_radius),
         cmocka_unit_test(test_circle_winding),
         cmocka_unit_test(test_circle_start),
+        cmocka_unit_test(test_travel),
         cmocka_unit_test(test_circle_planes),
         cmocka_unit_test(test_semicircles),
         cmocka_unit_test(test_rhombus),
