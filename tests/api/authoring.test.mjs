@@ -57,7 +57,10 @@ test('the inventory has every set of the paper with uk and en labels', async () 
   }
   assert.equal(body.sets.finger_states.length, 5);
   assert.equal(body.sets.location_levels.length, 12);
-  assert.equal(body.sets.movement_directions.length, 15);
+  // the paper's 15, and the 8 diagonals out of the frontal plane that HamNoSys writes (ol ... di)
+  assert.equal(body.sets.movement_directions.length, 23);
+  assert.deepEqual(body.sets.movement_directions.slice(15).map((m) => m.id), ['away_left', 'away_right',
+    'self_left', 'self_right', 'up_away', 'up_self', 'down_away', 'down_self']);
   const shapes = new Set(body.handshapes.map((h) => h.id));
   for (const h of ['fist', 'flat', 'index', 'index_middle', 'v', 'four', 'pinch', 'all_pinch', 'open_pinch', 'c', 'open_c', 'flat_c'])
     assert.ok(shapes.has(h), h);
