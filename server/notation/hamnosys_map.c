@@ -134,15 +134,20 @@ static char dir_letter(const char *id)
     return 0;
 }
 
-/* Movement diagonals in the frontal plane that the native notation has. */
+/* The movement diagonals (all twelve that HamNoSys has) and their native
+ * ids, for reading and writing. */
+static const char *const move_diagonals[][2] = {
+    {"ul", "up_left"},   {"ur", "up_right"},   {"dl", "down_left"}, {"dr", "down_right"},
+    {"ol", "away_left"}, {"or", "away_right"}, {"il", "self_left"}, {"ir", "self_right"},
+    {"uo", "up_away"},   {"ui", "up_self"},    {"do", "down_away"}, {"di", "down_self"},
+};
+#define NMOVE_DIAGONALS ((int)(sizeof(move_diagonals) / sizeof(move_diagonals[0])))
+
 static const char *move_diagonal(const char *d)
 {
-    static const char *const m[][2] = {{"ul", "up_left"}, {"ur", "up_right"},
-                                       {"dl", "down_left"}, {"dr", "down_right"}};
-
-    for (int i = 0; i < 4; i++)
-        if (!strcmp(m[i][0], d))
-            return m[i][1];
+    for (int i = 0; i < NMOVE_DIAGONALS; i++)
+        if (!strcmp(move_diagonals[i][0], d))
+            return move_diagonals[i][1];
     return NULL;
 }
 
@@ -778,9 +783,13 @@ static void read_straight(struct reader *r, int nd, json_t *mv)
             note(r, c, "wave_deep");
     }
     if (path) {
-        const char *travel = !strcmp(path, "curve") ? "ul" : "l";
+        const char *own = !strcmp(path, "curve") ? "ul" : "l";
+        /* arcs and waves travel any level way (a native "travel") */
+        int level = strcmp(path, "curve") && !strchr(d, 'u') && !strchr(d, 'd') && dir;
 
-        if (strcmp(d, travel))
+        if (level && strcmp(d, own))
+            json_object_set_new(mv, "travel", json_string(dir));
+        else if (strcmp(d, own))
             note(r, nd, "%s, travelling to the signer's left", path);
         json_object_set_new(mv, "path", json_string(path));
         return;
@@ -801,18 +810,67 @@ static const char *const circles[][2] = {
     {"d", "circle_horizontal_cw"}, {"l", "circle_forward"}, {"r", "circle_backward"},
 };
 
+/* Clock positions, where a circle starts, are seen as palm glyphs are:
+ * a frontal circle from the front (the clock's up is up, its left the
+ * signer's left), a horizontal one from above (its up is away from the
+ * body), a sagittal one from the side (its left is away). Per plane: the
+ * point at the clock's up, down, left and right, and the native path's own
+ * start. */
+static const struct clock_plane {
+    const char *paths[2];
+    const char *u, *d, *l, *r, *own;
+} clock_planes[] = {
+    {{"circle_cw", "circle_ccw"}, "up", "down", "left", "right", "up"},
+    {{"circle_horizontal_cw", "circle_horizontal_ccw"}, "away", "self", "left", "right", "self"},
+    {{"circle_forward", "circle_backward"}, "up", "down", "away", "self", "up"},
+};
+
+static const struct clock_plane *clock_plane(const char *path)
+{
+    for (int i = 0; path && i < 3; i++)
+        if (!strcmp(clock_planes[i].paths[0], path) || !strcmp(clock_planes[i].paths[1], path))
+            return &clock_planes[i];
+    return NULL;
+}
+
+/* The starting point (a movement direction id) of clock letters c ("ul")
+ * in plane pl, into out. */
+static void clock_start(const struct clock_plane *pl, const char *c, char *out, size_t len)
+{
+    const char *v = NULL, *h = NULL;
+
+    for (; *c; c++)
+        if (*c == 'u' || *c == 'd')
+            v = *c == 'u' ? pl->u : pl->d;
+        else if (*c == 'l' || *c == 'r')
+            h = *c == 'l' ? pl->l : pl->r;
+    snprintf(out, len, "%s%s%s", v ? v : "", v && h ? "_" : "", h ? h : "");
+}
+
 static void read_circle(struct reader *r, int nd, json_t *mv)
 {
     const char *d = dir_suffix(name_of(r, nd), "hamcircle");
+    const struct clock_plane *pl;
+    int clocks = 0;
+    char start[32];
 
     for (int i = 0; i < 6; i++)
         if (d[0] == circles[i][0][0])
             json_object_set_new(mv, "path", json_string(circles[i][1]));
     if (d[1])
         note(r, nd, "%s", json_string_value(json_object_get(mv, "path")));
-    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next)
-        if (cls_of(r, c) == HC_CLOCK && strcmp(name_of(r, c), "hamclocku"))
-            note(r, c, "the circle starts at its top");
+    pl = clock_plane(json_string_value(json_object_get(mv, "path")));
+    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next) {
+        if (cls_of(r, c) != HC_CLOCK)
+            continue;
+        if (clocks++ || !strcmp(name_of(r, c), "hamclockfull")) {
+            note(r, c, "a whole circle from its starting point");
+            continue;
+        }
+        clock_start(pl, dir_suffix(name_of(r, c), "hamclock"), start, sizeof(start));
+        if (strcmp(start, pl->own))
+            json_object_set_new(mv, "start", json_string(start));
+    }
 }
 
 static int read_action(struct reader *r, int nd);
@@ -1467,6 +1525,34 @@ static const char *palm_of(const json_t *hand, const struct relation *rel, int o
     return str(hand, "palm", "away");
 }
 
+/* The HamNoSys letters of a one-handed movement direction id ("u", "ol"). */
+static void move_letters(const char *id, char out[3])
+{
+    for (int i = 0; i < NMOVE_DIAGONALS; i++)
+        if (!strcmp(move_diagonals[i][1], id)) {
+            snprintf(out, 3, "%s", move_diagonals[i][0]);
+            return;
+        }
+    out[0] = dir_letter(id);
+    out[1] = '\0';
+}
+
+/* A circle's starting point as the clock position that names it. */
+static void write_clock(struct writer *w, const struct clock_plane *pl, const char *start)
+{
+    static const char *const clock[] = {"u", "ul", "l", "dl", "d", "dr", "r", "ur"};
+    char name[HNS_NAME_MAX], got[32];
+
+    for (int i = 0; pl && start && i < 8; i++) {
+        clock_start(pl, clock[i], got, sizeof(got));
+        if (!strcmp(got, start)) {
+            snprintf(name, sizeof(name), "hamclock%s", clock[i]);
+            put(w, name);
+            return;
+        }
+    }
+}
+
 static void write_movement(struct writer *w, const json_t *mv, const char *field)
 {
     static const char *const paths[][2] = {
@@ -1487,8 +1573,6 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         {"stepped", "hamseqbegin hammovel hammoved hamseqend hamrepeatcontinueseveral"},
     };
     static const char *const moves[][2] = {
-        {"up_left", "hammoveul"}, {"up_right", "hammoveur"}, {"down_left", "hammovedl"},
-        {"down_right", "hammovedr"},
         {"together_horizontal", "hamparbegin hammovel hamplus hammover hamparend"},
         {"apart_horizontal", "hamparbegin hammover hamplus hammovel hamparend"},
         {"together_vertical", "hamparbegin hammoved hamplus hammoveu hamparend"},
@@ -1509,12 +1593,28 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
             dir = NULL;
         }
     if (dir) {
-        snprintf(name, sizeof(name), "hammove%c", dir_letter(dir));
+        char letters[3];
+
+        move_letters(dir, letters);
+        snprintf(name, sizeof(name), "hammove%s", letters);
         put(w, name);
+    }
+    if (path && str(mv, "travel", NULL)) { /* an arc or a wave another way: its own modifier */
+        char letters[3];
+
+        move_letters(str(mv, "travel", NULL), letters);
+        snprintf(name, sizeof(name), "hammove%s", letters);
+        put(w, name);
+        put(w, !strcmp(path, "semicircle_up")     ? "hamarcu"
+               : !strcmp(path, "semicircle_down") ? "hamarcd"
+               : !strcmp(path, "wave_shallow")    ? "hamwavy"
+                                                  : "hamzigzag");
+        path = NULL;
     }
     for (size_t i = 0; path && i < sizeof(paths) / sizeof(paths[0]); i++)
         if (!strcmp(paths[i][0], path))
             put(w, paths[i][1]);
+    write_clock(w, clock_plane(path), str(mv, "start", NULL));
     for (size_t i = 0; wrist && i < 3; i++)
         if (!strcmp(wrists[i][0], wrist))
             put(w, wrists[i][1]);

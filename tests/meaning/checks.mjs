@@ -209,6 +209,8 @@ const PATH_TRAVEL = {
 const MOVE_DIRS = {
   ...DIRS,
   up_left: [1, 1, 0], up_right: [-1, 1, 0], down_left: [1, -1, 0], down_right: [-1, -1, 0],
+  away_left: [1, 0, 1], away_right: [-1, 0, 1], self_left: [1, 0, -1], self_right: [-1, 0, -1],
+  up_away: [0, 1, 1], up_self: [0, 1, -1], down_away: [0, -1, 1], down_self: [0, -1, -1],
   together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0],
 };
 const BOTH_HANDS = new Set(['together_horizontal', 'apart_horizontal']);
@@ -229,9 +231,15 @@ function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
       if (back > 0.03 || len(far) < size * 0.5) {
         push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path}: ends ${cm(back)} cm from its start, reaches ${cm(len(far))} cm`, wanted: `closed (≤ 3 cm), reaching ≥ ${cm(size * 0.5)} cm` });
       }
+      // a circle's farthest point lies across it from the point it starts at
+      const opposite = mv.start && MOVE_DIRS[mv.start]?.map((x, k) => (k === 0 && side === 'left' ? x : -x));
+      if (opposite && angleDeg(far, opposite) > ANGLE_TOL) {
+        push({ phase: 'movement', frame: from, hand: role, check: 'movement', measured: `${mv.path} from ${mv.start}: the farthest point ${fmtDir(far.map((x) => x / (len(far) || 1)))}`, wanted: `across from ${mv.start} within ${ANGLE_TOL}°` });
+      }
       continue;
     }
-    let want = mv.path ? PATH_TRAVEL[mv.path] : MOVE_DIRS[mv.direction];
+    // an arc or a wave sent another way ("travel") goes that way
+    let want = mv.path ? (mv.travel ? MOVE_DIRS[mv.travel] : PATH_TRAVEL[mv.path]) : MOVE_DIRS[mv.direction];
     if (!want) continue;
     if (side === 'left' && (symmetry !== 'parallel' || BOTH_HANDS.has(mv.direction))) want = [-want[0], want[1], want[2]];
     const err = angleDeg(far, want);
