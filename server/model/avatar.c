@@ -1131,16 +1131,15 @@ static float segment_distance(const vec3 a, const vec3 b, const float *p)
     return glm_vec3_norm(ap);
 }
 
-/* Capsule radius of each bone: the 80th percentile distance, from the
- * bone's segment, of the vertices bound mostly to it (outliers such as a
- * nose or a thumb base do not inflate it). Returns 0 or -ENOMEM. */
-static int build_capsules(struct avatar *a, const vec3 *rest)
+int avatar_fit_capsules(struct avatar *a)
 {
     const struct mesh *o = &a->mesh;
-    float *d = malloc(sizeof(float) * o->nverts);
+    float *d = malloc(sizeof(float) * (o->nverts ? o->nverts : 1));
+    vec3 rest[SKEL_MAX_BONES];
 
     if (!d)
         return -ENOMEM;
+    skel_rest_positions(&a->skel, rest);
     for (int b = 0; b < a->skel.n; b++) {
         uint32_t n = 0;
         vec3 end;
@@ -1184,7 +1183,7 @@ int avatar_generate(struct avatar *a)
     if (rc == 0)
         rc = loft_release(&m, &a->mesh);
     if (rc == 0)
-        rc = build_capsules(a, rest);
+        rc = avatar_fit_capsules(a);
     if (rc < 0)
         goto fail;
     return 0;

@@ -32,6 +32,12 @@ struct avatar {
  * -ENOMEM. */
 int avatar_generate(struct avatar *a);
 
+/* Fits each bone's capsule radius to a's skin: the 80th percentile
+ * distance, from the bone's segment, of the vertices bound mostly to it
+ * (outliers such as a nose or a thumb base do not inflate it); 0 for a
+ * bone with no such vertex. Returns 0 or -ENOMEM. */
+int avatar_fit_capsules(struct avatar *a);
+
 /* Frees the arrays of *a and zeroes it. Safe on a zeroed avatar. */
 void avatar_free(struct avatar *a);
 

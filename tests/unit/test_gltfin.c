@@ -1,0 +1,342 @@
+/* Unit tests of the humanoid glTF reader: the default avatar written as a
+ * VRM 1.0 GLB by glb.c comes back as itself; the same file with its rest
+ * pose spoiled in the ways real files differ (turned to face -Z and moved,
+ * arms in an A-pose, a hand rolled, optional bones left out) comes back
+ * in the conventions' T-pose; hostile and wrong files are refused with the
+ * field named. Files are changed by editing their glTF JSON and packing
+ * it again with the original BIN chunk. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "formats/glb.h"
+#include "formats/gltfin.h"
+
+static struct avatar def;
+static uint8_t *file;
+static size_t file_len;
+
+static uint32_t rd32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    if (avatar_generate(&def) < 0 || glb_write(&def, &file, &file_len) < 0)
+        return -1;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    avatar_free(&def);
+    free(file);
+    return 0;
+}
+
+/* The file's glTF JSON (a new reference). */
+static json_t *file_json(void)
+{
+    json_error_t e;
+
+    return json_loadb((const char *)file + 20, rd32(file + 12), 0, &e);
+}
+
+/* Packs doc with the file's BIN chunk and reads it. */
+static int read_doc(json_t *doc, struct avatar *a, struct gltf_fault *f)
+{
+    size_t jlen = rd32(file + 12), at = 20 + jlen;
+    char *text = json_dumps(doc, JSON_COMPACT);
+    uint8_t *glb;
+    size_t len;
+    int rc;
+
+    assert_non_null(text);
+    assert_int_equal(glb_pack(text, file + at + 8, rd32(file + at), &glb, &len), 0);
+    rc = gltfin_read(glb, len, a, f);
+    free(text);
+    free(glb);
+    return rc;
+}
+
+#define assert_vec3_near(a, b, eps) vec3_near(a, b, eps, __LINE__)
+
+static void vec3_near(const float *a, const float *b, float eps, int line)
+{
+    for (int i = 0; i < 3; i++)
+        if (!(fabsf(a[i] - b[i]) <= eps))
+            fail_msg("line %d: (%g %g %g) is not within %g of (%g %g %g)", line, a[0], a[1], a[2],
+                     eps, b[0], b[1], b[2]);
+}
+
+/* Every bone of the default avatar at its rest position, within eps. */
+static void assert_same_skeleton(const struct avatar *a, float eps)
+{
+    vec3 ra[SKEL_MAX_BONES], rd[SKEL_MAX_BONES];
+
+    skel_rest_positions(&a->skel, ra);
+    skel_rest_positions(&def.skel, rd);
+    for (int i = 0; i < def.skel.n; i++) {
+        int j = skel_find(&a->skel, def.skel.bones[i].name);
+
+        assert_true(j >= 0);
+        assert_vec3_near(ra[j], rd[i], eps);
+    }
+}
+
+static void test_round_trip(void **state)
+{
+    struct avatar a;
+    struct gltf_fault f;
+
+    (void)state;
+    assert_int_equal(gltfin_read(file, file_len, &a, &f), 0);
+    assert_int_equal(a.skel.n, def.skel.n);
+    for (int i = 0; i < def.skel.n; i++) {
+        const struct skel_bone *x = &a.skel.bones[i], *y = &def.skel.bones[i];
+
+        assert_string_equal(x->name, y->name);
+        assert_int_equal(x->parent, y->parent);
+        assert_int_equal(x->order, y->order);
+        assert_vec3_near(x->offset, y->offset, 1e-5f);
+    }
+    /* A tail between two bones is the next one's offset; one at a chain's
+     * end (the crown, a fingertip, the chin) is read off the skin. */
+    for (int i = 0; i < def.skel.n; i++)
+        assert_vec3_near(a.skel.bones[i].tail, def.skel.bones[i].tail, 0.03f);
+    assert_int_equal(a.mesh.nverts, def.mesh.nverts);
+    assert_int_equal(a.mesh.ntris, def.mesh.ntris);
+    for (uint32_t i = 0; i < def.mesh.nverts; i += 7) {
+        assert_vec3_near(&a.mesh.pos[3 * i], &def.mesh.pos[3 * i], 1e-5f);
+        assert_vec3_near(&a.mesh.nrm[3 * i], &def.mesh.nrm[3 * i], 1e-4f);
+        assert_int_equal(a.mesh.joints[4 * i], def.mesh.joints[4 * i]);
+        assert_true(fabsf(a.mesh.weights[4 * i] - def.mesh.weights[4 * i]) < 1e-6f);
+    }
+    assert_memory_equal(a.mesh.idx, def.mesh.idx, 3 * sizeof(uint32_t) * def.mesh.ntris);
+    /* Each ARKit morph comes back by its own name (extras.targetNames and
+     * the custom expressions), with its deltas. */
+    assert_int_equal(a.mesh.nmorphs, def.mesh.nmorphs);
+    for (int k = 0; k < def.mesh.nmorphs; k++) {
+        int j = -1;
+
+        for (int m = 0; m < a.mesh.nmorphs; m++)
+            if (strcmp(a.mesh.morph_names[m], def.mesh.morph_names[k]) == 0)
+                j = m;
+        assert_true(j >= 0);
+        for (uint32_t i = 0; i < def.mesh.nverts; i += 5)
+            assert_vec3_near(&a.mesh.morph_pos[(size_t)j * 3 * a.mesh.nverts + 3 * i],
+                             &def.mesh.morph_pos[(size_t)k * 3 * def.mesh.nverts + 3 * i], 1e-6f);
+    }
+    for (int i = 0; i < def.skel.n; i++)
+        assert_true(fabsf(a.capsule_radius[i] - def.capsule_radius[i]) < 0.005f);
+    avatar_free(&a);
+}
+
+static json_t *node_named(json_t *doc, const char *name, int *index)
+{
+    size_t i;
+    json_t *n;
+
+    json_array_foreach(json_object_get(doc, "nodes"), i, n) {
+        if (strcmp(json_string_value(json_object_get(n, "name")), name) == 0) {
+            if (index)
+                *index = (int)i;
+            return n;
+        }
+    }
+    fail_msg("no node %s", name);
+    return NULL;
+}
+
+/* The figure turned half round (facing -Z, its left hand on -X) and moved
+ * by a new root node: it comes back facing +Z with its hips over the
+ * origin and its feet on the floor. */
+static void test_faces_minus_z(void **state)
+{
+    json_t *doc = file_json(), *nodes = json_object_get(doc, "nodes"), *scene;
+    struct avatar a;
+    struct gltf_fault f;
+    int root = (int)json_array_size(nodes);
+
+    (void)state;
+    json_array_append_new(nodes, json_pack("{s:s, s:[f,f,f,f], s:[f,f,f], s:[i]}", "name", "turn",
+                                           "rotation", 0.0, 1.0, 0.0, 0.0, "translation", 0.4, 0.3,
+                                           -2.0, "children", 0));
+    scene = json_object_get(json_array_get(json_object_get(doc, "scenes"), 0), "nodes");
+    json_array_set_new(scene, 0, json_integer(root));
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    /* The soles, a fraction of a millimetre under the floor, are put on it. */
+    assert_same_skeleton(&a, 5e-4f);
+    json_decref(doc);
+    avatar_free(&a);
+}
+
+/* Rotates node `name` by angle (radians) about axis, keeping the skin's
+ * inverse bind matrices: the mesh is then bound in that pose. */
+static void turn_node(json_t *doc, const char *name, float angle, vec3 axis)
+{
+    json_t *n = node_named(doc, name, NULL);
+    versor q;
+
+    glm_quatv(q, angle, axis);
+    json_object_set_new(n, "rotation", json_pack("[f,f,f,f]", q[0], q[1], q[2], q[3]));
+}
+
+/* Arms lowered 40 degrees (an A-pose) and one hand rolled 30 degrees about
+ * its axis: straightened back into the T-pose, bones and skin. */
+static void test_a_pose(void **state)
+{
+    json_t *doc = file_json();
+    struct avatar a;
+    struct gltf_fault f;
+    int hand;
+
+    (void)state;
+    turn_node(doc, "leftUpperArm", -0.7f, (vec3){0, 0, 1});
+    turn_node(doc, "rightUpperArm", 0.7f, (vec3){0, 0, 1});
+    turn_node(doc, "leftHand", 0.5f, (vec3){1, 0, 0});
+    turn_node(doc, "rightLowerArm", 0.3f, (vec3){0, 1, 0});
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    assert_same_skeleton(&a, 1e-4f);
+    /* Skin on one bone comes back where it was; skin blended across a
+     * joint whose bones were turned differently (linear blend skinning
+     * does not undo exactly) within a centimetre. */
+    hand = skel_find(&def.skel, "leftHand");
+    for (uint32_t i = 0; i < def.mesh.nverts; i++) {
+        assert_vec3_near(&a.mesh.pos[3 * i], &def.mesh.pos[3 * i], 0.01f);
+        if (def.mesh.weights[4 * i] == 1.0f && def.mesh.joints[4 * i] >= hand - 2)
+            assert_vec3_near(&a.mesh.pos[3 * i], &def.mesh.pos[3 * i], 1e-4f);
+    }
+    json_decref(doc);
+    avatar_free(&a);
+}
+
+static void drop_bone(json_t *doc, const char *name)
+{
+    json_t *bones = json_object_get(
+        json_object_get(json_object_get(json_object_get(doc, "extensions"), "VRMC_vrm"), "humanoid"),
+        "humanBones");
+
+    assert_int_equal(json_object_del(bones, name), 0);
+}
+
+/* VRM's optional bones: without jaw and upperChest the skeleton has 53
+ * bones; without eyes they are placed on the head where the default has
+ * them (same proportions here). */
+static void test_optional_bones(void **state)
+{
+    json_t *doc = file_json();
+    struct avatar a;
+    struct gltf_fault f;
+    vec3 ra[SKEL_MAX_BONES], rd[SKEL_MAX_BONES];
+
+    (void)state;
+    drop_bone(doc, "jaw");
+    drop_bone(doc, "upperChest");
+    drop_bone(doc, "leftEye");
+    drop_bone(doc, "rightEye");
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    assert_int_equal(a.skel.n, def.skel.n - 2);
+    assert_int_equal(skel_find(&a.skel, "jaw"), -1);
+    assert_int_equal(skel_find(&a.skel, "upperChest"), -1);
+    skel_rest_positions(&a.skel, ra);
+    skel_rest_positions(&def.skel, rd);
+    assert_vec3_near(ra[skel_find(&a.skel, "leftEye")], rd[skel_find(&def.skel, "leftEye")], 1e-4f);
+    /* The neck hangs from the chest now, where it was. */
+    assert_int_equal(a.skel.bones[skel_find(&a.skel, "neck")].parent, skel_find(&a.skel, "chest"));
+    assert_vec3_near(ra[skel_find(&a.skel, "neck")], rd[skel_find(&def.skel, "neck")], 1e-5f);
+    json_decref(doc);
+    avatar_free(&a);
+}
+
+static void expect_fault(json_t *doc, int want_rc, const char *field)
+{
+    struct avatar a;
+    struct gltf_fault f;
+    int rc = read_doc(doc, &a, &f);
+
+    if (rc != want_rc || strcmp(f.field, field) != 0)
+        fail_msg("rc %d (wanted %d), field '%s' (wanted '%s'): %s", rc, want_rc, f.field, field, f.message);
+    assert_true(f.message[0] != '\0');
+    assert_int_equal(a.mesh.nverts, 0);
+    assert_null(a.mesh.pos);
+    json_decref(doc);
+}
+
+static void test_refusals(void **state)
+{
+    json_t *doc;
+    struct avatar a;
+    struct gltf_fault f;
+    const uint8_t text[] = "{\"asset\":{\"version\":\"2.0\"}}";
+    int n;
+
+    (void)state;
+    assert_int_equal(gltfin_read(text, sizeof(text), &a, &f), -EINVAL);
+    assert_string_equal(f.field, "body");
+    assert_int_equal(gltfin_read(file, 40, &a, &f), -EINVAL); /* cut short */
+    assert_string_equal(f.field, "body");
+
+    doc = file_json();
+    json_object_del(json_object_get(doc, "extensions"), "VRMC_vrm");
+    expect_fault(doc, -EINVAL, "extensions.VRMC_vrm");
+
+    doc = file_json();
+    drop_bone(doc, "leftIndexProximal");
+    expect_fault(doc, -EINVAL, "extensions.VRMC_vrm.humanoid.humanBones.leftIndexProximal");
+
+    doc = file_json();
+    json_object_set_new(json_array_get(json_object_get(doc, "bufferViews"), 0), "byteOffset",
+                        json_integer(1 << 30));
+    expect_fault(doc, -EINVAL, "accessors[0]");
+
+    doc = file_json();
+    json_object_set_new(json_array_get(json_object_get(doc, "accessors"), 0), "count",
+                        json_integer(1LL << 40));
+    expect_fault(doc, -EFBIG, "accessors[0].count");
+
+    doc = file_json();
+    json_object_set_new(json_array_get(json_object_get(doc, "accessors"), 0), "byteOffset",
+                        json_integer(-8));
+    expect_fault(doc, -EINVAL, "accessors[0]");
+
+    /* The hips made a child of their own hand: a circle. */
+    doc = file_json();
+    node_named(doc, "hips", &n);
+    json_array_append_new(json_object_get(node_named(doc, "leftHand", NULL), "children"), json_integer(n));
+    expect_fault(doc, -EINVAL, "nodes");
+
+    doc = file_json();
+    json_object_set_new(json_object_get(json_object_get(json_object_get(json_object_get(doc, "extensions"),
+                                                                          "VRMC_vrm"),
+                                                          "humanoid"),
+                                         "humanBones"),
+                        "head", json_pack("{s:i}", "node", 100000));
+    expect_fault(doc, -EINVAL, "extensions.VRMC_vrm.humanoid.humanBones.head.node");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_faces_minus_z),
+        cmocka_unit_test(test_a_pose),
+        cmocka_unit_test(test_optional_bones),
+        cmocka_unit_test(test_refusals),
+    };
+
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
