@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "store/auth.h"
+#include "store/avatarin.h"
 #include "net/cache.h"
 #include "net/param.h"
 #include "store/clip.h"
@@ -31,7 +32,7 @@
 #include "notation/text.h"
 
 #define API_PREFIX "/api/v1/"
-#define MAX_AVATARS 16
+#define MAX_AVATARS AVATARIN_MAX
 #define SEARCH_LIMIT_MAX 200
 #define SEARCH_Q_CHARS 200
 #define CACHE_AVATAR "public, max-age=300"
@@ -56,7 +57,11 @@ struct api_avatar {
 struct api {
     char db_path[4096];
     pthread_key_t conn_key; /* each worker thread's own store connection */
-    int navatars;
+    /* Avatars are only ever added (POST /api/v1/avatars), one at a time
+     * under add_lock: a slot is filled before navatars counts it, and
+     * readers read navatars once per pass. */
+    atomic_int navatars;
+    pthread_mutex_t add_lock;
     struct api_avatar avatars[MAX_AVATARS];
     struct inventory inv;
     struct blob *inventory; /* GET /api/v1/inventory */
@@ -232,22 +237,91 @@ static void plan_put(void *ctx, const struct seq_plan_key *k, const float *frame
     }
 }
 
+static int make_motion(struct api *api, struct store *st, const struct store_sign *s,
+                       const struct api_avatar *aa, struct motion *m);
+
+/* Makes the neutral posture's motion on aa when the store has none (an
+ * avatar new to it): every other sign starts from it (sign_neutral). */
+static int posture_on(struct api *a, struct store *st, const struct api_avatar *aa)
+{
+    float neutral[SKEL_MAX_BONES * 3];
+    struct store_sign p;
+    struct motion m;
+    int64_t id;
+    int rc = sign_neutral(st, &aa->avatar, neutral);
+
+    if (rc != -ENOENT)
+        return rc;
+    rc = store_posture_id(st, &id);
+    if (rc == 0 && (rc = store_sign_get(st, id, &p)) == 0) {
+        rc = make_motion(a, st, &p, aa, &m);
+        if (rc == 0)
+            motion_free(&m);
+        store_sign_clear(&p);
+    }
+    return rc;
+}
+
+static void avatar_slot_free(struct api_avatar *aa)
+{
+    avatar_free(&aa->avatar);
+    if (aa->json)
+        blob_unref(aa->json);
+    if (aa->glb)
+        blob_unref(aa->glb);
+    cache_free(aa->kept);
+    memset(aa, 0, sizeof(*aa));
+}
+
+/* Makes *av (whose arrays it takes over, even on failure) the next avatar
+ * served, with its responses, collision shapes and neutral posture. The
+ * caller holds add_lock or is the only thread. */
+static int add_avatar(struct api *a, struct store *st, struct avatar *av)
+{
+    int i = atomic_load(&a->navatars), rc;
+    struct api_avatar *aa = &a->avatars[i];
+
+    if (i >= MAX_AVATARS) {
+        avatar_free(av);
+        return -ENOSPC;
+    }
+    aa->avatar = *av;
+    memset(av, 0, sizeof(*av));
+    aa->memo = (struct seq_memo){.ctx = aa, .get = plan_get, .put = plan_put};
+    rc = cache_new(KEPT_BYTES, &aa->kept);
+    if (rc == 0)
+        rc = avatar_blobs(aa);
+    if (rc == 0)
+        rc = collide_init(&aa->avatar, &aa->collide);
+    if (rc == 0)
+        rc = posture_on(a, st, aa);
+    if (rc < 0) {
+        avatar_slot_free(aa);
+        return rc;
+    }
+    atomic_store(&a->navatars, i + 1);
+    return 0;
+}
+
 static int load_avatars(struct api *a, struct store *st)
 {
-    char ids[MAX_AVATARS][AVATAR_ID_MAX];
+    char ids[MAX_AVATARS][AVATAR_ID_MAX], first[AVATAR_ID_MAX];
     int n, rc = store_avatar_ids(st, ids, MAX_AVATARS, &n);
 
+    /* The default avatar is avatars[0], what a request naming none gets. */
+    for (int i = 1; rc == 0 && i < n; i++) {
+        if (strcmp(ids[i], "default") == 0) {
+            memcpy(first, ids[0], sizeof(first));
+            memcpy(ids[0], ids[i], sizeof(first));
+            memcpy(ids[i], first, sizeof(first));
+        }
+    }
     for (int i = 0; rc == 0 && i < n; i++) {
-        rc = store_avatar_get(st, ids[i], &a->avatars[i].avatar);
-        if (rc < 0)
-            break;
-        a->navatars++;
-        a->avatars[i].memo = (struct seq_memo){.ctx = &a->avatars[i], .get = plan_get, .put = plan_put};
-        rc = cache_new(KEPT_BYTES, &a->avatars[i].kept);
+        struct avatar av;
+
+        rc = store_avatar_get(st, ids[i], &av);
         if (rc == 0)
-            rc = avatar_blobs(&a->avatars[i]);
-        if (rc == 0)
-            rc = collide_init(&a->avatars[i].avatar, &a->avatars[i].collide);
+            rc = add_avatar(a, st, &av);
     }
     return rc;
 }
@@ -272,22 +346,29 @@ int api_open(const char *db_path, const char *schema_dir, const char *dict, stru
     if (!a)
         goto fail_early;
     snprintf(a->db_path, sizeof(a->db_path), "%s", db_path);
-    if (pthread_key_create(&a->conn_key, close_conn) != 0)
+    if (pthread_mutex_init(&a->add_lock, NULL) != 0)
         goto fail_early;
+    if (pthread_key_create(&a->conn_key, close_conn) != 0) {
+        pthread_mutex_destroy(&a->add_lock);
+        goto fail_early;
+    }
     if (cache_new(CACHE_BYTES, &a->cache) < 0) {
         pthread_key_delete(a->conn_key);
+        pthread_mutex_destroy(&a->add_lock);
         goto fail_early;
     }
     rc = store_open(db_path, schema_dir, &st, err, errlen);
     if (rc == 0)
         rc = seed_load(st, schema_dir, err, errlen);
+    /* The inventory first: an avatar new to the store gets its neutral
+     * posture synthesised as it is loaded. */
+    if (rc == 0)
+        rc = load_inventory(a, st, err, errlen);
     if (rc == 0) {
         rc = load_avatars(a, st);
         if (rc < 0)
             snprintf(err, errlen, "cannot load the avatars: %s", strerror(-rc));
     }
-    if (rc == 0)
-        rc = load_inventory(a, st, err, errlen);
     if (rc == 0 && (rc = clip_koef(st, &a->avatars[0].avatar, &a->koef, &a->nclips)) < 0)
         snprintf(err, errlen, "the setting koef is not a positive number of frames per metre");
     store_close(st);
@@ -311,14 +392,9 @@ void api_free(struct api *a)
 
     if (!a)
         return;
-    for (int i = 0; i < a->navatars; i++) {
-        avatar_free(&a->avatars[i].avatar);
-        if (a->avatars[i].json)
-            blob_unref(a->avatars[i].json);
-        if (a->avatars[i].glb)
-            blob_unref(a->avatars[i].glb);
-        cache_free(a->avatars[i].kept);
-    }
+    for (int i = 0; i < a->navatars; i++)
+        avatar_slot_free(&a->avatars[i]);
+    pthread_mutex_destroy(&a->add_lock);
     /* The calling thread's connection; the workers' closed as they ended. */
     st = pthread_getspecific(a->conn_key);
     store_close(st);
@@ -776,14 +852,15 @@ static int parse_sign_input(struct route_args *r, const json_t *body, struct sig
     return 0;
 }
 
-/* Synthesises the input on every avatar (before anything is written). */
+/* Synthesises the input on the first n avatars (before anything is
+ * written; one added meanwhile makes its motion when first asked). */
 static int synth_all(struct route_args *r, struct store *st, const struct sign_input *in,
-                     struct motion *m)
+                     struct motion *m, int n)
 {
     struct desc_error err;
     char field[DESC_FIELD_MAX + 16];
 
-    for (int i = 0; i < r->api->navatars; i++) {
+    for (int i = 0; i < n; i++) {
         const struct api_avatar *aa = &r->api->avatars[i];
         float neutral[SKEL_MAX_BONES * 3];
         int rc = sign_neutral(st, &aa->avatar, neutral);
@@ -851,10 +928,10 @@ static int idem_replay(struct route_args *r, struct store *st, const char *body,
     return 1;
 }
 
-/* Inserts (id 0) or updates the sign and stores its motions, all in one
- * transaction, with the Idempotency-Key of a new one. *id and *revision get
- * what was written. */
-static int write_sign(struct store *st, const struct store_sign *sign, const struct motion *m,
+/* Inserts (id 0) or updates the sign and stores its motions on the first
+ * n avatars, all in one transaction, with the Idempotency-Key of a new one.
+ * *id and *revision get what was written. */
+static int write_sign(struct store *st, const struct store_sign *sign, const struct motion *m, int n,
                       const struct api *api, const struct idem *idem, int64_t *id, int *revision)
 {
     int rc = store_begin(st);
@@ -867,7 +944,7 @@ static int write_sign(struct store *st, const struct store_sign *sign, const str
     } else if (rc == 0) {
         rc = store_sign_update(st, *id, sign, revision);
     }
-    for (int i = 0; rc == 0 && i < api->navatars; i++)
+    for (int i = 0; rc == 0 && i < n; i++)
         rc = store_motion_put(st, *id, *revision, api->avatars[i].avatar.id,
                               api->avatars[i].avatar.revision, &m[i]);
     if (rc == 0)
@@ -890,7 +967,7 @@ static void put_sign(struct route_args *r)
     size_t len;
     const char *text = http_body(r->req, &len);
     int64_t id = 0;
-    int revision = 0, rc;
+    int revision = 0, rc, navatars = atomic_load(&r->api->navatars);
 
     if (authorised(r, st) < 0 || http_defer(r->req, r->rep) ||
         idem_replay(r, st, text ? text : "", len, &idem) != 0)
@@ -916,16 +993,16 @@ static void put_sign(struct route_args *r)
         return;
     }
     if (notation_input(r, body, &notes) < 0 || parse_sign_input(r, body, &in) < 0 ||
-        synth_all(r, st, &in, m) < 0) {
+        synth_all(r, st, &in, m, navatars) < 0) {
         json_decref(notes);
         json_decref(body);
         return;
     }
     in.sign.description = json_dumps(json_object_get(body, "description"), JSON_COMPACT);
-    rc = in.sign.description ? write_sign(st, &in.sign, m, r->api, &idem, &id, &revision) : -ENOMEM;
+    rc = in.sign.description ? write_sign(st, &in.sign, m, navatars, r->api, &idem, &id, &revision) : -ENOMEM;
     if (rc == 0)
         atomic_fetch_add(&r->api->generation, 1);
-    for (int i = 0; i < r->api->navatars; i++)
+    for (int i = 0; i < navatars; i++)
         motion_free(&m[i]);
     free(in.sign.description);
     json_decref(body);
@@ -1001,6 +1078,48 @@ static void post_recorded(struct route_args *r)
     snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "signs/%lld", (long long)id);
     reply_json_escaped(r, 201, sign_detail(r->api, &saved));
     store_sign_clear(&saved);
+}
+
+/* POST /api/v1/avatars[?name=NAME] with a VRM or glTF humanoid (GLB) as
+ * the body: a new avatar (store/avatarin.h), served from now on. */
+static void post_avatar(struct route_args *r)
+{
+    struct store *st = conn(r->api);
+    const char *name = http_query(r->req, "name");
+    struct gltf_fault fault;
+    struct avatar av;
+    const char *body;
+    size_t len = 0;
+    char model[128];
+    int rc;
+
+    if (authorised(r, st) < 0 || http_defer(r->req, r->rep))
+        return;
+    body = http_body(r->req, &len);
+    pthread_mutex_lock(&r->api->add_lock);
+    rc = avatarin_import(st, (const uint8_t *)(body ? body : ""), len, name ? name : "avatar", &av, &fault);
+    if (rc == 0) {
+        snprintf(model, sizeof(model), API_PREFIX "avatars/%s/model.glb", av.id);
+        snprintf(r->rep->location, sizeof(r->rep->location), API_PREFIX "avatars/%s", av.id);
+        json_t *j = json_pack("{s:s, s:s, s:i, s:s}", "id", av.id, "name", av.name, "bones", av.skel.n,
+                              "model", model);
+
+        rc = add_avatar(r->api, st, &av);
+        if (rc == 0)
+            reply_json_escaped(r, 201, j);
+        else
+            json_decref(j);
+    }
+    pthread_mutex_unlock(&r->api->add_lock);
+    if (rc == -EINVAL)
+        bad_input(r, fault.field, fault.message);
+    else if (rc == -EFBIG)
+        http_reply_error(r->rep, 413, "body_too_large", fault.message, fault.field);
+    else if (rc == -ENOSPC)
+        http_reply_error(r->rep, 409, "conflict", fault.message, fault.field);
+    else if (rc < 0)
+        http_reply_error(r->rep, rc == -EBUSY ? 503 : 500, "unavailable",
+                         "the avatar could not be stored or served", NULL);
 }
 
 static void delete_sign(struct route_args *r)
@@ -1807,6 +1926,7 @@ struct route {
 static const struct route routes[] = {
     {"GET", 1, {"health"}, get_health},
     {"GET", 1, {"avatars"}, get_avatars},
+    {"POST", 1, {"avatars"}, post_avatar},
     {"GET", 2, {"avatars", "*"}, get_avatar},
     {"GET", 3, {"avatars", "*", "model.glb"}, get_avatar},
     {"GET", 1, {"inventory"}, get_inventory},

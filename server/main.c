@@ -13,6 +13,7 @@
 
 #include "api.h"
 #include "store/auth.h"
+#include "store/avatarin.h"
 #include "store/clip.h"
 #include "store/record.h"
 #include "net/http.h"
@@ -166,7 +167,8 @@ static int parse_serve_options(int argc, char **argv, struct serve_options *o)
 
     *o = (struct serve_options){
         .http = {.bind = "127.0.0.1", .port = 8080, .web_root = "web",
-                 .threads = default_threads(), .max_body = 1 << 20, .timeout_s = 15,
+                 .threads = default_threads(), .max_body = 1 << 20,
+                 .max_upload = GLTFIN_MAX_BYTES, .timeout_s = 15,
                  .header_s = 10, .body_s = 30, .conn_limit = 512, .per_ip_limit = 32,
                  .workers = default_workers(), .queue = 16, .per_ip_jobs = 2},
         .db = "var/zhest.db",
@@ -322,6 +324,12 @@ static const char sign_usage[] =
     "                          [--avatar ID] [--db PATH] [--schema DIR]\n"
     "  stores a motion capture (BVH) as a recorded sign: retargeted to the avatar's\n"
     "  skeleton, resampled to 30 fps, root translation dropped; prints the sign's id\n";
+
+static const char avatar_usage[] =
+    "usage: zhestd avatar import FILE.vrm|FILE.glb [--name NAME] [--db PATH] [--schema DIR]\n"
+    "  stores a VRM 1.0 or VRM 0.x humanoid (or a model.glb of zhestd) as a new avatar,\n"
+    "  brought to the T-pose with its skin, and prints its id; every sign is then\n"
+    "  synthesised on it from its own proportions (NAME: the file's name)\n";
 
 #define ADMIN_MAX_WORDS 32
 
@@ -552,6 +560,56 @@ static int cmd_sign(int argc, char **argv)
     return EXIT_SUCCESS;
 }
 
+/* The name of a file without its folder and extension, into out. */
+static void file_stem(const char *path, char *out, size_t len)
+{
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    const char *dot = strrchr(base, '.');
+
+    snprintf(out, len, "%.*s", (int)(dot && dot > base ? (size_t)(dot - base) : strlen(base)), base);
+}
+
+/* zhestd avatar import FILE: prints the new avatar's id. */
+static int cmd_avatar(int argc, char **argv)
+{
+    struct admin_options o;
+    struct store *st = NULL;
+    struct avatar a = {0};
+    struct gltf_fault f = {0};
+    char err[256] = "", stem[AVATAR_NAME_MAX], *data = NULL;
+    size_t len = 0;
+    int rc = parse_admin_options(argc, argv, avatar_usage, &o);
+
+    if (rc != 0)
+        return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
+    if (o.nargs != 2 || strcmp(o.args[0], "import") != 0) {
+        fputs(avatar_usage, stderr);
+        return EXIT_USAGE;
+    }
+    rc = read_file(o.args[1], GLTFIN_MAX_BYTES, &data, &len);
+    if (rc < 0) {
+        fprintf(stderr, "zhestd: avatar: %s: %s\n", o.args[1],
+                rc == -EFBIG ? "larger than 64 MiB" : strerror(-rc));
+        return EXIT_USAGE;
+    }
+    file_stem(o.args[1], stem, sizeof(stem));
+    rc = open_admin_store(&o, &st, err, sizeof err);
+    if (rc == 0)
+        rc = avatarin_import(st, (const uint8_t *)data, len, o.name ? o.name : stem, &a, &f);
+    store_close(st);
+    free(data);
+    if (rc < 0) {
+        if (f.field[0])
+            fprintf(stderr, "zhestd: avatar: %s: %s: %s\n", o.args[1], f.field, f.message);
+        else
+            fprintf(stderr, "zhestd: avatar: %s\n", err[0] ? err : strerror(-rc));
+        return rc == -EINVAL || rc == -EFBIG || rc == -ENOSPC ? EXIT_USAGE : EXIT_FAILURE;
+    }
+    printf("%s\n", a.id);
+    avatar_free(&a);
+    return EXIT_SUCCESS;
+}
+
 int main(int argc, char **argv)
 {
     static const struct command commands[] = {
@@ -559,6 +617,7 @@ int main(int argc, char **argv)
         {"token", cmd_token, "create, list or revoke API tokens for authoring"},
         {"clip", cmd_clip, "import a recorded transition; re-estimates koef"},
         {"sign", cmd_sign, "import a recorded sign from a BVH motion capture"},
+        {"avatar", cmd_avatar, "import a VRM or glTF humanoid as an avatar"},
     };
 
     /* The first word names a subcommand unless it is an option. */

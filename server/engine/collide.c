@@ -28,10 +28,10 @@ static const char *const hand_group[] = {
  * segment, so its round end is the chin. */
 static const struct {
     const char *name;
-    int flat, twin, along_skin;
-} body_bones[] = {{"hips", 1, 1, 0}, {"spine", 1, 1, 0}, {"chest", 1, 1, 0},
-                  {"upperChest", 1, 1, 0}, {"neck", 1, 0, 0}, {"head", 0, 1, 1},
-                  {"jaw", 0, 0, 0}};
+    int flat, twin, along_skin, optional; /* optional: VRM's, a skeleton may lack it */
+} body_bones[] = {{"hips", 1, 1, 0, 0}, {"spine", 1, 1, 0, 0}, {"chest", 1, 1, 0, 0},
+                  {"upperChest", 1, 1, 0, 1}, {"neck", 1, 0, 0, 0}, {"head", 0, 1, 1, 0},
+                  {"jaw", 0, 0, 0, 1}};
 #define BODY_N ((int)(sizeof(body_bones) / sizeof(body_bones[0])))
 
 /* The skin's extent is read between these quantiles of its vertices (a
@@ -147,7 +147,9 @@ static void add_part(struct collide_body *cb, int bone, int flat, int group, int
 }
 
 /* The parts of body bone j fitted to its skin (body_bones[j] says how).
- * Returns 0 or -EINVAL when the bone is missing or has no skin. */
+ * Returns 0 (none for a missing optional bone, or one without skin of its
+ * own: the chest's or the head's then covers it) or -EINVAL when a bone
+ * that is not optional is missing or has no skin. */
 static int add_body_parts(struct collide_body *cb, const vec3 *rest, int j, struct skin *sk)
 {
     const struct skel *s = &cb->avatar->skel;
@@ -157,11 +159,11 @@ static int add_body_parts(struct collide_body *cb, const vec3 *rest, int j, stru
     float t0, t1;
 
     if (b < 0)
-        return -EINVAL;
+        return body_bones[j].optional ? 0 : -EINVAL;
     bone_frame(s, rest, b, &fr);
     skin_of(&cb->avatar->mesh, b, &fr, sk);
     if (sk->n == 0)
-        return -EINVAL;
+        return body_bones[j].optional ? 0 : -EINVAL;
     fit_skin(sk, body_bones[j].twin, &f);
     t0 = body_bones[j].along_skin ? f.tlo + f.r : 0.0f;
     t1 = body_bones[j].along_skin ? f.thi - f.r : glm_vec3_norm((float *)s->bones[b].tail);

@@ -56,8 +56,9 @@ struct collide_body {
 };
 
 /* Fills *out with the parts and checked pairs of avatar a. Returns 0, or
- * -EINVAL when a skeleton bone the pairs need (the VRM arm, torso, head
- * and jaw bones) is missing or has no skin. */
+ * -EINVAL when a skeleton bone the pairs need (the VRM arm, torso, neck
+ * and head bones) is missing or has no skin; upperChest and jaw, which VRM
+ * makes optional, are checked when the skeleton has them with skin. */
 int collide_init(const struct avatar *a, struct collide_body *out);
 
 /* Penetration depth in metres of every pair, written into depth[0..npairs-1]

@@ -1193,6 +1193,100 @@ fail:
     return rc;
 }
 
+/* --- the built-in avatars -------------------------------------------------- */
+
+/* How a built-in avatar differs from the default: the scale of the whole
+ * figure, and on top of it of the arms (upper arm and forearm), the hands
+ * (hand and fingers) and the head. */
+static const struct builtin {
+    const char *id, *name;
+    float body, arm, hand, head;
+} builtins[AVATAR_BUILTIN_N] = {
+    {"default", "Zhest default", 1.0f, 1.0f, 1.0f, 1.0f},
+    /* About 1.53 m, with short arms, small hands and a larger head for
+     * its height: reach and contacts differ from the default's. */
+    {"compact", "Zhest compact", 0.9f, 0.92f, 0.84f, 1.06f},
+};
+
+static float bone_scale(const struct builtin *p, const char *name)
+{
+    float k = p->body;
+
+    if (strstr(name, "UpperArm") || strstr(name, "LowerArm"))
+        k *= p->arm;
+    else if (strstr(name, "Hand") || strstr(name, "Thumb") || strstr(name, "Index") ||
+             strstr(name, "Middle") || strstr(name, "Ring") || strstr(name, "Little"))
+        k *= p->hand;
+    else if (strcmp(name, "head") == 0 || strcmp(name, "jaw") == 0 || strstr(name, "Eye"))
+        k *= p->head;
+    return k;
+}
+
+/* Gives avatar a the proportions p: each bone's part of the figure (its
+ * tail, its children's offsets, the skin bound to it) scaled by its own
+ * factor about its start, the start carried by its parent's. Skin blended
+ * across a joint blends the two scalings, so the figure stays whole. */
+static void reproportion(struct avatar *a, const struct builtin *p)
+{
+    struct mesh *m = &a->mesh;
+    vec3 old[SKEL_MAX_BONES], now[SKEL_MAX_BONES];
+    float k[SKEL_MAX_BONES];
+
+    skel_rest_positions(&a->skel, old);
+    for (int b = 0; b < a->skel.n; b++) {
+        struct skel_bone *bone = &a->skel.bones[b];
+
+        k[b] = bone_scale(p, bone->name);
+        glm_vec3_scale(bone->offset, bone->parent >= 0 ? k[bone->parent] : k[b], bone->offset);
+        glm_vec3_scale(bone->tail, k[b], bone->tail);
+    }
+    skel_rest_positions(&a->skel, now);
+    for (uint32_t i = 0; i < m->nverts; i++) {
+        vec3 v = {0, 0, 0}, off;
+        float s = 0.0f;
+
+        for (int j = 0; j < MESH_INFLUENCES; j++) {
+            int b = m->joints[4 * i + j];
+            float w = m->weights[4 * i + j];
+
+            if (w <= 0.0f)
+                continue;
+            glm_vec3_sub(&m->pos[3 * i], old[b], off);
+            glm_vec3_scale(off, k[b], off);
+            glm_vec3_add(off, now[b], off);
+            glm_vec3_muladds(off, w, v);
+            s += w * k[b];
+        }
+        glm_vec3_copy(v, &m->pos[3 * i]);
+        for (int t = 0; t < m->nmorphs; t++)
+            glm_vec3_scale(&m->morph_pos[((size_t)t * m->nverts + i) * 3], s,
+                           &m->morph_pos[((size_t)t * m->nverts + i) * 3]);
+    }
+}
+
+const char *avatar_builtin_id(int i)
+{
+    return i >= 0 && i < AVATAR_BUILTIN_N ? builtins[i].id : NULL;
+}
+
+int avatar_builtin(int i, struct avatar *a)
+{
+    int rc;
+
+    if (i < 0 || i >= AVATAR_BUILTIN_N)
+        return -EINVAL;
+    rc = avatar_generate(a);
+    if (rc < 0 || i == 0)
+        return rc;
+    snprintf(a->id, sizeof(a->id), "%s", builtins[i].id);
+    snprintf(a->name, sizeof(a->name), "%s", builtins[i].name);
+    reproportion(a, &builtins[i]);
+    rc = avatar_fit_capsules(a);
+    if (rc < 0)
+        avatar_free(a);
+    return rc;
+}
+
 void avatar_free(struct avatar *a)
 {
     mesh_free(&a->mesh);

@@ -38,6 +38,19 @@ int avatar_generate(struct avatar *a);
  * bone with no such vertex. Returns 0 or -ENOMEM. */
 int avatar_fit_capsules(struct avatar *a);
 
+/* The built-in avatars, made on first start: 0 is the default (as
+ * avatar_generate), 1 "compact", the same figure about 1.53 m tall with
+ * shorter arms, smaller hands and a larger head for its height. */
+#define AVATAR_BUILTIN_N 2
+
+/* Generates built-in avatar i (0 <= i < AVATAR_BUILTIN_N) with its id and
+ * name, deterministically. On success *a owns its arrays (avatar_free).
+ * Returns 0, -EINVAL for another i, or -ENOMEM. */
+int avatar_builtin(int i, struct avatar *a);
+
+/* The id of built-in avatar i, or NULL for another i. */
+const char *avatar_builtin_id(int i);
+
 /* Frees the arrays of *a and zeroes it. Safe on a zeroed avatar. */
 void avatar_free(struct avatar *a);
 

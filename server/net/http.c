@@ -102,6 +102,7 @@ struct http_server {
     http_handler handler;
     void *ctx;
     size_t max_body;
+    size_t max_upload; /* an avatar's GLB: POST /api/v1/avatars */
     int root_fd; /* O_PATH descriptor of the web root */
     uint16_t port;
     struct static_cache cache;
@@ -871,12 +872,19 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
     }
 }
 
+/* The largest body this request may send: max_body, or max_upload for an
+ * avatar's GLB, which is megabytes where JSON is kilobytes. */
+static size_t body_limit(const struct http_request *req)
+{
+    return strcmp(req->path, "/api/v1/avatars") == 0 ? req->srv->max_upload : req->srv->max_body;
+}
+
 /* Appends upload data to the body, or counts it as dropped once the body
  * has passed max_body (nothing of it reaches the handler then). Returns 0,
  * or -EFBIG when so much was dropped that the connection should be cut. */
 static int take_body(struct http_request *req, const char *data, size_t n)
 {
-    size_t max = req->srv->max_body;
+    size_t max = body_limit(req);
 
     if (!req->too_large && n > max - req->len) {
         req->too_large = 1;
@@ -1035,13 +1043,15 @@ static int body_type_ok(const char *type)
 }
 
 /* A write whose body is a file of its own format, not JSON: the BVH of a
- * recorded sign (POST /api/v1/signs.bvh). Its route is token-guarded, so a
- * cross-origin simple request gets no further than a 401. */
+ * recorded sign (POST /api/v1/signs.bvh), an avatar's GLB (POST
+ * /api/v1/avatars). Their routes are token-guarded, so a cross-origin
+ * simple request gets no further than a 401. */
 static int is_upload(const char *path)
 {
     size_t n = strlen(path);
 
-    return n > 4 && strcmp(path + n - 4, ".bvh") == 0 && strncmp(path, "/api/v1/signs", 13) == 0;
+    return (n > 4 && strcmp(path + n - 4, ".bvh") == 0 && strncmp(path, "/api/v1/signs", 13) == 0) ||
+           strcmp(path, "/api/v1/avatars") == 0;
 }
 
 /* Checks what the headers alone show to be wrong: the target's and headers'
@@ -1071,7 +1081,7 @@ static int refuse_early(struct http_request *req, const char *version, enum MHD_
          * chunk size of 2^64 - 1; every client of ours sends a length. */
         *ret = send_bad(req, MHD_HTTP_LENGTH_REQUIRED, "length_required",
                         "send the body with a Content-Length, not chunked", "Transfer-Encoding");
-    else if (declared_too_large(conn, req->srv->max_body))
+    else if (declared_too_large(conn, body_limit(req)))
         *ret = send_too_large(req); /* before a byte of the body is read; MHD then closes */
     else if (write && strncmp(req->path, "/api/", 5) == 0 &&
              !same_origin(http_header(req, "Origin"), host))
@@ -1248,6 +1258,7 @@ int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
     s->handler = handler;
     s->ctx = ctx;
     s->max_body = cfg->max_body;
+    s->max_upload = cfg->max_upload ? cfg->max_upload : cfg->max_body;
     s->root_fd = -1;
     pthread_mutex_init(&s->cache.lock, NULL);
     pthread_mutex_init(&s->log_lock, NULL);

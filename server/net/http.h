@@ -21,6 +21,7 @@ struct http_config {
     const char *web_root;  /* folder of static files, "web" */
     unsigned threads;      /* worker threads in the pool */
     size_t max_body;       /* request bodies above this get 413 */
+    size_t max_upload;     /* the same for an avatar's GLB (POST /api/v1/avatars); 0: max_body */
     unsigned timeout_s;    /* idle connection timeout */
     unsigned header_s;     /* the headers must arrive within this (see conns.h) */
     unsigned body_s;       /* and then the body within this */

@@ -194,32 +194,56 @@ static int seed_lexicon(struct store *st, const char *schema_dir, char *err, siz
     return rc;
 }
 
+/* Which built-in avatars the store lacks: bit i of *missing for avatar i. */
+static int builtins_missing(struct store *st, unsigned *missing)
+{
+    char ids[64][AVATAR_ID_MAX];
+    int n, rc = store_avatar_ids(st, ids, 64, &n);
+
+    *missing = 0;
+    for (int i = 0; rc == 0 && i < AVATAR_BUILTIN_N; i++) {
+        int found = 0;
+
+        for (int j = 0; j < n; j++)
+            found |= strcmp(ids[j], avatar_builtin_id(i)) == 0;
+        if (!found)
+            *missing |= 1u << i;
+    }
+    return rc;
+}
+
 int seed_load(struct store *st, const char *schema_dir, char *err, size_t errlen)
 {
     struct avatar a = {0};
     json_t *inv = NULL;
-    int navatars = 0, nsigns = 0, rc;
+    unsigned missing = 0;
+    int nsigns = 0, rc;
     int have_inv;
 
-    rc = store_count_avatars(st, &navatars);
+    rc = builtins_missing(st, &missing);
     if (rc == 0)
         rc = store_count_signs(st, &nsigns);
     if (rc < 0)
         return rc;
     have_inv = store_inventory_get(st, &inv) == 0;
     json_decref(inv);
-    if (navatars > 0 && nsigns > 0 && have_inv)
+    if (!missing && nsigns > 0 && have_inv)
         return 0;
     rc = store_begin(st);
     if (rc < 0)
         return rc;
-    if (navatars == 0) {
-        rc = avatar_generate(&a);
+    /* The built-in avatars a store lacks are made (a store from before the
+     * second one gets it on its next start); their signs are synthesised
+     * when first asked for, the default's below with the lexicon. */
+    for (int i = 0; i < AVATAR_BUILTIN_N; i++) {
+        if (!(missing & (1u << i)))
+            continue;
+        rc = avatar_builtin(i, &a);
         if (rc == 0)
             rc = store_avatar_put(st, &a);
         avatar_free(&a);
         if (rc < 0) {
-            snprintf(err, errlen, "cannot make the default avatar: %s", strerror(-rc));
+            snprintf(err, errlen, "cannot make the %s avatar: %s", avatar_builtin_id(i), strerror(-rc));
             goto fail;
         }
     }

@@ -7,8 +7,8 @@
 
 #include "store/store.h"
 
-/* Seeds what is missing: the default avatar when there is no avatar, the
- * lexicon when there is no sign. All of it in one transaction, so a failed
+/* Seeds what is missing: the built-in avatars (model/avatar.h) the store
+ * lacks, the lexicon when there is no sign. All of it in one transaction, so a failed
  * seed leaves the database as it was. Returns 0 or a negative error code
  * with a message in err. */
 int seed_load(struct store *st, const char *schema_dir, char *err, size_t errlen);
