@@ -89,8 +89,12 @@ static int signable(const struct avatar *a, struct gltf_fault *f)
         for (int side = 0; rc == 0 && side < SIDE_N; side++) {
             struct body_site site;
 
+            char msg[160];
+
+            snprintf(msg, sizeof(msg), "the place %s %s, which signs touch, is not on the figure's body skin",
+                     phon_id(PHON_LEVEL, level), side == SIDE_LEFT ? "left" : side == SIDE_RIGHT ? "right" : "centre");
             if (body_site(a, level, side, &site) < 0)
-                rc = fault(f, -EINVAL, "meshes", "a place signs touch is not on the figure's body skin");
+                rc = fault(f, -EINVAL, "meshes", msg);
         }
     }
     return rc;

@@ -1,0 +1,179 @@
+// Bring your own avatar: POST /api/v1/avatars (token; the body a GLB) and
+// `zhestd avatar import` read a VRM 1.0 or VRM 0.x humanoid into an avatar
+// in the conventions, which signs are then synthesised on. Fixtures: a VRM
+// 0.x file written by tests/api/vrm0.mjs from the format's layout (facing
+// -Z, in centimetres, byte weights, a sparse morph), and the default
+// avatar's own model.glb (VRM 1.0) imported again. Bad files are refused
+// with the field named, and leave the avatar list as it was.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { writeFile } from 'node:fs/promises';
+import path from 'node:path';
+
+import { rawRequest, request, startServer, zhestd, repoRoot } from './lib.mjs';
+import { makeVrm0, naturalBones, pack } from './vrm0.mjs';
+import { parseGlb } from '../meaning/glb.mjs';
+
+const schema = process.env.ZHEST_SCHEMA || path.join(repoRoot, 'schema');
+let srv;
+let token;
+
+before(async () => {
+  srv = await startServer();
+  token = execFileSync(zhestd, ['token', 'create', 'avatars', '--db', path.join(srv.tmp, 'zhest.db'), '--schema', schema],
+    { encoding: 'utf8' }).trim();
+});
+after(async () => { await srv?.stop(); });
+
+const getJson = async (p) => {
+  const r = await request(srv.url + p);
+  assert.equal(r.status, 200, `${p}: ${r.body}`);
+  return r.json();
+};
+const post = (body, name, auth = true) => request(`${srv.url}/api/v1/avatars${name ? `?name=${encodeURIComponent(name)}` : ''}`, {
+  method: 'POST',
+  headers: { 'content-type': 'model/gltf-binary', ...(auth ? { authorization: `Bearer ${token}` } : {}) },
+  body,
+});
+
+// Rest positions (bone starts) by name from an avatar's skeleton JSON.
+function restStarts(bones) {
+  const out = {};
+  const at = [];
+  bones.forEach((b, i) => {
+    at[i] = b.parent < 0 ? b.offset : b.offset.map((x, k) => x + at[b.parent][k]);
+    out[b.name] = at[i];
+  });
+  return out;
+}
+
+// A GLB with its JSON changed by edit(json).
+function editGlb(buf, edit) {
+  const jlen = buf.readUInt32LE(12);
+  const json = JSON.parse(buf.subarray(20, 20 + jlen).toString('utf8'));
+  const blen = buf.readUInt32LE(20 + jlen);
+  edit(json);
+  return pack(json, buf.subarray(28 + jlen, 28 + jlen + blen));
+}
+
+const ids = async () => (await getJson('/api/v1/avatars')).avatars.map((a) => a.id);
+const near = (a, b, eps) => a.every((x, k) => Math.abs(x - b[k]) <= eps);
+
+test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becomes an avatar in the conventions', async () => {
+  const file = makeVrm0();
+  assert.equal((await post(file, 'Box figure', false)).status, 401);
+  const r = await post(file, 'Box figure');
+  assert.equal(r.status, 201, r.body.toString());
+  const made = r.json();
+  assert.equal(made.id, 'box-figure');
+  assert.equal(r.headers.location, '/api/v1/avatars/box-figure');
+
+  const av = await getJson('/api/v1/avatars/box-figure');
+  const got = restStarts(av.skeleton.bones);
+  const want = naturalBones();
+  // Every bone where the figure has it, turned to face +Z with its left
+  // hand on +X, in metres, its thumb's joints renamed from VRM 0.x's; it
+  // has no upper chest or jaw, which VRM makes optional.
+  for (const [name, start] of Object.entries(want)) {
+    assert.ok(got[name], `${name} is missing`);
+    assert.ok(near(got[name], start, 2e-3), `${name} at ${got[name]}, wanted ${start}`);
+  }
+  assert.equal(got.upperChest, undefined);
+  assert.equal(got.jaw, undefined);
+  assert.equal(av.skeleton.bones.length, 53);
+  assert.ok(got.leftHand[0] > 0.6 && got.leftToes[2] > got.leftFoot[2]);
+
+  // Its blend shape groups as ARKit morphs: A the open jaw, Blink and Joy
+  // split into the face's own left and right halves.
+  for (const m of ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'mouthSmileLeft', 'mouthSmileRight']) {
+    assert.ok(av.morphs.includes(m), `no morph ${m}: ${av.morphs}`);
+  }
+  const glb = parseGlb((await request(`${srv.url}/api/v1/avatars/box-figure/model.glb`)).body);
+  for (const [name, side] of [['eyeBlinkLeft', 1], ['eyeBlinkRight', -1]]) {
+    const d = glb.morphs[name];
+    let moved = 0;
+    for (let v = 0; v < glb.count; v++) {
+      if (Math.hypot(d[3 * v], d[3 * v + 1], d[3 * v + 2]) < 1e-6) continue;
+      moved++;
+      assert.ok(side * glb.positions[3 * v] > -0.0101, `${name} moves a vertex at x ${glb.positions[3 * v]}`);
+    }
+    assert.ok(moved > 0, `${name} moves nothing`);
+  }
+
+  // Signs are synthesised on it: a contact at the chin, and a sentence.
+  const list = await getJson('/api/v1/signs?q=' + encodeURIComponent('дідусь'));
+  const motion = await getJson(`/api/v1/signs/${list.signs[0].id}/motion?avatar=box-figure`);
+  assert.equal(motion.avatar, 'box-figure');
+  assert.deepEqual(motion.bones, av.skeleton.bones.map((b) => b.name));
+  assert.ok(motion.frames.length > 5);
+  const seq = await getJson(`/api/v1/sequence?signs=${list.signs[0].id},${list.signs[0].id}&avatar=box-figure`);
+  assert.ok(seq.frames.length > motion.frames.length);
+});
+
+test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back its skeleton and morphs', async () => {
+  const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb`)).body;
+  const r = await post(file, 'Round trip');
+  assert.equal(r.status, 201, r.body.toString());
+  const def = await getJson('/api/v1/avatars/default');
+  const back = await getJson(`/api/v1/avatars/${r.json().id}`);
+  assert.equal(back.skeleton.bones.length, def.skeleton.bones.length);
+  def.skeleton.bones.forEach((b, i) => {
+    const c = back.skeleton.bones[i];
+    assert.equal(c.name, b.name);
+    assert.equal(c.parent, b.parent);
+    assert.ok(near(c.offset, b.offset, 1e-5), `${b.name}: ${c.offset} vs ${b.offset}`);
+  });
+  assert.deepEqual(back.morphs, def.morphs);
+  assert.deepEqual(back.mesh, def.mesh);
+});
+
+test('bad files are refused with the field named, and nothing is written', async () => {
+  const before = await ids();
+  const good = makeVrm0();
+  const cases = [
+    [Buffer.from('hello, not a GLB'), 400, 'body'],
+    [makeVrm0({ drop: ['leftIndexProximal'] }), 400, 'extensions.VRM.humanoid.humanBones.leftIndexProximal'],
+    [editGlb(good, (j) => { delete j.extensions; }), 400, 'extensions.VRMC_vrm'],
+    [editGlb(good, (j) => { j.bufferViews[0].byteOffset = 1e9; }), 400, 'accessors[0]'],
+    [editGlb(good, (j) => { j.bufferViews[0].byteLength = 0x7fffffff; }), 400, 'accessors[0]'],
+    [editGlb(good, (j) => { j.accessors[0].count = 1e12; }), 413, 'accessors[0].count'],
+    [editGlb(good, (j) => { j.nodes[1].children.push(0); }), 400, 'nodes'],
+    [editGlb(good, (j) => { j.extensions.VRM.humanoid.humanBones[3].node = 99999; }), 400, 'extensions.VRM.humanoid.humanBones[3].node'],
+    [good.subarray(0, 200), 400, 'body'],
+  ];
+  for (const [body, status, field] of cases) {
+    const r = await post(body, 'Bad');
+    assert.equal(r.status, status, `${field}: ${r.body}`);
+    assert.equal(r.json().error.field, field, r.body.toString());
+    assert.ok(r.json().error.message.length > 10);
+  }
+  // A body declared larger than an avatar may be is refused before it is read.
+  const big = await rawRequest(srv.port, `POST /api/v1/avatars HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer ${token}\r\n` +
+    'Content-Type: model/gltf-binary\r\nContent-Length: 70000000\r\n\r\n');
+  assert.equal(big.status, 413);
+  assert.deepEqual(await ids(), before);
+});
+
+test('zhestd avatar import FILE stores an avatar the daemon then serves; a bad file writes nothing', async () => {
+  const dir = srv.tmp;
+  const db = path.join(dir, 'cli.db');
+  const good = path.join(dir, 'box.vrm');
+  const bad = path.join(dir, 'bad.vrm');
+  await writeFile(good, makeVrm0());
+  await writeFile(bad, makeVrm0({ drop: ['rightHand'] }));
+  const no = spawnSync(zhestd, ['avatar', 'import', bad, '--db', db, '--schema', schema], { encoding: 'utf8' });
+  assert.notEqual(no.status, 0);
+  assert.match(no.stderr, /humanBones\.rightHand/);
+  const id = execFileSync(zhestd, ['avatar', 'import', good, '--db', db, '--schema', schema], { encoding: 'utf8' }).trim();
+  assert.equal(id, 'box');
+  const other = await startServer({ args: ['--db', db] });
+  try {
+    const list = (await (await fetch(`${other.url}/api/v1/avatars`)).json()).avatars.map((a) => a.id);
+    assert.deepEqual(list.sort(), ['box', 'compact', 'default']);
+    const m = await fetch(`${other.url}/api/v1/signs/1/motion?avatar=box`);
+    assert.equal(m.status, 200);
+  } finally {
+    await other.stop();
+  }
+});
