@@ -1,5 +1,7 @@
 #include "formats/gltfin.h"
 
+#include "formats/figure.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -18,9 +20,6 @@
 #define CHUNK_JSON 0x4E4F534Au /* "JSON" */
 #define CHUNK_BIN 0x004E4942u  /* "BIN\0" */
 #define MODE_TRIANGLES 4
-/* Half the width of the band down the face's middle over which a one-sided
- * morph fades from one half to the other. */
-#define SIDE_FADE 0.01f
 
 /* The file being read: its JSON, its BIN chunk, its nodes' parents and
  * rest world matrices, and which of our bones each node is. */
@@ -108,6 +107,30 @@ static int parse_glb(struct doc *d, const uint8_t *data, size_t len)
             return fail(d, -EINVAL, "body", "the GLB's BIN chunk runs past the end of the file");
         d->bin = data + at + 8;
         d->binlen = blen;
+    }
+    return 0;
+}
+
+/* Refuses a file whose geometry is compressed (Draco, meshopt): its
+ * bufferViews hold no plain vertices. Other required extensions change
+ * how a figure looks, not where its skin is, and are passed over. */
+static int check_required(struct doc *d)
+{
+    static const char *const compressed[] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                             "KHR_meshopt_compression"};
+    size_t i;
+    json_t *e;
+
+    json_array_foreach(json_object_get(d->root, "extensionsRequired"), i, e) {
+        for (size_t k = 0; k < sizeof(compressed) / sizeof(compressed[0]); k++) {
+            if (json_is_string(e) && strcmp(json_string_value(e), compressed[k]) == 0) {
+                char field[48];
+
+                snprintf(field, sizeof(field), "extensionsRequired[%zu]", i);
+                return fail(d, -EINVAL, field, "%s: compressed geometry is not read; send the plain GLB "
+                            "(zhestd's own: model.glb?compress=none)", compressed[k]);
+            }
+        }
     }
     return 0;
 }
@@ -447,18 +470,6 @@ static int optional_bone(const char *name)
             return 1;
     return 0;
 }
-
-/* The working state of the figure: our bones' rest starts in world space
- * (present[b] says which the file has), and the mesh being gathered. */
-struct figure {
-    struct skel def;             /* the default skeleton: names, hierarchy, tails */
-    int present[SKEL_MAX_BONES];
-    vec3 start[SKEL_MAX_BONES];
-    struct mesh m;
-    uint32_t cap_verts, cap_tris;
-    struct vrmin_morph morphs[VRMIN_MAX_MORPHS];
-    int nmorphs;
-};
 
 static int map_bones(struct doc *d, struct figure *fg, int *version)
 {
@@ -910,330 +921,12 @@ static int read_morphs(struct doc *d, struct figure *fg, int version)
     return 0;
 }
 
-/* --- the rest pose -------------------------------------------------------- */
-
-static void flip(float *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        v[3 * i] = -v[3 * i], v[3 * i + 2] = -v[3 * i + 2];
-}
-
-/* Turns a figure that faces -Z (VRM 0.x's convention: its left hand on
- * -X) half round about Y, to face +Z. */
-static void face_forward(struct figure *fg)
-{
-    int l = skel_find(&fg->def, "leftUpperArm"), r = skel_find(&fg->def, "rightUpperArm");
-    struct mesh *m = &fg->m;
-
-    if (fg->start[l][0] >= fg->start[r][0])
-        return;
-    flip(&fg->start[0][0], (size_t)fg->def.n);
-    flip(m->pos, m->nverts);
-    flip(m->nrm, m->nverts);
-    for (int k = 0; k < m->nmorphs; k++)
-        flip(&m->morph_pos[(size_t)k * 3 * fg->cap_verts], m->nverts);
-}
-
-/* The nearest bone of the default hierarchy above b that the figure has. */
-static int present_parent(const struct figure *fg, int b)
-{
-    int p = fg->def.bones[b].parent;
-
-    while (p >= 0 && !fg->present[p])
-        p = fg->def.bones[p].parent;
-    return p;
-}
-
-/* The default skeleton's child of b that b's tail points at (its start
- * within a quarter of the tail's length of the tail's end), or -1. */
-static int main_child(const struct skel *def, const vec3 *rest, int b)
-{
-    vec3 end;
-    float best = 0.25f * glm_vec3_norm((float *)def->bones[b].tail);
-    int found = -1;
-
-    glm_vec3_add((float *)rest[b], (float *)def->bones[b].tail, end);
-    for (int c = b + 1; c < def->n; c++) {
-        float dist = glm_vec3_distance(end, (float *)rest[c]);
-
-        if (def->bones[c].parent == b && dist < best) {
-            best = dist;
-            found = c;
-        }
-    }
-    return found;
-}
-
-/* The first bone down b's main chain that the figure has, or -1. */
-static int chain_child(const struct figure *fg, const vec3 *rest, int b)
-{
-    for (int c = main_child(&fg->def, rest, b); c >= 0; c = main_child(&fg->def, rest, c))
-        if (fg->present[c])
-            return c;
-    return -1;
-}
-
-/* Whether bone b is one the T-pose straightens: the arm and the four
- * fingers (the thumb keeps its own rest direction, which differs from
- * figure to figure). */
-static int straightened(const char *name)
-{
-    static const char *const parts[] = {"UpperArm", "LowerArm", "Hand", "Index", "Middle", "Ring", "Little"};
-    const char *rest = strncmp(name, "left", 4) == 0 ? name + 4 : strncmp(name, "right", 5) == 0 ? name + 5 : NULL;
-
-    for (size_t i = 0; rest && i < sizeof(parts) / sizeof(parts[0]); i++)
-        if (strncmp(rest, parts[i], strlen(parts[i])) == 0)
-            return 1;
-    return 0;
-}
-
-/* The rotation about axis (unit) that turns a, seen across the axis, onto
- * b seen across it (identity when either lies along it). */
-static void roll_onto(const vec3 axis, const vec3 a, const vec3 b, mat4 out)
-{
-    vec3 pa, pb, c;
-
-    glm_vec3_copy((float *)a, pa);
-    glm_vec3_copy((float *)b, pb);
-    glm_vec3_muladds((float *)axis, -glm_vec3_dot(pa, (float *)axis), pa);
-    glm_vec3_muladds((float *)axis, -glm_vec3_dot(pb, (float *)axis), pb);
-    glm_mat4_identity(out);
-    if (glm_vec3_norm(pa) < 1e-9f || glm_vec3_norm(pb) < 1e-9f)
-        return;
-    glm_vec3_cross(pa, pb, c);
-    glm_rotate_make(out, atan2f(glm_vec3_dot(c, (float *)axis), glm_vec3_dot(pa, pb)), (float *)axis);
-}
-
-/* Re-poses the figure into the T-pose: each straightened bone turned
- * about its start so that it points to its next joint as the default
- * skeleton's does (along +-X), the hand also rolled so that the line across
- * its knuckles lies as the default's (palm down); its children and its skin
- * turn with it. corr[b] is bone b's world correction. */
-static void t_pose(struct figure *fg, const vec3 *rest)
-{
-    mat4 corr[SKEL_MAX_BONES];
-    struct mesh *m = &fg->m;
-    vec3 moved[SKEL_MAX_BONES];
-
-    for (int b = 0; b < fg->def.n; b++) {
-        int p = present_parent(fg, b), c = chain_child(fg, rest, b);
-        const char *name = fg->def.bones[b].name;
-        vec3 pivot, dir, want;
-        versor q;
-        mat4 r;
-
-        if (p >= 0)
-            glm_mat4_copy(corr[p], corr[b]);
-        else
-            glm_mat4_identity(corr[b]);
-        if (!fg->present[b])
-            continue;
-        glm_mat4_mulv3(corr[b], fg->start[b], 1.0f, pivot);
-        glm_vec3_copy(pivot, moved[b]);
-        if (!straightened(name) || c < 0)
-            continue;
-        glm_mat4_mulv3(corr[b], fg->start[c], 1.0f, dir);
-        glm_vec3_sub(dir, pivot, dir);
-        glm_vec3_sub((float *)rest[c], (float *)rest[b], want);
-        if (glm_vec3_norm(dir) < 1e-6f)
-            continue;
-        glm_vec3_normalize(dir);
-        glm_vec3_normalize(want);
-        glm_quat_from_vecs(dir, want, q);
-        glm_quat_mat4(q, r);
-        if (strstr(name, "Hand")) {
-            int ix = skel_find(&fg->def, name[0] == 'l' ? "leftIndexProximal" : "rightIndexProximal");
-            int li = skel_find(&fg->def, name[0] == 'l' ? "leftLittleProximal" : "rightLittleProximal");
-            vec3 a, da;
-            mat4 roll;
-
-            glm_vec3_sub(fg->start[ix], fg->start[li], a);
-            glm_mat4_mulv3(corr[b], a, 0.0f, a);
-            glm_mat4_mulv3(r, a, 0.0f, a);
-            glm_vec3_sub((float *)rest[ix], (float *)rest[li], da);
-            roll_onto(want, a, da, roll);
-            glm_mat4_mul(roll, r, r);
-        }
-        {
-            mat4 t, ti;
-
-            glm_translate_make(t, pivot);
-            glm_translate_make(ti, (vec3){-pivot[0], -pivot[1], -pivot[2]});
-            glm_mat4_mul(t, r, t);
-            glm_mat4_mul(t, ti, t);
-            glm_mat4_mul(t, corr[b], corr[b]);
-        }
-    }
-    for (int b = 0; b < fg->def.n; b++)
-        if (fg->present[b])
-            glm_vec3_copy(moved[b], fg->start[b]);
-    for (uint32_t i = 0; i < m->nverts; i++) {
-        vec3 p = {0, 0, 0}, n = {0, 0, 0}, q;
-
-        for (int k = 0; k < 4; k++) {
-            float w = m->weights[4 * i + k];
-
-            if (w <= 0.0f)
-                continue;
-            glm_mat4_mulv3(corr[m->joints[4 * i + k]], &m->pos[3 * i], 1.0f, q);
-            glm_vec3_muladds(q, w, p);
-            glm_mat4_mulv3(corr[m->joints[4 * i + k]], &m->nrm[3 * i], 0.0f, q);
-            glm_vec3_muladds(q, w, n);
-        }
-        glm_vec3_copy(p, &m->pos[3 * i]);
-        glm_vec3_normalize_to(n, &m->nrm[3 * i]);
-        for (int k = 0; k < m->nmorphs; k++) {
-            float *dp = &m->morph_pos[(size_t)k * 3 * fg->cap_verts + 3 * i];
-            vec3 sum = {0, 0, 0};
-
-            for (int j = 0; j < 4; j++) {
-                if (m->weights[4 * i + j] <= 0.0f)
-                    continue;
-                glm_mat4_mulv3(corr[m->joints[4 * i + j]], dp, 0.0f, q);
-                glm_vec3_muladds(q, m->weights[4 * i + j], sum);
-            }
-            glm_vec3_copy(sum, dp);
-        }
-    }
-}
-
-/* --- the skeleton --------------------------------------------------------- */
-
-/* Eyes the file lacks, placed on the head as the default skeleton has
- * them, scaled by the figure's height from hips to head. */
-static void place_eyes(struct figure *fg, const vec3 *rest)
-{
-    int head = skel_find(&fg->def, "head"), hips = 0;
-    float s = (fg->start[head][1] - fg->start[hips][1]) / (rest[head][1] - rest[hips][1]);
-
-    for (int b = 0; b < fg->def.n; b++) {
-        vec3 off;
-
-        if (fg->present[b] || !strstr(fg->def.bones[b].name, "Eye"))
-            continue;
-        glm_vec3_sub((float *)rest[b], (float *)rest[head], off);
-        glm_vec3_scale(off, s, off);
-        glm_vec3_add(fg->start[head], off, fg->start[b]);
-        fg->present[b] = 1;
-    }
-}
-
-/* Puts the feet on Y = 0 and the hips over the origin; checks the figure
- * stands up and is a person's size in metres. */
-static int ground(struct doc *d, struct figure *fg)
-{
-    struct mesh *m = &fg->m;
-    float lo = INFINITY, hi = -INFINITY;
-    int head = skel_find(&fg->def, "head");
-    vec3 shift;
-
-    for (uint32_t i = 0; i < m->nverts; i++) {
-        lo = fminf(lo, m->pos[3 * i + 1]);
-        hi = fmaxf(hi, m->pos[3 * i + 1]);
-    }
-    if (!(fg->start[head][1] > fg->start[0][1]))
-        return fail(d, -EINVAL, "nodes", "the figure's head is not above its hips: it does not stand up along +Y");
-    if (!(hi - lo >= 0.3f && hi - lo <= 3.0f))
-        return fail(d, -EINVAL, "nodes", "the figure is %.3g m tall; a humanoid in metres is 0.3 to 3 m", (double)(hi - lo));
-    /* A figure already standing on the floor (its soles within a
-     * centimetre of it) is left at its height. */
-    shift[0] = -fg->start[0][0];
-    shift[1] = fabsf(lo) > 0.01f ? -lo : 0.0f;
-    shift[2] = -fg->start[0][2];
-    for (int b = 0; b < fg->def.n; b++)
-        glm_vec3_add(fg->start[b], shift, fg->start[b]);
-    for (uint32_t i = 0; i < m->nverts; i++)
-        glm_vec3_add(&m->pos[3 * i], shift, &m->pos[3 * i]);
-    return 0;
-}
-
-/* A one-sided morph keeps its deltas on its own half of the face. */
-static void split_sides(struct figure *fg)
-{
-    struct mesh *m = &fg->m;
-
-    for (int k = 0; k < fg->nmorphs; k++) {
-        float side = (float)fg->morphs[k].side;
-
-        if (side == 0.0f)
-            continue;
-        for (uint32_t i = 0; i < m->nverts; i++) {
-            float t = glm_clamp(0.5f + side * m->pos[3 * i] / (2.0f * SIDE_FADE), 0.0f, 1.0f);
-
-            glm_vec3_scale(&m->morph_pos[(size_t)k * 3 * fg->cap_verts + 3 * i], t,
-                           &m->morph_pos[(size_t)k * 3 * fg->cap_verts + 3 * i]);
-        }
-    }
-}
-
-/* The tail of a bone at the end of a chain: for the head and the
- * fingers' ends, along the default tail's direction as far as the skin
- * bound to the bone reaches (the crown, the fingertip), as body.c and
- * hand.c read them; else (or with no such skin) the default tail scaled.
- * The jaw's skin blends into the head's and a shoe passes the toes, so
- * theirs are not measured. */
-static void leaf_tail(const struct figure *fg, int b, float scale, vec3 out)
-{
-    const struct mesh *m = &fg->m;
-    const float *def = fg->def.bones[b].tail;
-    float len = glm_vec3_norm((float *)def), reach = 0.0f;
-    int measured = strcmp(fg->def.bones[b].name, "head") == 0;
-    vec3 dir;
-
-    glm_vec3_normalize_to((float *)def, dir);
-    for (uint32_t i = 0; i < m->nverts && (measured || strstr(fg->def.bones[b].name, "Distal")); i++) {
-        vec3 off;
-
-        if (m->joints[4 * i] != b || m->weights[4 * i] < 0.5f)
-            continue;
-        glm_vec3_sub(&m->pos[3 * i], (float *)fg->start[b], off);
-        reach = fmaxf(reach, glm_vec3_dot(off, dir));
-    }
-    if (reach < 0.2f * len * scale)
-        reach = len * scale;
-    glm_vec3_scale(dir, reach, out);
-}
-
-/* The skeleton of the present bones in the default order, and the mesh's
- * joints renumbered to it. */
-static int build_skel(struct figure *fg, const vec3 *rest, struct skel *out)
-{
-    int index[SKEL_MAX_BONES], head = skel_find(&fg->def, "head");
-    float scale = (fg->start[head][1] - fg->start[0][1]) / (rest[head][1] - rest[0][1]);
-    struct mesh *m = &fg->m;
-
-    memset(out, 0, sizeof(*out));
-    for (int b = 0; b < fg->def.n; b++) {
-        struct skel_bone *o = &out->bones[out->n];
-        int p = present_parent(fg, b), c = chain_child(fg, rest, b);
-
-        index[b] = -1;
-        if (!fg->present[b])
-            continue;
-        *o = fg->def.bones[b];
-        o->parent = p >= 0 ? index[p] : -1;
-        if (p >= 0)
-            glm_vec3_sub(fg->start[b], fg->start[p], o->offset);
-        else
-            glm_vec3_copy(fg->start[b], o->offset);
-        if (c >= 0)
-            glm_vec3_sub(fg->start[c], fg->start[b], o->tail);
-        else
-            leaf_tail(fg, b, scale, o->tail);
-        index[b] = out->n++;
-    }
-    for (size_t i = 0; i < 4 * (size_t)m->nverts; i++)
-        m->joints[i] = (uint8_t)(index[m->joints[i]] >= 0 ? index[m->joints[i]] : 0);
-    return skel_validate(out);
-}
-
 /* --- public --------------------------------------------------------------- */
 
 int gltfin_read(const uint8_t *data, size_t len, struct avatar *out, struct gltf_fault *fault)
 {
     struct doc d = {.fault = fault};
     struct figure *fg = calloc(1, sizeof(*fg)); /* large: on the heap */
-    vec3 rest[SKEL_MAX_BONES];
     int version, rc;
 
     memset(out, 0, sizeof(*out));
@@ -1241,8 +934,9 @@ int gltfin_read(const uint8_t *data, size_t len, struct avatar *out, struct gltf
     if (!fg)
         return -ENOMEM;
     skel_default(&fg->def);
-    skel_rest_positions(&fg->def, rest);
     rc = parse_glb(&d, data, len);
+    if (rc == 0)
+        rc = check_required(&d);
     if (rc == 0)
         rc = read_nodes(&d);
     if (rc == 0)
@@ -1257,24 +951,15 @@ int gltfin_read(const uint8_t *data, size_t len, struct avatar *out, struct gltf
         rc = read_mesh(&d, fg);
     if (rc < 0)
         goto out;
-    face_forward(fg);
-    place_eyes(fg, rest);
-    t_pose(fg, rest);
-    rc = ground(&d, fg);
-    if (rc < 0)
-        goto out;
-    split_sides(fg);
     /* morph_pos was laid out for the counted vertices; both passes read
      * the same primitives, so the counts agree. */
     if (fg->m.nverts != fg->cap_verts) {
         rc = fail(&d, -EINVAL, "meshes", "the meshes' vertex counts changed while read");
         goto out;
     }
-    rc = build_skel(fg, rest, &out->skel);
-    if (rc < 0) {
-        fail(&d, rc, "nodes", "the human bones do not make a skeleton");
+    rc = figure_conform(fg, &out->skel, fault);
+    if (rc < 0)
         goto out;
-    }
     out->mesh = fg->m;
     memset(&fg->m, 0, sizeof(fg->m));
     rc = avatar_fit_capsules(out);

@@ -66,7 +66,7 @@ static int free_id(struct store *st, const char *name, char *id, struct gltf_fau
         if (k == 1)
             snprintf(id, AVATAR_ID_MAX, "%s", base);
         else
-            snprintf(id, AVATAR_ID_MAX, "%.24s-%d", base, k);
+            snprintf(id, AVATAR_ID_MAX, "%.24s-%u", base, (unsigned)k % 100u);
         for (int i = 0; i < n; i++)
             taken |= strcmp(ids[i], id) == 0;
         if (!taken)

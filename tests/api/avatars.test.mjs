@@ -89,7 +89,7 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
   for (const m of ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'mouthSmileLeft', 'mouthSmileRight']) {
     assert.ok(av.morphs.includes(m), `no morph ${m}: ${av.morphs}`);
   }
-  const glb = parseGlb((await request(`${srv.url}/api/v1/avatars/box-figure/model.glb`)).body);
+  const glb = parseGlb((await request(`${srv.url}/api/v1/avatars/box-figure/model.glb?compress=none`)).body);
   for (const [name, side] of [['eyeBlinkLeft', 1], ['eyeBlinkRight', -1]]) {
     const d = glb.morphs[name];
     let moved = 0;
@@ -112,7 +112,8 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
 });
 
 test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back its skeleton and morphs', async () => {
-  const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb`)).body;
+  // The plain form (?compress=none): the importer reads no compressed geometry.
+  const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb?compress=none`)).body;
   const r = await post(file, 'Round trip');
   assert.equal(r.status, 201, r.body.toString());
   const def = await getJson('/api/v1/avatars/default');
@@ -139,6 +140,7 @@ test('bad files are refused with the field named, and nothing is written', async
     [editGlb(good, (j) => { j.bufferViews[0].byteLength = 0x7fffffff; }), 400, 'accessors[0]'],
     [editGlb(good, (j) => { j.accessors[0].count = 1e12; }), 413, 'accessors[0].count'],
     [editGlb(good, (j) => { j.nodes[1].children.push(0); }), 400, 'nodes'],
+    [editGlb(good, (j) => { j.extensionsRequired = ['KHR_texture_transform', 'EXT_meshopt_compression']; }), 400, 'extensionsRequired[1]'],
     [editGlb(good, (j) => { j.extensions.VRM.humanoid.humanBones[3].node = 99999; }), 400, 'extensions.VRM.humanoid.humanBones[3].node'],
     [good.subarray(0, 200), 400, 'body'],
   ];

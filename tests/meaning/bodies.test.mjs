@@ -37,7 +37,7 @@ test('the same signs land at the same body sites on both built-in avatars, measu
   const ctx = {};
   for (const id of AVATARS) {
     const av = await getJson(`/avatars/${id}`);
-    const glb = parseGlb((await request(`${base}/avatars/${id}/model.glb`)).body);
+    const glb = parseGlb((await request(`${base}/avatars/${id}/model.glb?compress=none`)).body);
     ctx[id] = makeContext(av.skeleton.bones, glb, inventory);
   }
   // The bodies really differ: the chin some 15 cm lower, the hand shorter

@@ -328,6 +328,51 @@ static void test_refusals(void **state)
     expect_fault(doc, -EINVAL, "extensions.VRMC_vrm.humanoid.humanBones.head.node");
 }
 
+/* Bounded mutation: digits and punctuation of the glTF JSON changed at
+ * random (a fixed seed), the file packed again; every outcome is an
+ * avatar or a refusal naming a field, never a crash (ASan and UBSan
+ * watch). */
+static void test_mutations(void **state)
+{
+    json_t *doc = file_json();
+    char *text = json_dumps(doc, JSON_COMPACT);
+    size_t n = strlen(text), at = 20 + rd32(file + 12);
+    uint32_t seed = 12345;
+    int refused = 0;
+
+    (void)state;
+    for (int i = 0; i < 60; i++) {
+        char *m = strdup(text);
+        uint8_t *glb;
+        size_t len;
+        struct avatar a;
+        struct gltf_fault f;
+        int rc;
+
+        for (int k = 0; k < 1 + i % 4; k++) {
+            seed = seed * 1103515245u + 12345u;
+            size_t p = (seed >> 8) % n;
+            static const char subst[] = "0123456789-e.,:[]{}\"";
+
+            m[p] = subst[(seed >> 3) % (sizeof(subst) - 1)];
+        }
+        assert_int_equal(glb_pack(m, file + at + 8, rd32(file + at), &glb, &len), 0);
+        rc = gltfin_read(glb, len, &a, &f);
+        if (rc == 0) {
+            avatar_free(&a);
+        } else {
+            refused++;
+            assert_true(f.field[0] != '\0' && f.message[0] != '\0');
+            assert_null(a.mesh.pos);
+        }
+        free(glb);
+        free(m);
+    }
+    assert_true(refused > 30);
+    free(text);
+    json_decref(doc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -336,6 +381,7 @@ int main(void)
         cmocka_unit_test(test_a_pose),
         cmocka_unit_test(test_optional_bones),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_mutations),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);
