@@ -19,6 +19,8 @@ APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlit
             zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk libexpat1-dev
 APT_TEST  = libcmocka-dev chromium clang libclang-rt-14-dev wrk
 APT_BENCH = wrk nginx-light sqlite3
+# make interop: Blender and the numpy its glTF add-on needs.
+APT_INTEROP = blender python3-numpy
 
 SRCS     = $(filter-out server/main.c,$(wildcard server/*.c server/*/*.c))
 HDRS     = $(wildcard server/*.h server/*/*.h)
@@ -36,7 +38,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_SMOKE_SECONDS ?= 4
 
 .PHONY: all deps deps-build deps-node deps-bench run test unit node-deps node-test bench clean docker \
-        fuzz fuzz-smoke stress
+        fuzz fuzz-smoke stress interop
 
 all: build/zhestd
 
@@ -163,6 +165,13 @@ bench: deps deps-bench node-deps build/zhestd $(BENCH)
 # fails on errors under load or a lost acknowledged write.
 stress: deps-bench node-deps build/zhestd
 	node tests/stress/stress.mjs
+
+# Blender (Debian's package, headless) imports the avatars and a sign's
+# animation; its bone positions against the project's FK. Not in test: the
+# package is large and Blender slow to start.
+interop: deps node-deps build/zhestd
+	$(call apt_install,$(APT_INTEROP))
+	node --test tests/interop/*.test.mjs
 
 docker:
 	docker build -t zhest .
