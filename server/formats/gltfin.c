@@ -479,13 +479,17 @@ static int map_bones(struct doc *d, struct figure *fg, int *version)
 
     if (rc < 0)
         return rc;
-    root_field = *version == VRMIN_1 ? "extensions.VRMC_vrm.humanoid.humanBones" : "extensions.VRM.humanoid.humanBones";
+    root_field = *version == VRMIN_1 ? "extensions.VRMC_vrm.humanoid.humanBones"
+                                     : "extensions.VRM.humanoid.humanBones";
     for (int b = 0; b < fg->def.n; b++) {
         if (node_of[b] < 0) {
             char field[128];
 
             if (optional_bone(fg->def.bones[b].name))
                 continue;
+            if (*version == VRMIN_NONE)
+                return fail(d, -EINVAL, "nodes", "no node is named as the %s bone (its VRM or Mixamo "
+                            "name), which signing needs", fg->def.bones[b].name);
             snprintf(field, sizeof(field), "%s.%s", root_field, fg->def.bones[b].name);
             return fail(d, -EINVAL, field, "the file has no %s bone, which signing needs",
                         fg->def.bones[b].name);

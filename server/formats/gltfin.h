@@ -1,6 +1,7 @@
 /* gltfin: an avatar read from a humanoid glTF 2.0 binary (GLB): a VRM 1.0
  * (VRMC_vrm) or VRM 0.x (VRM) file, as VRM applications and our own
- * model.glb write them.
+ * model.glb write them, or a glTF humanoid whose nodes are named as our
+ * bones or Mixamo's.
  *
  * The human bones (formats/vrmin.h) become the bones of the conventions'
  * skeleton, in skel_default's order; the optional ones a file lacks

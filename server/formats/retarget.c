@@ -96,6 +96,11 @@ static int map_name(const struct skel *s, const char *name, int elbow_rig)
     return -1;
 }
 
+int retarget_joint_bone(const struct skel *s, const char *name)
+{
+    return map_name(s, name, 0);
+}
+
 static int is_elbow_rig(const struct bvh *b)
 {
     for (int j = 0; j < b->njoints; j++) {

@@ -22,6 +22,11 @@
 #include "model/motion.h"
 #include "model/skeleton.h"
 
+/* The bone of skeleton s that a joint called `name` is, by the names
+ * above (ours, Mixamo's with or without its prefix; "LeftShoulder" the
+ * collarbone, as in Mixamo and glTF humanoids), or -1. */
+int retarget_joint_bone(const struct skel *s, const char *name);
+
 /* Retargets recording b onto skeleton s. On success *m holds the frames
  * (MOTION_FPS, s->n bones, radians; no morphs, no keys; motion_free) and
  * driven[i] is 1 for every bone the recording moves: the bones it maps and

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "formats/retarget.h"
 #include "model/avatar.h"
 
 #define N(a) (sizeof(a) / sizeof((a)[0]))
@@ -58,6 +59,24 @@ static int put_bone(const struct skel *def, int nnodes, const char *name, const 
     return 0;
 }
 
+/* A glTF humanoid without VRM: its nodes named as our bones or Mixamo's
+ * (retarget_joint_bone), the first node of each name taken. Returns 0
+ * when the hips are among them, -ENOENT when not. */
+static int named_bones(const json_t *root, const struct skel *def, int *node_of)
+{
+    size_t i;
+    json_t *node;
+
+    json_array_foreach(json_object_get(root, "nodes"), i, node) {
+        const char *name = json_string_value(json_object_get(node, "name"));
+        int b = name ? retarget_joint_bone(def, name) : -1;
+
+        if (b >= 0 && node_of[b] < 0 && !json_object_get(node, "mesh"))
+            node_of[b] = (int)i;
+    }
+    return node_of[0] >= 0 ? 0 : -ENOENT;
+}
+
 int vrmin_bones(const json_t *root, const struct skel *def, int nnodes, int *node_of,
                 int *version, struct gltf_fault *fault)
 {
@@ -99,8 +118,11 @@ int vrmin_bones(const json_t *root, const struct skel *def, int nnodes, int *nod
         }
         return 0;
     }
+    if (!v1 && !v0 && named_bones(root, def, node_of) == 0)
+        return 0;
     fault_set(fault, v1 ? "extensions.VRMC_vrm.humanoid.humanBones" : v0 ? "extensions.VRM.humanoid.humanBones" : "extensions.VRMC_vrm",
-              "not a humanoid: the file has no VRM humanoid (VRMC_vrm or VRM) with its human bones");
+              "not a humanoid: the file has no VRM humanoid (VRMC_vrm or VRM) with its human bones, "
+              "nor nodes named as a humanoid's (hips, Mixamo's Hips, LeftArm...)");
     return -EINVAL;
 }
 

@@ -28,9 +28,10 @@ enum vrmin_version { VRMIN_NONE = 0, VRMIN_0 = 1, VRMIN_1 = 2 };
 
 /* The node of each bone of skeleton def (the conventions' names), into
  * node_of[0..def->n-1] (-1 for a bone the file does not name), and which
- * VRM the file is (*version). nnodes is the length of the file's nodes.
- * Returns 0, or -EINVAL with *fault filled: no VRM humanoid in it, a bone
- * that names no node, or one node named twice. */
+ * VRM the file is (*version; VRMIN_NONE for a glTF humanoid without VRM,
+ * whose nodes are named as our bones or Mixamo's). nnodes is the length
+ * of the file's nodes. Returns 0, or -EINVAL with *fault filled: no
+ * humanoid in it, a bone that names no node, or one node named twice. */
 int vrmin_bones(const json_t *root, const struct skel *def, int nnodes, int *node_of,
                 int *version, struct gltf_fault *fault);
 

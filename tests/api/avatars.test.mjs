@@ -111,6 +111,19 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
   assert.ok(seq.frames.length > motion.frames.length);
 });
 
+test('a glTF humanoid without VRM, its nodes named as Mixamo\'s, becomes the same avatar', async () => {
+  const r = await post(makeVrm0({ mixamo: true }), 'Mixamo box');
+  assert.equal(r.status, 201, r.body.toString());
+  const got = restStarts((await getJson(`/api/v1/avatars/${r.json().id}`)).skeleton.bones);
+  for (const [name, start] of Object.entries(naturalBones())) {
+    assert.ok(got[name] && near(got[name], start, 2e-3), `${name} at ${got[name]}, wanted ${start}`);
+  }
+  const bad = await post(makeVrm0({ mixamo: true, rename: { leftIndexProximal: 'finger' } }), 'Bad');
+  assert.equal(bad.status, 400);
+  assert.equal(bad.json().error.field, 'nodes');
+  assert.match(bad.json().error.message, /leftIndexProximal/);
+});
+
 test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back its skeleton and morphs', async () => {
   // The plain form (?compress=none): the importer reads no compressed geometry.
   const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb?compress=none`)).body;

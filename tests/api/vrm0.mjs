@@ -126,8 +126,24 @@ export function pack(json, bin) {
 // 4x4 column-major helpers for the inverse bind matrices.
 const scaleTranslate = (s, t) => [s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0, t[0], t[1], t[2], 1];
 
+// Mixamo's name of a VRM 0.x bone (a glTF humanoid without VRM, as
+// Mixamo's FBX converted to glTF names its nodes).
+function mixamoName(name) {
+  const side = /^left/.test(name) ? 'Left' : /^right/.test(name) ? 'Right' : '';
+  const rest = side ? name.slice(side.length) : name;
+  const finger = /^(Thumb|Index|Middle|Ring|Little)(Proximal|Intermediate|Distal)$/.exec(rest);
+  const map = { hips: 'Hips', spine: 'Spine', chest: 'Spine1', neck: 'Neck', head: 'Head', Shoulder: 'Shoulder',
+    UpperArm: 'Arm', LowerArm: 'ForeArm', Hand: 'Hand', UpperLeg: 'UpLeg', LowerLeg: 'Leg', Foot: 'Foot', Toes: 'ToeBase', Eye: 'Eye' };
+  const base = finger
+    ? `Hand${finger[1] === 'Little' ? 'Pinky' : finger[1]}${{ Proximal: 1, Intermediate: 2, Distal: 3 }[finger[2]]}`
+    : map[rest];
+  return `mixamorig:${side}${base}`;
+}
+
 // Builds the VRM 0.x file. opts.drop: VRM 0.x bone names left out of
-// humanBones. Returns a Buffer.
+// humanBones; opts.mixamo: no VRM extension, the nodes named as Mixamo's;
+// opts.rename: {VRM 0.x bone name: node name} for some nodes.
+// Returns a Buffer.
 export function makeVrm0(opts = {}) {
   const list = bones();
   const CM = 100;
@@ -154,7 +170,8 @@ export function makeVrm0(opts = {}) {
     index.set(b.name, nodes.length);
     const parentStart = b.parent ? list.find((x) => x.name === b.parent).start : [0, 0, 0];
     const t = toFile(b.start).map((x, k) => (x - toFile(parentStart)[k]) * CM);
-    nodes.push({ name: b.node, translation: t, children: [] });
+    const named = opts.rename?.[b.name] ?? (opts.mixamo ? mixamoName(b.name) : b.node);
+    nodes.push({ name: named, translation: t, children: [] });
     (b.parent ? nodes[index.get(b.parent)] : nodes[0]).children.push(nodes.length - 1);
   }
   for (const n of nodes) if (!n.children.length) delete n.children;
@@ -261,5 +278,9 @@ export function makeVrm0(opts = {}) {
       },
     },
   };
+  if (opts.mixamo) {
+    delete json.extensions;
+    delete json.extensionsUsed;
+  }
   return pack(json, Buffer.concat(chunks));
 }

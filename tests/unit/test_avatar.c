@@ -6,6 +6,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -645,6 +646,42 @@ static void test_capsules(void **state)
         assert_true(av.capsule_radius[i] == 0);
 }
 
+/* The compact built-in avatar: the default's proportions changed as
+ * avatar.h says (0.9 of the height; arms 0.92 and hands 0.84 of that;
+ * head 1.06), standing on the same floor, its own capsules. */
+static void test_compact(void **state)
+{
+    struct avatar c;
+    float lo_c = INFINITY, lo_d = INFINITY;
+    vec3 rc[SKEL_MAX_BONES], rd[SKEL_MAX_BONES];
+    int head = bone("head"), arm = bone("leftUpperArm"), hand = bone("leftHand");
+
+    (void)state;
+    assert_int_equal(avatar_builtin(2, &c), -EINVAL);
+    assert_string_equal(avatar_builtin_id(1), "compact");
+    assert_null(avatar_builtin_id(2));
+    assert_int_equal(avatar_builtin(1, &c), 0);
+    assert_string_equal(c.id, "compact");
+    assert_int_equal(c.skel.n, av.skel.n);
+    assert_int_equal(c.mesh.nverts, av.mesh.nverts);
+    skel_rest_positions(&c.skel, rc);
+    skel_rest_positions(&av.skel, rd);
+    /* Hips, neck and head start at 0.9 of their heights. */
+    for (int b = 0; b <= head; b++)
+        assert_true(fabsf(rc[b][1] - 0.9f * rd[b][1]) < 1e-4f);
+    assert_true(fabsf(c.skel.bones[head].tail[1] - 0.9f * 1.06f * av.skel.bones[head].tail[1]) < 1e-5f);
+    assert_true(fabsf(c.skel.bones[arm].tail[0] - 0.9f * 0.92f * av.skel.bones[arm].tail[0]) < 1e-5f);
+    assert_true(fabsf(c.skel.bones[hand].tail[0] - 0.9f * 0.84f * av.skel.bones[hand].tail[0]) < 1e-5f);
+    for (uint32_t i = 0; i < c.mesh.nverts; i++) {
+        lo_c = fminf(lo_c, c.mesh.pos[3 * i + 1]);
+        lo_d = fminf(lo_d, av.mesh.pos[3 * i + 1]);
+    }
+    assert_true(fabsf(lo_c - lo_d) < 1e-3f);
+    assert_true(c.capsule_radius[hand] < av.capsule_radius[hand]);
+    assert_true(c.capsule_radius[hand] > 0.7f * av.capsule_radius[hand]);
+    avatar_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -672,6 +709,7 @@ int main(void)
         cmocka_unit_test(test_morph_directions),
         cmocka_unit_test(test_blink_closes),
         cmocka_unit_test(test_capsules),
+        cmocka_unit_test(test_compact),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);

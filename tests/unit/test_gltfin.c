@@ -290,8 +290,14 @@ static void test_refusals(void **state)
     assert_int_equal(gltfin_read(file, 40, &a, &f), -EINVAL); /* cut short */
     assert_string_equal(f.field, "body");
 
+    /* Without VRMC_vrm the nodes' names are read (the conventions' own, or
+     * Mixamo's); with the hips named otherwise, nothing is a humanoid. */
     doc = file_json();
     json_object_del(json_object_get(doc, "extensions"), "VRMC_vrm");
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    assert_int_equal(a.skel.n, def.skel.n);
+    avatar_free(&a);
+    json_object_set_new(node_named(doc, "hips", NULL), "name", json_string("pelvis"));
     expect_fault(doc, -EINVAL, "extensions.VRMC_vrm");
 
     doc = file_json();
