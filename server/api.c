@@ -10,6 +10,7 @@
 
 #include "store/auth.h"
 #include "store/avatarin.h"
+#include "store/lexicon.h"
 #include "net/cache.h"
 #include "net/param.h"
 #include "store/clip.h"
@@ -71,6 +72,7 @@ struct api {
     int nclips;                  /* the recorded clips koef was estimated from */
     struct cache *cache;
     struct morph *morph;         /* NULL: no dictionary, no stemming */
+    struct lexicon *lex;         /* the words and signs sentences met */
     atomic_uint generation;      /* bumped by every write to the dictionary */
 };
 
@@ -370,7 +372,11 @@ int api_open(const char *db_path, const char *schema_dir, const char *dict, stru
         pthread_mutex_destroy(&a->add_lock);
         goto fail_early;
     }
-    rc = store_open(db_path, schema_dir, &st, err, errlen);
+    rc = lexicon_new(&a->lex);
+    if (rc == 0)
+        rc = store_open(db_path, schema_dir, &st, err, errlen);
+    else
+        snprintf(err, errlen, "out of memory");
     if (rc == 0)
         rc = seed_load(st, schema_dir, err, errlen);
     /* The inventory first: an avatar new to the store gets its neutral
@@ -413,6 +419,7 @@ void api_free(struct api *a)
     store_close(st);
     pthread_key_delete(a->conn_key);
     cache_free(a->cache);
+    lexicon_free(a->lex);
     morph_free(a->morph);
     inv_free(&a->inv);
     if (a->inventory)
@@ -1336,8 +1343,9 @@ static const struct motion *motion_thawed(const struct blob *b)
     return blob_bytes(b, 0, &len);
 }
 
-/* The motion of sign s on avatar aa, kept in memory after its first read
- * (or synthesis): *out is a new reference (the caller's) to a blob of
+/* The motion of sign s (its names are enough: lexicon_sign) on avatar aa,
+ * kept in memory after its first read (or synthesis, from the sign read
+ * whole): *out is a new reference (the caller's) to a blob of
  * motion_freeze. Returns 0 or a negative errno (-ENOENT: none yet). */
 static int kept_motion(struct api *api, struct store *st, const struct store_sign *s,
                        const struct api_avatar *aa, struct blob **out)
@@ -1355,8 +1363,15 @@ static int kept_motion(struct api *api, struct store *st, const struct store_sig
     if (keyed && (*out = cache_get(aa->kept, &key)))
         return 0;
     rc = store_motion_get(st, s->id, aa->avatar.id, &m);
-    if (rc == -ENOENT)
-        rc = make_motion(api, st, s, aa, &m);
+    if (rc == -ENOENT) {
+        struct store_sign whole;
+
+        rc = store_sign_get(st, s->id, &whole);
+        if (rc == 0)
+            rc = make_motion(api, st, &whole, aa, &m);
+        if (rc != -ENOENT)
+            store_sign_clear(&whole);
+    }
     if (rc < 0)
         return rc;
     rc = motion_freeze(&m, out);
@@ -1771,21 +1786,18 @@ static void seq_answer(struct route_args *r, struct seq_req *q, const struct cac
     struct blob *pm = NULL;
     struct seq_part pp;
     json_t *segments = NULL;
-    int64_t pid;
     int rc;
 
     seq_parts(q);
-    if (http_defer(r->req, r->rep) || seq_motions(r, q) < 0 || seq_within_budget(r, q) < 0)
+    if (seq_motions(r, q) < 0 || seq_within_budget(r, q) < 0)
         return;
-    rc = store_posture_id(q->st, &pid);
-    if (rc == 0)
-        rc = store_sign_get(q->st, pid, &posture);
+    rc = lexicon_posture(r->api->lex, q->st, q->sen.gen, &posture);
     if (rc < 0) {
         http_reply_error(r->rep, 503, "unavailable", "the neutral posture cannot be read", NULL);
         return;
     }
     rc = kept_motion(r->api, q->st, &posture, q->aa, &pm);
-    pp = (struct seq_part){.sign = pid, .gloss = posture.gloss, .kind = "posture", .word = -1};
+    pp = (struct seq_part){.sign = posture.id, .gloss = posture.gloss, .kind = "posture", .word = -1};
     if (rc == 0) {
         pp.m = motion_thawed(pm);
         rc = sequence_build(&q->aa->collide, &q->aa->avatar.skel, &pp, q->parts, q->sen.nsigns, &q->opts,
@@ -1800,7 +1812,6 @@ static void seq_answer(struct route_args *r, struct seq_req *q, const struct cac
         json_decref(segments);
     }
     blob_unref(pm);
-    store_sign_clear(&posture);
     if (rc < 0)
         http_reply_error(r->rep, 500, "internal", "the sentence could not be built", NULL);
 }
@@ -1825,7 +1836,7 @@ static struct seq_req *seq_new(struct route_args *r, const struct seq_ask *ask)
         http_reply_error(r->rep, 503, "unavailable", "the dictionary cannot be read", NULL);
         return NULL;
     }
-    sentence_init(&q->sen, q->st, r->api->morph);
+    sentence_init(&q->sen, q->st, r->api->morph, r->api->lex, atomic_load(&r->api->generation));
     return q;
 }
 
@@ -1858,7 +1869,8 @@ static void get_sequence(struct route_args *r)
     if (rc < 0)
         return;
     keyed = seq_key(r, &ask, list ? "list" : "text", list ? list : text, &key) == 0;
-    if ((keyed && seq_cached(r, &key)) || !(q = seq_new(r, &ask)))
+    /* Not kept: all the rest is done once, on a worker. */
+    if ((keyed && seq_cached(r, &key)) || http_defer(r->req, r->rep) || !(q = seq_new(r, &ask)))
         return;
     if (text)
         rc = seq_refused(r, q, sentence_text(&q->sen, text));
@@ -1957,7 +1969,8 @@ static void post_sequence(struct route_args *r)
     keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : sigml ? "sigml" : "text", signs ? array : text,
                                &key) == 0;
     free(array);
-    if (rc < 0 || (keyed && seq_cached(r, &key)) || !(q = seq_new(r, &ask))) {
+    if (rc < 0 || (keyed && seq_cached(r, &key)) || http_defer(r->req, r->rep) ||
+        !(q = seq_new(r, &ask))) {
         json_decref(body);
         return;
     }

@@ -23,7 +23,8 @@ static void le32(unsigned char *p, uint32_t v)
  * brought into int16 by whole turns. */
 static int16_t centidegrees(float rad)
 {
-    double c = round((double)glm_deg(rad) * 100.0);
+    double v = (double)glm_deg(rad) * 100.0;
+    double c = fabs(v) < 0x1p52 ? (double)motion_round(v) : round(v);
 
     if (!isfinite(c))
         return 0;
@@ -90,9 +91,10 @@ int motionbin_write(const struct motion *m, const struct skel *s, const char *av
     for (size_t i = 0; i < nang; i++, w += 2)
         le16(w, (uint16_t)centidegrees(m->frames[i]));
     for (size_t i = 0; i < (size_t)m->nframes * (size_t)m->nmorphs; i++, w += 2) {
-        double v = round((double)m->morphs[i] * 1000.0);
+        double v = (double)m->morphs[i] * 1000.0;
 
-        le16(w, isfinite(v) ? (unsigned)fmin(fmax(v, 0.0), 1000.0) : 0u);
+        /* Outside 0..1 (or not a number): the nearest of 0 and 1000. */
+        le16(w, v > 0.0 && v < 1000.0 ? (unsigned)motion_round(v) : v >= 1000.0 && isfinite(v) ? 1000u : 0u);
     }
     *out = p;
     *len = total;

@@ -116,7 +116,7 @@ static void put_row(struct out *o, const float *x, int n, int degrees, double sc
             o->p[o->len++] = ',';
         /* Non-finite or beyond what a long long holds: never from a motion
          * that rendered, and written as 0 rather than as invalid JSON. */
-        o->len += fixed(isfinite(v) && fabs(v) < 9e18 ? (long long)round(v) : 0, decimals,
+        o->len += fixed(!(fabs(v) < 9e18) ? 0 : fabs(v) < 0x1p52 ? motion_round(v) : (long long)round(v), decimals,
                         o->p + o->len);
     }
     o->p[o->len++] = ']';

@@ -20,6 +20,11 @@ static float angle_delta(float a, float b)
 
 void motion_lerp(int n, const float *a, const float *b, float t, int angles, float *out)
 {
+    /* A frame that falls on a (a sentence at 30 fps and speed 1): a itself. */
+    if (t == 0.0f) {
+        memmove(out, a, sizeof(float) * (size_t)(n > 0 ? n : 0));
+        return;
+    }
     for (int i = 0; i < n; i++)
         out[i] = a[i] + t * (angles ? angle_delta(a[i], b[i]) : b[i] - a[i]);
 }

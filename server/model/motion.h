@@ -31,6 +31,17 @@ struct motion {
  * round. Returns 0, -EINVAL for bad keys or -ENOMEM. */
 int motion_render(struct motion *m);
 
+/* round(v), half away from zero, for |v| < 2^52 (the writers' range
+ * check comes first) without a call to libm: the answers' writers round
+ * every number they write. */
+static inline long long motion_round(double v)
+{
+    long long t = (long long)v;
+    double f = v - (double)t; /* exact below 2^52 */
+
+    return f >= 0.5 ? t + 1 : f <= -0.5 ? t - 1 : t;
+}
+
 /* out = a + t (b - a) over n values; with `angles` the differences go the
  * short way round (no 350 degree spins). out may be a or b. */
 void motion_lerp(int n, const float *a, const float *b, float t, int angles, float *out);

@@ -12,19 +12,20 @@
 #define WORD_BYTES (4 * SENTENCE_WORD_CHARS + 1)
 #define PHRASE_BYTES (SENTENCE_PHRASE * WORD_BYTES)
 
-void sentence_init(struct sentence *s, struct store *st, struct morph *morph)
+void sentence_init(struct sentence *s, struct store *st, struct morph *morph, struct lexicon *lex,
+                   unsigned gen)
 {
     memset(s, 0, sizeof(*s));
     s->st = st;
     s->morph = morph;
+    s->lex = lex;
+    s->gen = gen;
 }
 
 void sentence_clear(struct sentence *s)
 {
-    for (int i = 0; i < s->nsigns; i++)
-        store_sign_clear(&s->signs[i]);
     json_decref(s->words);
-    sentence_init(s, s->st, s->morph);
+    sentence_init(s, s->st, s->morph, s->lex, s->gen);
 }
 
 /* Sets s->err; returns rc. */
@@ -50,7 +51,7 @@ static int add(struct sentence *s, int64_t id, int word, int letter, const char 
     if (s->nsigns == SENTENCE_MAX_SIGNS)
         return fail(s, -E2BIG, 413, "too_large", field,
                     "the sentence has more than %d signs and letters", SENTENCE_MAX_SIGNS);
-    rc = store_sign_get(s->st, id, &s->signs[s->nsigns]);
+    rc = lexicon_sign(s->lex, s->st, s->gen, id, &s->signs[s->nsigns]);
     if (rc == -ENOENT)
         return fail(s, rc, 400, "unknown_sign", field, "no sign has this id");
     if (rc < 0)
@@ -70,7 +71,7 @@ int sentence_sign(struct sentence *s, const json_t *v, size_t i)
     if (json_is_integer(v))
         id = json_integer_value(v);
     else if (json_is_string(v) && text_fold(json_string_value(v), folded, sizeof(folded)) >= 0 &&
-             store_word_sign(s->st, folded, 0, &id) < 0)
+             lexicon_word(s->lex, s->st, s->gen, folded, 0, &id) < 0)
         id = 0;
     if (id <= 0)
         return fail(s, -EINVAL, 400, "unknown_sign", field,
@@ -82,7 +83,7 @@ int sentence_sign(struct sentence *s, const json_t *v, size_t i)
  * has one, 0 when not, < 0 when it cannot be read. */
 static int lookup(struct sentence *s, const char *folded, int letter, int64_t *id)
 {
-    int rc = store_word_sign(s->st, folded, letter, id);
+    int rc = lexicon_word(s->lex, s->st, s->gen, folded, letter, id);
 
     if (rc == -ENOENT)
         return 0;
@@ -206,7 +207,15 @@ static int next_word(struct sentence *s, const char **p, char *out, int nth)
 static int phrase(struct sentence *s, char (*win)[WORD_BYTES], int n, char *text, int64_t *id)
 {
     char folded[PHRASE_BYTES];
+    int head;
 
+    if (n < 2 || text_fold(win[0], folded, sizeof(folded)) < 0)
+        return 0;
+    head = lexicon_phrase_head(s->lex, s->st, s->gen, folded);
+    if (head == -ENOENT)
+        return 0; /* no phrase begins with this word */
+    if (head < 0)
+        return fail(s, head, 503, "unavailable", "text", "the dictionary cannot be read");
     for (int len = n; len >= 2; len--) {
         int rc;
 

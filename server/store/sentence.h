@@ -15,6 +15,7 @@
 #include "engine/sequence.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
+#include "store/lexicon.h"
 #include "store/store.h"
 
 #define SENTENCE_MAX_SIGNS SEQUENCE_MAX_PARTS
@@ -32,18 +33,22 @@ struct sentence_error {
 struct sentence {
     struct store *st;
     struct morph *morph; /* NULL: inflected forms are not looked up */
+    struct lexicon *lex; /* NULL: every word asked of the store */
+    unsigned gen;        /* the dictionary's generation, for lex */
     int nsigns;
-    struct store_sign signs[SENTENCE_MAX_SIGNS];
+    struct store_sign signs[SENTENCE_MAX_SIGNS]; /* their names only (lexicon_sign) */
     int word[SENTENCE_MAX_SIGNS];   /* index in words of the word each sign renders, or -1 */
     int letter[SENTENCE_MAX_SIGNS]; /* 1 when it spells a letter of a word */
     json_t *words; /* text only: per word or phrase, what it became and how */
     struct sentence_error err;
 };
 
-/* Starts an empty sentence read from st (and morph, which may be NULL). */
-void sentence_init(struct sentence *s, struct store *st, struct morph *morph);
+/* Starts an empty sentence read from st through lex at generation gen
+ * (lexicon.h; lex and morph may be NULL). */
+void sentence_init(struct sentence *s, struct store *st, struct morph *morph, struct lexicon *lex,
+                   unsigned gen);
 
-/* Frees the signs and words; s can be started again. */
+/* Frees the words; s can be started again. */
 void sentence_clear(struct sentence *s);
 
 /* Adds item i of a list: a sign id (JSON integer) or a word or gloss of

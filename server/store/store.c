@@ -39,6 +39,7 @@ enum {
     Q_POSTURE,
     Q_WORD_SIGN,
     Q_WORD_LETTER,
+    Q_PHRASE_HEAD,
     Q_TOKEN_PUT,
     Q_TOKEN_ALL,
     Q_TOKEN_USED,
@@ -105,6 +106,10 @@ static const char *const sql[Q_COUNT] = {
     [Q_WORD_SIGN] = "SELECT s.id FROM sign_words w JOIN signs s ON s.id = w.sign_id"
                     " WHERE w.folded = ?1 AND s.kind != 'posture'"
                     " ORDER BY s.kind = 'sign' DESC, s.demo, s.id LIMIT 1",
+    /* "head " up to "head!": what folds to a phrase that begins so. */
+    [Q_PHRASE_HEAD] = "SELECT s.id FROM sign_words w JOIN signs s ON s.id = w.sign_id"
+                      " WHERE w.folded >= ?1 || ' ' AND w.folded < ?1 || '!'"
+                      " AND s.kind != 'posture' LIMIT 1",
     [Q_WORD_LETTER] = "SELECT s.id FROM sign_words w JOIN signs s ON s.id = w.sign_id"
                       " WHERE w.folded = ?1 AND s.kind = 'letter' ORDER BY s.id LIMIT 1",
     [Q_TOKEN_PUT] = "INSERT INTO tokens (name, hash, expires) VALUES (?1, ?2, ?3)",
@@ -906,6 +911,11 @@ int store_posture_id(struct store *st, int64_t *id)
 int store_word_sign(struct store *st, const char *folded, int letter, int64_t *id)
 {
     return first_id(st, letter ? Q_WORD_LETTER : Q_WORD_SIGN, folded, id);
+}
+
+int store_phrase_head(struct store *st, const char *word, int64_t *id)
+{
+    return first_id(st, Q_PHRASE_HEAD, word, id);
 }
 
 /* --- motions --- */

@@ -83,6 +83,11 @@ int store_posture_id(struct store *st, int64_t *id);
  * fingerspelling alphabet). Returns 0, -ENOENT or < 0. */
 int store_word_sign(struct store *st, const char *folded, int letter, int64_t *id);
 
+/* A sign (not the posture) for a phrase whose first word is the
+ * case-folded `word`, so that a text need not try the phrases of a word
+ * that begins none. Returns 0, -ENOENT or < 0. */
+int store_phrase_head(struct store *st, const char *word, int64_t *id);
+
 /* Dictionary search: the signs one of whose words or whose gloss starts
  * with the already case-folded `prefix` ("" for all) or is one of the
  * case-folded exact[0..nexact) (the query's lemmas), in gloss order. Calls

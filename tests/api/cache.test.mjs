@@ -87,3 +87,38 @@ test('a write to the dictionary is seen by the next identical request', async ()
   assert.equal(JSON.parse(after.body).words[0].fingerspelled, false);
   assert.notEqual(after.headers['content-location'], before.headers['content-location']);
 });
+
+test('the words and signs sentences have met are kept only while the dictionary stays as it was', async () => {
+  // Each request is a new text, so that no kept answer hides what the
+  // lexicon (store/lexicon.h) remembers of «лексикон» and of its sign.
+  const token = execFileSync(zhestd, ['token', 'create', 'lexicon-test', '--db', path.join(srv.tmp, 'zhest.db'),
+    '--schema', path.join(repoRoot, 'schema')], { encoding: 'utf8' }).trim();
+  const write = (method, url, body) => fetch(srv.url + url, {
+    method, headers: { 'content-type': 'application/json', authorization: `Bearer ${token}` },
+    body: body && JSON.stringify(body),
+  });
+  const first = async (text) => {
+    const r = await seq(text);
+    assert.equal(r.status, 200);
+    return JSON.parse(r.body).words[0];
+  };
+  const sign = (gloss) => ({
+    gloss, words: ['лексикон'], kind: 'sign', provenance: 'written by the lexicon test',
+    description: { phases: [{ dominant: { handshape: 'flat', palm: 'self', fingers: 'up',
+      location: { level: 'chin', side: 'centre', contact: false } } }] },
+  });
+  assert.equal((await first('лексикон мама')).fingerspelled, true);
+  const made = await write('POST', '/api/v1/signs', sign('ЛЕКСИКОН'));
+  assert.equal(made.status, 201);
+  const id = (await made.json()).id;
+  const signed = await first('лексикон тато');
+  assert.equal(signed.fingerspelled, false);
+  assert.equal(signed.sign, id);
+  assert.equal(signed.gloss, 'ЛЕКСИКОН');
+  assert.equal((await write('PUT', `/api/v1/signs/${id}`, sign('СЛОВНИК'))).status, 200);
+  const renamed = await seq('лексикон дякую');
+  assert.equal(JSON.parse(renamed.body).words[0].gloss, 'СЛОВНИК');
+  assert.equal(JSON.parse(renamed.body).segments.find((s) => s.sign === id).gloss, 'СЛОВНИК');
+  assert.equal((await write('DELETE', `/api/v1/signs/${id}`)).status, 204);
+  assert.equal((await first('лексикон привіт')).fingerspelled, true);
+});

@@ -49,7 +49,7 @@ static int setup(void **state)
     for (size_t i = 0; i < sizeof(letters) / sizeof(letters[0]); i++)
         tmpdb_add_sign(f->st, letters[i][0], letters[i][1], "letter");
     store_commit(f->st);
-    sentence_init(&f->sen, f->st, f->morph);
+    sentence_init(&f->sen, f->st, f->morph, NULL, 0);
     *state = f;
     return 0;
 }
@@ -161,7 +161,7 @@ static void test_without_morphology(void **state)
 {
     struct fixture *f = *state;
 
-    sentence_init(&f->sen, f->st, NULL);
+    sentence_init(&f->sen, f->st, NULL, NULL, 0);
     assert_int_equal(sentence_text(&f->sen, "мама"), 0);
     assert_string_equal(how(&f->sen, 0), "word");
     sentence_clear(&f->sen);
