@@ -39,7 +39,8 @@ static inline long long motion_round(double v)
     long long t = (long long)v;
     double f = v - (double)t; /* exact below 2^52 */
 
-    return f >= 0.5 ? t + 1 : f <= -0.5 ? t - 1 : t;
+    /* Without branches: which way a number rounds is a coin toss. */
+    return t + (f >= 0.5) - (f <= -0.5);
 }
 
 /* out = a + t (b - a) over n values; with `angles` the differences go the
