@@ -6,9 +6,11 @@
 //   nginx serving the very same gzip bytes with gzip_static;
 // - the sentence's content-addressed URL (immutable) against the same;
 // - uncached ten-word sentences, every request a different text: the JSON
-//   form against the binary one, with the planned transitions kept warm;
+//   form against the binary one, with the planned transitions kept warm,
+//   and the daemon's CPU time per request (user + system, from /proc), which
+//   the other work on a shared machine moves less than requests per second;
 // - with ZHESTD_OLD=path/to/an/older/zhestd, the cached sentence and the
-//   uncached JSON ones on that build too, new / old.
+//   uncached JSON and binary ones on that build too, new / old.
 // Both servers log every request to a file. wrk and nginx come from
 // `make deps-bench`; a part is skipped without them.
 import { execFile, execFileSync, spawn } from 'node:child_process';
@@ -44,12 +46,29 @@ async function wrk(url, { headers = [], script, connections = 32, seconds = WRK_
   if (script) args.push('-s', script);
   const { stdout } = await run('wrk', [...args, url], { encoding: 'utf8' });
   const rps = /Requests\/sec:\s+([\d.]+)/.exec(stdout);
+  const n = /(\d+) requests in/.exec(stdout);
   const p99 = /99%\s+([\d.]+\w+)/.exec(stdout);
   const non2xx = /Non-2xx or 3xx responses:\s+(\d+)/.exec(stdout);
-  return { rps: rps ? Number(rps[1]) : NaN, p99: p99 ? p99[1] : '?', bad: non2xx ? Number(non2xx[1]) : 0 };
+  return { rps: rps ? Number(rps[1]) : NaN, p99: p99 ? p99[1] : '?', bad: non2xx ? Number(non2xx[1]) : 0,
+    requests: n ? Number(n[1]) : NaN };
 }
 
-const fmt = (r) => `${r.rps.toFixed(0)} req/s (p99 ${r.p99}${r.bad ? `, ${r.bad} non-2xx` : ''})`;
+// The CPU seconds process pid has used (Linux: utime + stime, in ticks of 1/100 s).
+async function cpuSeconds(pid) {
+  const f = (await readFile(`/proc/${pid}/stat`, 'utf8')).split(') ')[1].split(' ');
+  return (Number(f[11]) + Number(f[12])) / 100;
+}
+
+// wrk as above, with the daemon's CPU milliseconds per request.
+async function wrkCpu(srv, url, opts) {
+  const before = await cpuSeconds(srv.pid);
+  const r = await wrk(url, opts);
+  r.cpuMs = ((await cpuSeconds(srv.pid)) - before) * 1000 / r.requests;
+  return r;
+}
+
+const fmt = (r) => `${r.rps.toFixed(0)} req/s (p99 ${r.p99}${r.bad ? `, ${r.bad} non-2xx` : ''}` +
+  `${r.cpuMs ? `, ${r.cpuMs.toFixed(2)} ms CPU a request` : ''})`;
 const ratio = (a, b) => (a.rps / b.rps).toFixed(2);
 
 function freePort() {
@@ -71,10 +90,11 @@ async function waitPort(port) {
   throw new Error(`nothing listens on ${port}`);
 }
 
-// Every wrk connection comes from one address, as behind a proxy: this
-// build's per-address limits and the pool's queue are raised so that the
-// figures measure the work and not 503s (an older build has no such options).
+// Every wrk connection comes from one address, as behind a proxy: the
+// per-address limits and the pool's queue are raised so that the figures
+// measure the work and not 503s (on a build that has these options).
 const POOL_ARGS = ['--max-jobs-per-ip', '64', '--queue', '64'];
+const poolArgs = (bin) => (execFileSync(bin, ['--help'], { encoding: 'utf8' }).includes('--max-jobs-per-ip') ? POOL_ARGS : []);
 
 // zhestd `bin` on a fresh database in dir, its log in a file (as nginx's).
 async function startDaemon(bin, dir, extra = []) {
@@ -87,7 +107,7 @@ async function startDaemon(bin, dir, extra = []) {
   closeSync(log);
   await waitPort(port);
   const exited = new Promise((r) => child.on('exit', r));
-  return { url: `http://127.0.0.1:${port}`, stop: () => { child.kill('SIGTERM'); return exited; } };
+  return { url: `http://127.0.0.1:${port}`, pid: child.pid, stop: () => { child.kill('SIGTERM'); return exited; } };
 }
 
 // nginx on loopback serving dir with gzip_static; resolves to stop().
@@ -121,7 +141,7 @@ const SENTENCE = `/api/v1/sequence?text=${encodeURIComponent('Дякую мам�
 // The figures of one build; `nginx` (a folder) gets the bytes nginx serves.
 async function measure(bin, tmp, { nginx, label }) {
   const dir = await mkdtemp(path.join(tmp, `${label}-`));
-  const srv = await startDaemon(bin, dir, label === 'new' ? POOL_ARGS : []);
+  const srv = await startDaemon(bin, dir, poolArgs(bin));
   const out = {};
   try {
     const signs = JSON.parse((await get(`${srv.url}/api/v1/signs?limit=200`)).body).signs;
@@ -156,11 +176,9 @@ async function measure(bin, tmp, { nginx, label }) {
     const jsonScript = await textScript(dir, words, false);
     out.uncachedCold = await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16 });
     await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16, seconds: WARM_SECONDS });
-    out.uncached = await wrk(srv.url, { headers: gz, script: jsonScript, connections: 16 });
-    if (label === 'new') {
-      const binScript = await textScript(dir, words, true);
-      out.uncachedBinary = await wrk(srv.url, { headers: [...gz, `Accept: ${BINARY}`], script: binScript, connections: 16 });
-    }
+    out.uncached = await wrkCpu(srv, srv.url, { headers: gz, script: jsonScript, connections: 16 });
+    const binScript = await textScript(dir, words, true);
+    out.uncachedBinary = await wrkCpu(srv, srv.url, { headers: [...gz, `Accept: ${BINARY}`], script: binScript, connections: 16 });
   } finally {
     await srv.stop();
   }
@@ -210,7 +228,9 @@ try {
     console.log(`old_sentence_cached_gzip ${fmt(old.cached)}; new / old ${ratio(now.cached, old.cached)}`);
     console.log(`old_motion_gzip ${fmt(old.motion)}; new / old ${ratio(now.motion, old.motion)}`);
     console.log(`old_uncached_10_words_json_warm ${fmt(old.uncached)}; new / old ${ratio(now.uncached, old.uncached)}, ` +
-      `new binary / old ${ratio(now.uncachedBinary, old.uncached)}`);
+      `CPU a request old / new ${(old.uncached.cpuMs / now.uncached.cpuMs).toFixed(2)}`);
+    console.log(`old_uncached_10_words_binary_warm ${fmt(old.uncachedBinary)}; new / old ${ratio(now.uncachedBinary, old.uncachedBinary)}, ` +
+      `CPU a request old / new ${(old.uncachedBinary.cpuMs / now.uncachedBinary.cpuMs).toFixed(2)}`);
   }
 } finally {
   await rm(tmp, { recursive: true, force: true });
