@@ -1369,8 +1369,7 @@ static int kept_motion(struct api *api, struct store *st, const struct store_sig
         rc = store_sign_get(st, s->id, &whole);
         if (rc == 0)
             rc = make_motion(api, st, &whole, aa, &m);
-        if (rc != -ENOENT)
-            store_sign_clear(&whole);
+        store_sign_clear(&whole); /* empty when not read */
     }
     if (rc < 0)
         return rc;
