@@ -268,7 +268,11 @@ test('zhestd sign import FILE.sigml stores every sign with its provenance, or no
   assert.equal(seq.body.segments.find((s) => s.kind === 'sign').sign, Number(lines[0][0]));
 
   // refusals, each naming the sign; nothing of the document is stored
-  const count = async () => (await call('GET', '/api/v1/signs?q=&limit=1')).body.total;
+  const count = async () => {
+    const r = await call('GET', '/api/v1/signs?limit=1');
+    assert.equal(r.status, 200, JSON.stringify(r.body));
+    return r.body.total;
+  };
   const before = await count();
   const bad = run('bad.sigml', `<sigml>${sign('ІМПОРТ-В', ['hamfist', 'hamextfingeru', 'hampalml', 'hamchest'])}` +
     `${sign('ІМПОРТ-Г', ['hamfist', 'hampalml'])}</sigml>`);
