@@ -3,7 +3,6 @@
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
-#include <malloc.h>
 #include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -24,8 +23,6 @@
 #include "store/store.h"
 
 #define EXIT_USAGE 2
-/* Blocks from this size up are mapped on their own (see cmd_serve). */
-#define MMAP_THRESHOLD (1024 * 1024)
 
 struct serve_options {
     struct http_config http;
@@ -278,14 +275,6 @@ static int cmd_serve(int argc, char **argv)
     if (rc != 0)
         return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
     block_stop_signals(&stop);
-    /* Answers of a megabyte or more are built and freed all the time. With
-     * glibc's mmap threshold fixed at 1 MiB (by default it grows with each
-     * large block freed, up to 32 MiB) they go back to the system when
-     * freed instead of staying in the threads' heaps: through 150 distinct
-     * heavy sentences the peak RSS is 154 MiB rather than 202, in the same
-     * time (tests/stress/rss.mjs); at 256 KiB it is 137 MiB, but the page
-     * faults of mapping every answer anew make it 1.5 to 2 times slower. */
-    mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD);
     rc = make_parent_dirs(o.db);
     if (rc < 0) {
         fprintf(stderr, "zhestd: %s: cannot create its folder: %s\n", o.db, strerror(-rc));

@@ -73,12 +73,18 @@ static void reap(struct conns *c)
         if (t->late || !limit_s || now - since < (uint64_t)limit_s * 1000u)
             continue;
         t->late = 1;
-        /* Nothing else writes while a request is still arriving. */
-        if (send(t->fd, c->late, c->late_len, MSG_NOSIGNAL | MSG_DONTWAIT) < 0)
+        /* After an answer the connection is closed without a 408: a client
+         * reusing it may have sent its next request just now, and would
+         * take the 408 for that request's answer. Nothing else writes while
+         * a request is still arriving. */
+        int idle = ph == CONN_HEADERS && atomic_load(&t->logged);
+        if (!idle && send(t->fd, c->late, c->late_len, MSG_NOSIGNAL | MSG_DONTWAIT) < 0)
             (void)0; /* the client is gone: the shutdown below is all there is to do */
         shutdown(t->fd, SHUT_RDWR);
-        logline("%s \"-\" 408 0 %.1fms (%s did not arrive in %us)", t->ip, (double)(now - since),
-                ph == CONN_HEADERS ? "the request" : "the body", limit_s);
+        logline("%s \"-\" %d 0 %.1fms (%s in %us)", t->ip, idle ? 0 : 408, (double)(now - since),
+                idle ? "no next request after the answer" : ph == CONN_HEADERS ? "the request did not arrive"
+                                                                            : "the body did not arrive",
+                limit_s);
     }
 }
 

@@ -8,7 +8,8 @@
  * body_s; while its answer is being made and sent there is no deadline.
  * When more than three quarters of the budget is open, the header deadline
  * drops to pressure_s, so that slow clients make room for fresh ones. A
- * late connection gets a 408 in the JSON error shape and is shut down. */
+ * late connection gets a 408 in the JSON error shape and is shut down; one
+ * that had an answer already is shut down without it (see reap). */
 #ifndef ZHEST_CONNS_H
 #define ZHEST_CONNS_H
 

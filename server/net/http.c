@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <malloc.h>
 #include <netinet/in.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -920,6 +921,14 @@ static void run_pooled(void *arg)
     struct http_request *req = arg;
 
     req->srv->handler(req->srv->ctx, req, &req->pool_rep);
+    /* A costly answer frees megabytes of frames and JSON, which glibc keeps
+     * in the threads' heaps (its mmap threshold grows with every large
+     * block freed); given back now, the peak RSS through 150 distinct heavy
+     * sentences is 152 MiB rather than 202 (tests/stress/rss.mjs). A fixed
+     * threshold (M_MMAP_THRESHOLD) did as well for memory but mapped
+     * every large block anew: searches, whose SQLite and hunspell work
+     * allocates such blocks, went from 600-1,500 to 80 a second. */
+    malloc_trim(0);
     req->pool_rep.deferred = 0;
     req->pooled = 1;
     MHD_resume_connection(req->conn);

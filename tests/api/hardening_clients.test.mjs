@@ -81,6 +81,26 @@ describe('request deadlines, and the log', () => {
   });
   after(async () => { await srv?.stop(); });
 
+  test('a kept-alive connection with no next request is closed at the deadline without a 408', async () => {
+    // A 408 written to it could be read by a client that reuses the
+    // connection just then as the answer to its next request.
+    const data = await new Promise((resolve, reject) => {
+      const sock = net.connect({ port: srv.port, host: '127.0.0.1', localAddress: '127.0.0.9' });
+      let got = '';
+      sock.on('connect', () => sock.write('GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n'));
+      sock.on('data', (c) => { got += c.toString('latin1'); });
+      sock.on('close', () => resolve(got));
+      sock.on('error', (err) => (err.code === 'ECONNRESET' ? resolve(got) : reject(err)));
+      setTimeout(() => { sock.destroy(); resolve(`${got}(still open after 8 s)`); }, 8000);
+    });
+    assert.match(data, /^HTTP\/1\.1 200 /);
+    assert.equal(data.match(/HTTP\/1\.1 /g).length, 1, data.slice(0, 400));
+    assert.ok(!data.includes('still open'), 'closed at the 2 s deadline');
+    const line = /^127\.0\.0\.9 "-" 0 0 [\d.]+ms \(no next request after the answer in 2s\)/m;
+    for (let i = 0; i < 100 && !line.test(srv.stderr()); i++) await sleep(20);
+    assert.match(srv.stderr(), line);
+  });
+
   test('headers trickled in a byte every 300 ms are cut after the 2 s header deadline with a JSON 408', async () => {
     const t0 = Date.now();
     const { closed } = await trickle(srv.port, '127.0.0.1', 'GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-Slow: ' + 'a'.repeat(200), 300);
