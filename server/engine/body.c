@@ -29,7 +29,7 @@ enum aim { AIM_FRONT, AIM_SIDE, AIM_ABOVE, AIM_BELOW };
 struct marks {
     float crown, eye_y, eye_x, head_z;
     vec3 jaw, chin; /* the jaw bone's start and end */
-    float shoulder_y, shoulder_x, upper_chest, neck, chest, spine, hips;
+    float shoulder_y, shoulder_x, shoulder_z, upper_chest, neck, chest, spine, hips;
     float thigh_y, thigh_x;
 };
 
@@ -117,6 +117,7 @@ static int marks_read(const struct skel *s, struct marks *k)
     }
     k->shoulder_y = rest[b[UPPER_ARM]][1];
     k->shoulder_x = fabsf(rest[b[UPPER_ARM]][0]);
+    k->shoulder_z = rest[b[UPPER_ARM]][2];
     k->neck = rest[b[NECK]][1];
     k->chest = rest[b[CHEST]][1];
     k->upper_chest = upper_chest >= 0 ? rest[upper_chest][1] : glm_lerp(k->chest, k->neck, 0.46f);
@@ -141,11 +142,12 @@ static void level_place(const struct marks *k, int level, bool centre, float *y,
     case LEVEL_EYES_EARS: *y = k->eye_y, *lateral = 0; break;
     case LEVEL_CHEEKS: *y = glm_lerp(k->eye_y, mouth, 0.6f), *lateral = 1.4f * k->eye_x; break;
     case LEVEL_MOUTH: *y = mouth, *lateral = 0.7f * k->eye_x; break;
-    case LEVEL_CHIN: *y = chin, *lateral = 0.25f * k->eye_x; break;
+    /* the chin's sides are under the mouth's corners */
+    case LEVEL_CHIN: *y = chin, *lateral = 0.9f * k->eye_x; break;
     /* the ray's start: below the jaw, in front of the throat */
     case LEVEL_UNDER_CHIN: *y = glm_lerp(k->shoulder_y, k->chin[1], 0.75f), *lateral = 0.25f * k->eye_x; break;
-    /* the front of the shoulder, at its joint's height (synthesis holds a
-     * hand in the air higher, at the shoulder's top) */
+    /* the front of the shoulder, at its joint's height, where a palm can
+     * reach it (the level is seen higher, at the shoulder's top: seen_y) */
     case LEVEL_NECK_SHOULDERS: *y = k->shoulder_y, *lateral = 0.72f * k->shoulder_x; break;
     /* the middle of the chest: 44% of the way from the shoulders to the waist */
     case LEVEL_CHEST: *y = glm_lerp(k->shoulder_y, glm_lerp(k->spine, k->chest, 0.25f), 0.44f), *lateral = 0.5f * k->shoulder_x; break;
@@ -247,6 +249,18 @@ static int ray_cast(const struct avatar *a, const bool *body, const struct aim_r
     return 0;
 }
 
+/* The top of the shoulder: where a ray down over the shoulder, as far out
+ * as the site, meets the skin (the joint lies a few centimetres under it,
+ * by the avatar's build; further out the skin is the arm's). Falls back to the joint's height when the ray meets nothing. */
+static float shoulder_top(const struct avatar *a, const bool *body, const struct marks *k)
+{
+    struct aim_ray r = {.origin = {0.72f * k->shoulder_x, k->shoulder_y + FAR, k->shoulder_z},
+                        .dir = {0, -1, 0}};
+    struct body_site hit;
+
+    return ray_cast(a, body, &r, &hit) == 0 ? hit.point[1] : k->shoulder_y;
+}
+
 int body_site(const struct avatar *a, int level, int side, struct body_site *out)
 {
     static const float side_sign[SIDE_N] = {[SIDE_LEFT] = 1, [SIDE_CENTRE] = 0, [SIDE_RIGHT] = -1};
@@ -263,6 +277,7 @@ int body_site(const struct avatar *a, int level, int side, struct body_site *out
     body_mask(&a->skel, body);
     site_ray(&k, level, side_sign[side], &ray);
     rc = ray_cast(a, body, &ray, out);
+    out->seen_y = level == LEVEL_NECK_SHOULDERS ? shoulder_top(a, body, &k) : out->point[1];
     if (rc == 0 && ray.force_up)
         glm_vec3_copy((vec3){0, 1, 0}, out->normal);
     return rc;

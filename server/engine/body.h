@@ -11,6 +11,8 @@
 struct body_site {
     vec3 point;  /* on the skin, world space, rest pose */
     vec3 normal; /* outward unit normal there */
+    float seen_y; /* the height a hand at the site is seen at: the point's
+                   * own, but the shoulder's top for neck_shoulders */
 };
 
 /* The site of location (level, side) on avatar a; side is the signer's own

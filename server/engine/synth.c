@@ -19,7 +19,6 @@
 #define END_HOLD 0.2f         /* s held at the end of a movement, at least */
 #define CITATION_MIN 0.8f     /* s a sign alone lasts at least */
 #define WRIST_SHARE 0.78f     /* of each wrist limit the arms' IK may use */
-#define SHOULDER_TOP 0.04f    /* m from the front of the shoulder up to its top */
 #define SHOULDER_OUT 0.05f    /* m from the front of the shoulder out to over its joint */
 #define FACE_DISTANCE 0.07f   /* m in front of the face without contact */
 #define TORSO_DISTANCE 0.25f  /* m in front of the torso without contact */
@@ -58,6 +57,8 @@ struct placed {
     vec3 palm, fingers; /* world unit vectors */
     int touch;          /* enum touch */
     vec3 target;        /* world target of point */
+    vec3 site;          /* the site on the skin that the hand is to be seen at */
+    int settle;         /* 1: its place is measured on its skin and corrected */
     vec3 point;         /* in the hand bone's frame */
     vec3 normal;        /* the body's outward normal at the site */
     mat4 rot;
@@ -74,6 +75,11 @@ struct placed {
 #define CENTRE_BAND 0.08f   /* m from the midline a hand at the centre stays at most */
 #define TILT_SINK 0.006f    /* m a contact's skin may sink before a tilt is sought */
 #define SINK_COST 2000.0f   /* degrees of tilt worth a metre's sink past that */
+#define TOUCH_BAND 0.005f   /* m past the nearest point that skin still touches */
+#define SETTLE_TRIES 2      /* corrections of a hand's place as seen on its skin */
+#define SETTLE_OK 0.01f     /* m a hand's place may be off as seen */
+#define SETTLE_GAP 0.003f   /* m from the skin a settled contact still touches */
+#define SETTLE_TURN 5.0f    /* degrees of orientation a settled place may lose */
 
 /* The skin of one hand: the vertices its bones carry most. */
 struct hand_skin {
@@ -93,6 +99,8 @@ struct synth {
     struct collide_solids solids; /* the body as the pose being solved stands */
     struct ik_body arm_body[2];   /* by enum hand_side: what each arm keeps out of, the solids */
     vec3 rest[SKEL_MAX_BONES];
+    float face[4];               /* the face's front: half-width, lowest and highest, depth */
+    float chin;                  /* the chin's height */
     int nchan;
     int nframes, cap;
     float *frames; /* cap * nchan */
@@ -418,6 +426,11 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
             p->touch = nearest_touch(sy->s, g, p, site[i].normal, is_face_level(p->h.level));
         touch_point(sy->s, g, p->side, p->touch, p->point);
         glm_vec3_copy(site[i].point, p->target);
+        glm_vec3_copy(site[i].point, p->site);
+        p->site[1] = site[i].seen_y;
+        /* two hands are left where their relation and each other put
+         * them: moving one moves the other arm it keeps out of */
+        p->settle = nhands == 1;
         glm_vec3_copy(site[i].normal, p->normal);
         if (!p->h.contact) {
             vec3 out;
@@ -425,10 +438,11 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
             away_from(&site[i], p->h.level, out);
             glm_vec3_muladds(out, dist, p->target);
             /* the site is the front of the shoulder, where a contact
-             * lands; a hand in the air is held over it at the shoulder's
-             * top, beside the face (fingerspelling) rather than before it */
+             * lands; a hand in the air is held at the shoulder's top, out
+             * over its joint, beside the face (fingerspelling) rather than
+             * before it */
             if (p->h.level == LEVEL_NECK_SHOULDERS) {
-                p->target[1] += SHOULDER_TOP;
+                p->target[1] += site[i].seen_y - site[i].point[1];
                 p->target[0] += p->h.side == SIDE_LEFT ? SHOULDER_OUT
                                 : p->h.side == SIDE_RIGHT ? -SHOULDER_OUT : 0.0f;
             }
@@ -442,6 +456,8 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
 
         hp[0].target[axis] += sign * gap / 2;
         hp[1].target[axis] -= sign * gap / 2;
+        hp[0].site[axis] += sign * gap / 2;
+        hp[1].site[axis] -= sign * gap / 2;
     }
     return 0;
 }
@@ -581,6 +597,65 @@ static int hand_bone(const struct skel *s, int b, int side)
             strstr(n, "Middle") || strstr(n, "Ring") || strstr(n, "Little"));
 }
 
+/* The front of the face, where a hand or forearm hides it: within 80% of
+ * the ears' half-width of the midline, from under the chin up to 2 cm
+ * over the brows, in front of the chin's depth less 4 cm. */
+static int face_box(const struct avatar *a, float box[4], float *chin_y)
+{
+    struct body_site chin, brows, ear;
+    int rc = body_site(a, LEVEL_CHIN, SIDE_CENTRE, &chin);
+
+    if (rc == 0)
+        rc = body_site(a, LEVEL_BROWS, SIDE_CENTRE, &brows);
+    if (rc == 0)
+        rc = body_site(a, LEVEL_EYES_EARS, SIDE_LEFT, &ear);
+    if (rc < 0)
+        return rc;
+    *chin_y = chin.point[1];
+    box[0] = 0.8f * ear.point[0];
+    box[1] = chin.point[1] - 0.015f; /* the chin's underside, below its front */
+    box[2] = brows.point[1] + 0.02f;
+    box[3] = chin.point[2] - 0.04f;
+    return 0;
+}
+
+/* Whether arm `side` in pose hides the face: a point of its forearm or a
+ * fingertip inside the face's front (as the head, turned or not, carries
+ * it). */
+static int hides_face(const struct synth *sy, int side, const float *pose)
+{
+    static const char *const tips[] = {"IndexDistal", "MiddleDistal", "RingDistal", "LittleDistal"};
+    const char *pre = side == HAND_LEFT ? "left" : "right";
+    char name[SKEL_NAME_MAX];
+    mat4 g[SKEL_MAX_BONES], back;
+    vec3 pts[9], el, wr;
+    int head = skel_find(sy->s, "head"), n = 0;
+
+    if (head < 0)
+        return 0;
+    skel_fk(sy->s, pose, g);
+    snprintf(name, sizeof(name), "%sLowerArm", pre);
+    skel_bone_start(g, skel_find(sy->s, name), el);
+    snprintf(name, sizeof(name), "%sHand", pre);
+    skel_bone_start(g, skel_find(sy->s, name), wr);
+    for (int k = 0; k <= 4; k++)
+        glm_vec3_lerp(el, wr, (float)k / 4.0f, pts[n++]);
+    for (int f = 0; f < 4; f++) {
+        snprintf(name, sizeof(name), "%s%s", pre, tips[f]);
+        skel_bone_end(sy->s, g, skel_find(sy->s, name), pts[n++]);
+    }
+    glm_mat4_inv(g[head], back);
+    for (int k = 0; k < n; k++) {
+        vec3 q;
+
+        glm_mat4_mulv3(back, pts[k], 1.0f, q);
+        glm_vec3_add(q, (float *)sy->rest[head], q);
+        if (fabsf(q[0]) < sy->face[0] && q[1] > sy->face[1] && q[1] < sy->face[2] && q[2] > sy->face[3])
+            return 1;
+    }
+    return 0;
+}
+
 /* The grid of the body's skin and the hands' vertices, made once. */
 static int contact_tools(struct synth *sy)
 {
@@ -590,7 +665,6 @@ static int contact_tools(struct synth *sy)
     if (sy->grid)
         return 0;
     rc = body_grid_new(sy->a, &sy->grid);
-    skel_rest_positions(sy->s, sy->rest);
     for (int side = 0; rc == 0 && side < 2; side++) {
         struct hand_skin *hs = &sy->skin[side];
 
@@ -604,28 +678,36 @@ static int contact_tools(struct synth *sy)
     return rc;
 }
 
-/* How deep (negative) the posed hand's skin sinks into the body: its
- * vertices skinned (linear blend, as the page does) against the body's. */
-static float hand_sink(const struct synth *sy, const struct placed *p, const float *pose)
+/* Vertex v of the mesh skinned into the pose of g (linear blend, as the
+ * page does). */
+static void skin_vertex(const struct synth *sy, const mat4 *g, uint32_t v, vec3 out)
 {
     const struct mesh *m = &sy->a->mesh;
+
+    glm_vec3_zero(out);
+    for (int j = 0; j < MESH_INFLUENCES; j++) {
+        int b = m->joints[4 * v + j];
+        vec3 local, t;
+
+        glm_vec3_sub(&m->pos[3 * v], (float *)sy->rest[b], local);
+        glm_mat4_mulv3((vec4 *)g[b], local, 1.0f, t);
+        glm_vec3_muladds(t, m->weights[4 * v + j], out);
+    }
+}
+
+/* How deep (negative) the posed hand's skin sinks into the body: its
+ * vertices skinned against the body's. */
+static float hand_sink(const struct synth *sy, const struct placed *p, const float *pose)
+{
     const struct hand_skin *hs = &sy->skin[p->side];
     mat4 g[SKEL_MAX_BONES];
     float deepest = BODY_GRID_REACH;
 
     skel_fk(sy->s, pose, g);
     for (int i = 0; i < hs->n; i++) {
-        uint32_t v = hs->verts[i];
-        vec3 world = {0, 0, 0};
+        vec3 world;
 
-        for (int j = 0; j < MESH_INFLUENCES; j++) {
-            int b = m->joints[4 * v + j];
-            vec3 local, t;
-
-            glm_vec3_sub(&m->pos[3 * v], (float *)sy->rest[b], local);
-            glm_mat4_mulv3(g[b], local, 1.0f, t);
-            glm_vec3_muladds(t, m->weights[4 * v + j], world);
-        }
+        skin_vertex(sy, g, hs->verts[i], world);
         deepest = fminf(deepest, body_grid_distance(sy->grid, world));
     }
     return deepest;
@@ -770,6 +852,9 @@ static float trial_error(struct synth *sy, int pi, struct placed hp[2], int nhan
             memset(sy->err, 0, sizeof(*sy->err));
             return INFINITY;
         }
+        /* a hand whose site is not at the face keeps out of its front */
+        if (!is_face_level(hp[i].h.level) && hides_face(sy, hp[i].side, trial))
+            return INFINITY;
         sum += orient_error(sy, &hp[i], trial);
     }
     return sum / (float)n;
@@ -799,8 +884,9 @@ static void try_target(struct synth *sy, int pi, struct placed hp[2], int nhands
  * orientation there (the wrist and forearm at their limits: a finger
  * pointing to the side, down or back at oneself), the target moves within
  * that region, sideways and nearer or further, to where it can; a move
- * costs as much as a few degrees of orientation. The hands are solved
- * again with the best target. */
+ * costs as much as a few degrees of orientation. So does a hand that hides
+ * the face when its site is not there. The hands are solved again with
+ * the best target. */
 static int place_freely(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
 {
     static const float dx[] = {0, -0.06f, 0.06f, -0.12f, 0.12f, -0.18f, 0.18f};
@@ -814,7 +900,8 @@ static int place_freely(struct synth *sy, int pi, struct placed hp[2], int nhand
         float best;
         vec3 base, best_target, found;
 
-        if (p->h.contact || orient_error(sy, p, pose) <= ORIENT_OK)
+        if (p->h.contact || (orient_error(sy, p, pose) <= ORIENT_OK &&
+                             (is_face_level(p->h.level) || !hides_face(sy, p->side, pose))))
             continue;
         glm_vec3_copy(p->target, base);
         glm_vec3_copy(base, best_target);
@@ -910,6 +997,145 @@ static int tilt_contacts(struct synth *sy, int pi, struct placed hp[2], int nhan
     return rc;
 }
 
+/* The bone that carries a level's site when the trunk leans or the head
+ * turns. */
+static const char *site_bone(int level)
+{
+    return is_face_level(level) ? "head" : level <= LEVEL_CHEST ? "upperChest" : level == LEVEL_WAIST ? "spine" : "hips";
+}
+
+/* Where the posed hand is seen at its site (*site: the site as the pose
+ * carries it): with contact the middle of its skin that touches the body
+ * (within TOUCH_BAND of its nearest vertex: a flat palm counts where it
+ * lies, not where it meets the nose tip first), in the air the point of
+ * its skin nearest the site. Returns the hand's gap to the body (contact)
+ * or to the site. */
+static float seen_at(const struct synth *sy, const struct placed *p, const float *pose, vec3 site,
+                     vec3 out)
+{
+    const struct hand_skin *hs = &sy->skin[p->side];
+    mat4 g[SKEL_MAX_BONES];
+    float nearest = INFINITY;
+    int n = 0, b = skel_find(sy->s, site_bone(p->h.level));
+
+    skel_fk(sy->s, pose, g);
+    glm_vec3_copy((float *)p->site, site);
+    if (b < 0)
+        b = skel_find(sy->s, "head"); /* an avatar without the upper chest */
+    if (b >= 0) {
+        vec3 local;
+
+        /* the rest pose's bones are unturned: the site is carried by the
+         * bone's move from its rest position */
+        glm_vec3_sub(site, (float *)sy->rest[b], local);
+        glm_mat4_mulv3(g[b], local, 1.0f, site);
+    }
+    glm_vec3_copy(site, out);
+    for (int i = 0; i < hs->n; i++) {
+        vec3 w;
+        float d;
+
+        skin_vertex(sy, g, hs->verts[i], w);
+        d = p->h.contact ? body_grid_distance(sy->grid, w) : glm_vec3_distance(w, site);
+        if (d < nearest) {
+            nearest = d;
+            glm_vec3_copy(w, out);
+        }
+    }
+    if (!p->h.contact)
+        return nearest;
+    glm_vec3_zero(out);
+    for (int i = 0; i < hs->n; i++) {
+        vec3 w;
+
+        skin_vertex(sy, g, hs->verts[i], w);
+        if (body_grid_distance(sy->grid, w) <= nearest + TOUCH_BAND) {
+            glm_vec3_add(out, w, out);
+            n++;
+        }
+    }
+    glm_vec3_scale(out, 1.0f / (float)n, out);
+    return nearest;
+}
+
+/* Whether arm `side` holds its elbow above its shoulder with the wrist
+ * below the chin: a raised elbow that nothing asks for. */
+static int elbow_high(const struct synth *sy, int side, const float *pose)
+{
+    const char *pre = side == HAND_LEFT ? "left" : "right";
+    char name[SKEL_NAME_MAX];
+    mat4 g[SKEL_MAX_BONES];
+    vec3 sh, el, wr;
+
+    skel_fk(sy->s, pose, g);
+    snprintf(name, sizeof(name), "%sUpperArm", pre);
+    skel_bone_start(g, skel_find(sy->s, name), sh);
+    snprintf(name, sizeof(name), "%sLowerArm", pre);
+    skel_bone_start(g, skel_find(sy->s, name), el);
+    snprintf(name, sizeof(name), "%sHand", pre);
+    skel_bone_start(g, skel_find(sy->s, name), wr);
+    return wr[1] < sy->chin && el[1] > sh[1];
+}
+
+/* The IK places a point of the hand, but the hand is seen where its skin
+ * is: a contact made by the palm's centre touches with the heel or the
+ * fingers where the body curves, a hand in the air held by its centre has
+ * its near edge lower or higher than its level. Each hand's place is
+ * measured on its skin and its target moved by what it is off (a hand in
+ * the air only in height: its distance and side are its region's), a few
+ * times, the hands solved and cleared again after each move. A place is
+ * kept only if the contact still touches, the orientation is not lost, the
+ * elbow not raised and the face not hidden for it; else the best one
+ * tried. */
+static int settle_hands(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
+{
+    const vec3 zero[2] = {{0, 0, 0}, {0, 0, 0}};
+    float kept[SKEL_MAX_BONES * 3];
+    int rc = contact_tools(sy);
+
+    for (int i = 0; rc == 0 && i < nhands; i++) {
+        float best = INFINITY, orient0 = orient_error(sy, &hp[i], pose);
+        int high0 = elbow_high(sy, hp[i].side, pose);
+        int hides0 = is_face_level(hp[i].h.level) || hides_face(sy, hp[i].side, pose);
+        vec3 best_target;
+
+        glm_vec3_copy(hp[i].target, best_target);
+        for (int k = 0; hp[i].settle && k <= SETTLE_TRIES; k++) {
+            vec3 site, at, off;
+            float gap = seen_at(sy, &hp[i], pose, site, at), score;
+
+            glm_vec3_sub(site, at, off);
+            if (!hp[i].h.contact)
+                off[0] = off[2] = 0.0f;
+            score = glm_vec3_norm(off);
+            if (k > 0 && ((hp[i].h.contact && gap > SETTLE_GAP) ||
+                          orient_error(sy, &hp[i], pose) > orient0 + SETTLE_TURN ||
+                          (!high0 && elbow_high(sy, hp[i].side, pose)) ||
+                          (!hides0 && hides_face(sy, hp[i].side, pose))))
+                score = INFINITY;
+            if (score < best) {
+                best = score;
+                glm_vec3_copy(hp[i].target, best_target);
+                memcpy(kept, pose, sizeof(float) * (size_t)sy->nchan);
+            }
+            if (glm_vec3_norm(off) <= SETTLE_OK || k == SETTLE_TRIES)
+                break;
+            glm_vec3_add(hp[i].target, off, hp[i].target);
+            /* a move that cannot be reached or cleared keeps the best place */
+            if (solve_hands(sy, pi, hp, nhands, zero, pose) < 0 ||
+                clear_hands(sy, pi, hp, nhands, pose) < 0) {
+                memset(sy->err, 0, sizeof(*sy->err));
+                break;
+            }
+        }
+        if (best < INFINITY) {
+            glm_vec3_copy(best_target, hp[i].target);
+            memcpy(pose, kept, sizeof(float) * (size_t)sy->nchan);
+        }
+    }
+    return rc;
+}
+
 /* The key state of phase pi: fingers, then orientation and place by IK. */
 static int key_pose(struct synth *sy, int pi, const float *neutral, struct placed hp[2],
                     int *nhands, float *pose)
@@ -933,6 +1159,8 @@ static int key_pose(struct synth *sy, int pi, const float *neutral, struct place
         rc = tilt_contacts(sy, pi, hp, *nhands, pose);
     if (rc == 0)
         rc = clear_hands(sy, pi, hp, *nhands, pose);
+    if (rc == 0)
+        rc = settle_hands(sy, pi, hp, *nhands, pose);
     return rc;
 }
 
@@ -1251,6 +1479,11 @@ int synth_sign(const struct desc *d, const struct collide_body *body, const floa
         goto fail;
     }
     sy.arm_body[HAND_LEFT].wrist_share = sy.arm_body[HAND_RIGHT].wrist_share = WRIST_SHARE;
+    if (face_box(a, sy.face, &sy.chin) < 0) {
+        rc = desc_fail(err, "avatar", "has no face to place signs at");
+        goto fail;
+    }
+    skel_rest_positions(&a->skel, sy.rest);
     for (int b = 0; b < a->skel.n; b++) {
         vec3 lo, hi;
 
