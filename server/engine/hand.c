@@ -18,6 +18,11 @@
 /* anatomy.md's "touching the thumb tip" row: a finger the thumb cannot
  * reach in its own state is blended towards it until they meet. */
 static const float touch_flex[3] = {55, 60, 40};
+/* A finger held straight and bent at the knuckle (Ж's beak) meets the thumb
+ * by coming down further at the knuckle, its other joints nearly straight:
+ * rounded like touch_flex it would read as half bent. */
+static const float touch_flex_level[3] = {100, 15, 10};
+#define LEVEL_MCP 80.0f /* a finger this bent at the knuckle with straight joints is level */
 
 /* Which way a positive spread turns each finger: +1 radially (towards the
  * thumb), -1 ulnarly. */
@@ -447,21 +452,30 @@ static void wrap_waypoint(const struct hand_ctx *c, int f, vec3 out)
     glm_vec3_muladds(n, CONTACT, out);
 }
 
-/* THUMB_ACROSS: over the middle phalanges of the index and middle. */
-static void goal_across(const struct hand_ctx *c, struct thumb_goal *g)
+static int is_folded(const struct handshape *shape, int f)
+{
+    return shape->flex[f][0] + shape->flex[f][1] >= FOLDED_FLEX;
+}
+
+/* THUMB_ACROSS: over the middle phalanges of the index and middle when
+ * they are folded; in front of the palm at the middle and ring knuckles
+ * when the fingers stand (four: the thumb laid across the palm, not along
+ * the straight index, whose middle phalanx is out of its reach). */
+static void goal_across(const struct hand_ctx *c, const struct handshape *shape, struct thumb_goal *g)
 {
     vec3 p;
 
+    if (!is_folded(shape, FINGER_INDEX)) {
+        segment_contact(c, FINGER_MIDDLE, 0, 0.0f, g->p[0]);
+        segment_contact(c, FINGER_RING, 0, 0.0f, p);
+        glm_vec3_center(g->p[0], p, g->p[0]);
+        return;
+    }
     segment_contact(c, FINGER_INDEX, 1, 0.5f, g->p[0]);
     segment_contact(c, FINGER_MIDDLE, 1, 0.5f, p);
     glm_vec3_center(g->p[0], p, g->p[0]);
     wrap_waypoint(c, FINGER_INDEX, g->p[1]);
     g->weight[1] = WRAP_WEIGHT;
-}
-
-static int is_folded(const struct handshape *shape, int f)
-{
-    return shape->flex[f][0] + shape->flex[f][1] >= FOLDED_FLEX;
 }
 
 /* Whether THUMB_HOLDS holds finger f: the folded ones, or the middle and
@@ -540,7 +554,7 @@ static void thumb_goal(const struct hand_ctx *c, const struct handshape *shape, 
     if (position == THUMB_OUT)
         target_out(c, g->p[0]);
     else if (position == THUMB_ACROSS)
-        goal_across(c, g);
+        goal_across(c, shape, g);
     else if (position == THUMB_HOLDS)
         goal_holds(c, shape, g);
     else if (position == THUMB_OPPOSED)
@@ -571,9 +585,10 @@ static void touch_reach(struct hand_ctx *c, const struct handshape *shape)
 {
     int f = touched_finger(shape->thumb);
     float flex[3], miss = thumb_place(c, shape);
+    const float *to = shape->flex[f][0] >= LEVEL_MCP && shape->flex[f][1] == 0.0f ? touch_flex_level : touch_flex;
 
     for (int i = 1; i <= TOUCH_STEPS && miss > TOUCH_TOLERANCE; i++) {
-        flex_blend(shape->flex[f], touch_flex, (float)i / TOUCH_STEPS, flex);
+        flex_blend(shape->flex[f], to, (float)i / TOUCH_STEPS, flex);
         finger_write(c, f, flex, shape->spread[f]);
         miss = thumb_place(c, shape);
     }

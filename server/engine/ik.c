@@ -44,7 +44,8 @@
 #define IK_SWIVEL_SAMPLES 24          /* the whole circle, every 15 degrees */
 #define IK_SWIVEL_WEIGHT 0.1f         /* per squared radian away from the natural elbow */
 #define IK_LIFT_WEIGHT 8.0f           /* per squared upper arm the elbow rises above shoulder and wrist */
-#define IK_KEEP_WEIGHT 0.1f           /* per squared upper arm the elbow moves from where it was */
+#define IK_KEEP_WEIGHT 2.0f           /* per squared upper arm the elbow moves from where it was */
+#define IK_KEEP_ARC glm_rad(12.0f)    /* a movement's elbow swivels at most this far a frame */
 #define IK_BODY_WEIGHT 1000.0f        /* per squared metre the arm goes into the body beyond: */
 #define IK_BODY_SLACK 0.01f           /* metres: the capsules are rounder than the skin */
 #define IK_ARMPIT 0.4f                /* of the upper arm from the shoulder: meets the chest's side */
@@ -390,21 +391,43 @@ static float swivel_cost(const struct arm *arm, const struct goal *goal, const s
     return cost;
 }
 
+/* The swivel of the elbow in the pose solved from, in g's geometry. */
+static float swivel_now(const struct arm *arm, const struct reach_geom *g)
+{
+    vec3 e;
+
+    glm_vec3_copy((float *)arm->elbow0, e);
+    glm_vec3_muladds((float *)g->u, -glm_vec3_dot(e, (float *)g->u), e);
+    return atan2f(glm_vec3_dot(e, (float *)g->w0), glm_vec3_dot(e, (float *)g->v0));
+}
+
 /* The best swivel: a scan of the whole circle (a raised hand may need the
  * elbow out to the side or up, far from the hanging one), then the vertex
  * of the parabola through the best sample and its neighbours. Samples run
- * from -pi, so the neighbours of the last and first wrap round. */
+ * from -pi, so the neighbours of the last and first wrap round. In the
+ * frames of a movement (keep_elbow) only the arc around the elbow's swivel
+ * in the frame before is scanned: an elbow that jumps to another branch
+ * between two frames is a flip, however much better that branch is; where
+ * the wrist cannot keep the orientation on this branch the clamp and the
+ * refinement give it up, position first. */
 static float best_swivel(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float *angles)
 {
-    float cost[IK_SWIVEL_SAMPLES], step = 2 * GLM_PIf / IK_SWIVEL_SAMPLES, phi, den, prev, next;
-    int best = 0;
+    float cost[IK_SWIVEL_SAMPLES], step = 2 * GLM_PIf / IK_SWIVEL_SAMPLES, from = -GLM_PIf, phi, den, prev,
+          next;
+    int best = 0, keep = goal->body && goal->body->keep_elbow;
 
+    if (keep) {
+        step = 2 * IK_KEEP_ARC / (IK_SWIVEL_SAMPLES - 1);
+        from = swivel_now(arm, g) - IK_KEEP_ARC;
+    }
     for (int i = 0; i < IK_SWIVEL_SAMPLES; i++) {
-        cost[i] = swivel_cost(arm, goal, g, -GLM_PIf + step * (float)i, angles);
+        cost[i] = swivel_cost(arm, goal, g, from + step * (float)i, angles);
         if (cost[i] < cost[best])
             best = i;
     }
-    phi = -GLM_PIf + step * (float)best;
+    phi = from + step * (float)best;
+    if (keep && (best == 0 || best == IK_SWIVEL_SAMPLES - 1))
+        return phi; /* the arc's end: no neighbour beyond it */
     prev = cost[(best + IK_SWIVEL_SAMPLES - 1) % IK_SWIVEL_SAMPLES];
     next = cost[(best + 1) % IK_SWIVEL_SAMPLES];
     den = prev - 2 * cost[best] + next;

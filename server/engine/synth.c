@@ -15,6 +15,7 @@
 
 #define HAND_SPEED 0.7f       /* m/s of the hand between two phases */
 #define MIN_BETWEEN 5         /* frames between two phases, at least */
+#define TURN_STEP 15.0f       /* degrees a bone turns in a frame between two phases, at most */
 #define STATIC_HOLD 0.5f      /* s a phase without movement or hold is shown */
 #define END_HOLD 0.2f         /* s held at the end of a movement, at least */
 #define CITATION_MIN 0.8f     /* s a sign alone lasts at least */
@@ -74,6 +75,9 @@ struct placed {
 #define CENTRE_BAND 0.08f   /* m from the midline a hand at the centre stays at most */
 #define TILT_SINK 0.006f    /* m a contact's skin may sink before a tilt is sought */
 #define SINK_COST 2000.0f   /* degrees of tilt worth a metre's sink past that */
+#define FIT_SAMPLES 8       /* points of a movement tried for reach and room */
+#define FIT_TRIES 3         /* moves of a key state that its movement does not fit */
+#define FIT_MARGIN 0.01f    /* m more than a movement lacks: a stretched arm is not straight */
 
 /* The skin of one hand: the vertices its bones carry most. */
 struct hand_skin {
@@ -444,6 +448,19 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
         hp[1].target[axis] -= sign * gap / 2;
     }
     return 0;
+}
+
+/* Whether phase pi's two hands touch each other where targets_of put them
+ * (a touching relation, both at one site): their targets then move
+ * together or not at all. */
+static int hands_touch(const struct synth *sy, int pi, const struct placed hp[2], int nhands)
+{
+    const struct desc_phase *ph = &sy->d->phase[pi];
+    const struct relation *r = ph->relation >= 0 ? &palm_relations[ph->relation]
+                               : ph->finger_relation >= 0 ? &finger_relations[ph->finger_relation]
+                                                          : NULL;
+
+    return nhands == 2 && r && r->touching && hp[0].h.level == hp[1].h.level && hp[0].h.side == hp[1].h.side;
 }
 
 /* The world position of the start of hand side's upper arm in pose. */
@@ -910,6 +927,132 @@ static int tilt_contacts(struct synth *sy, int pi, struct placed hp[2], int nhan
     return rc;
 }
 
+/* The rotation share t of the way from a to b, the short way round (a
+ * normalised lerp: glm_quat_slerp mishandles near-opposite quaternions). */
+static void turn_between(const versor a, const versor b, float t, mat4 out)
+{
+    versor q, to;
+
+    glm_quat_copy((float *)b, to);
+    if (glm_quat_dot((float *)a, to) < 0.0f)
+        glm_vec4_negate(to);
+    glm_vec4_lerp((float *)a, to, t, q);
+    glm_quat_normalize(q);
+    glm_quat_mat4(q, out);
+}
+
+/* The hands of a moving phase: where they start, and the orientations they
+ * turn from and to. */
+struct moving {
+    struct placed start[2];
+    versor held[2], asked[2];
+};
+
+/* A movement starts from the hands as the key state `key` holds them: where
+ * the arm could not give the asked orientation there (the solve went
+ * position first) or reach the target (a hand in the air stops short,
+ * towards the shoulder), asking for them again in the first frame would
+ * start the arm from another pose than the key's and let the elbow jump
+ * between branches. The hand turns towards the asked orientation as it
+ * moves, which the arm may allow where the movement ends. */
+static void moving_from_key(const struct synth *sy, const struct placed hp[2], int nhands, const float *key,
+                            struct moving *mv)
+{
+    mat4 g[SKEL_MAX_BONES];
+
+    skel_fk(sy->s, key, g);
+    memcpy(mv->start, hp, sizeof(mv->start));
+    for (int i = 0; i < nhands; i++) {
+        struct placed *p = &mv->start[i];
+        int b = skel_find(sy->s, p->side == HAND_LEFT ? "leftHand" : "rightHand");
+
+        glm_mat4_quat(p->rot, mv->asked[i]);
+        glm_mat4_mulv3(g[b], p->point, 1.0f, p->target);
+        glm_mat4_copy(g[b], p->rot);
+        glm_vec4_copy((vec4){0, 0, 0, 1}, p->rot[3]);
+        glm_mat4_quat(p->rot, mv->held[i]);
+    }
+}
+
+/* The hands at time t (0..1) of phase pi's movement into out: as they
+ * started, turned share ease(t) of the way to the asked orientation, and
+ * displaced by disp. Returns movement_at's code. */
+static int moving_at(const struct synth *sy, int pi, const struct moving *mv, int nhands, float t,
+                     struct placed out[2], vec3 disp[2])
+{
+    const struct desc_movement *m = &sy->d->phase[pi].movement;
+    int rc = movement_at(m, 1.0f, t, disp[0]);
+
+    if (rc == 0 && nhands == 2)
+        rc = other_displacement(sy, m, t, disp[1]);
+    memcpy(out, mv->start, sizeof(mv->start));
+    for (int i = 0; i < nhands; i++)
+        turn_between(mv->held[i], mv->asked[i], ease(t), out[i].rot);
+    return rc;
+}
+
+/* A movement must fit where it is made: a hand in the air that it would
+ * carry beyond the arm's reach (ЯК's hands pushed away from 30 cm in front)
+ * stops short while the elbow gives way, and one it carries into the body
+ * at its site (ЇСТИ's fingertips to the mouth) is held back by the skin and
+ * slides off. So the key state moves back against the movement by what its
+ * worst point lacks (FIT_SAMPLES points tried as the frames will ask for
+ * them), and the movement is then made in full. Contacts stay on their
+ * site. */
+static int fit_movement(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
+{
+    const vec3 zero[2] = {{0, 0, 0}, {0, 0, 0}};
+    float trial[SKEL_MAX_BONES * 3];
+    int rc = sy->d->phase[pi].has_movement ? contact_tools(sy) : 0;
+
+    for (int k = 0; rc == 0 && sy->d->phase[pi].has_movement && k < FIT_TRIES; k++) {
+        struct moving mv;
+        float lack[2] = {0, 0}, sink[2] = {0, 0};
+        vec3 back[2] = {{0, 0, 0}, {0, 0, 0}};
+
+        moving_from_key(sy, hp, nhands, pose, &mv);
+        for (int n = 1; rc == 0 && n <= FIT_SAMPLES; n++) {
+            struct placed at[2];
+            vec3 disp[2] = {{0, 0, 0}, {0, 0, 0}};
+
+            rc = moving_at(sy, pi, &mv, nhands, (float)n / FIT_SAMPLES, at, disp);
+            for (int i = 0; rc == 0 && i < nhands; i++) {
+                float miss = 0;
+                vec3 target;
+
+                if (at[i].h.contact || glm_vec3_norm(disp[i]) < 1e-4f)
+                    continue;
+                glm_vec3_add(at[i].target, disp[i], target);
+                memcpy(trial, pose, sizeof(float) * (size_t)sy->nchan);
+                rc = ik_arm(sy->s, at[i].side, target, at[i].rot, at[i].point, &sy->arm_body[at[i].side],
+                            trial, &miss);
+                if (rc == -ERANGE)
+                    rc = 0;
+                if (miss > lack[i]) {
+                    lack[i] = miss;
+                    glm_vec3_scale_as(disp[i], -(miss + FIT_MARGIN), back[i]);
+                }
+                sink[i] = fmaxf(sink[i], CLEARANCE - hand_sink(sy, &at[i], trial));
+            }
+        }
+        if (rc < 0 || (lack[0] <= 0.0f && lack[1] <= 0.0f && sink[0] <= 0.0f && sink[1] <= 0.0f))
+            break;
+        if (hands_touch(sy, pi, hp, nhands)) { /* both by the larger move */
+            int far = lack[1] > lack[0];
+
+            glm_vec3_copy(back[far], back[!far]);
+            sink[0] = sink[1] = fmaxf(sink[0], sink[1]);
+        }
+        for (int i = 0; i < nhands; i++) {
+            glm_vec3_add(hp[i].target, back[i], hp[i].target);
+            if (sink[i] > 0.0f) /* forward, into the signing space (+Z) */
+                hp[i].target[2] += sink[i] + FIT_MARGIN;
+        }
+        rc = solve_hands(sy, pi, hp, nhands, zero, pose);
+    }
+    return rc;
+}
+
 /* The key state of phase pi: fingers, then orientation and place by IK. */
 static int key_pose(struct synth *sy, int pi, const float *neutral, struct placed hp[2],
                     int *nhands, float *pose)
@@ -933,6 +1076,8 @@ static int key_pose(struct synth *sy, int pi, const float *neutral, struct place
         rc = tilt_contacts(sy, pi, hp, *nhands, pose);
     if (rc == 0)
         rc = clear_hands(sy, pi, hp, *nhands, pose);
+    if (rc == 0)
+        rc = fit_movement(sy, pi, hp, *nhands, pose);
     return rc;
 }
 
@@ -1087,6 +1232,46 @@ static void phase_lengths(const struct desc_phase *ph, int *nmove, int *nhold, f
                           MOTION_FPS);
 }
 
+/* The angle (radians) between the rotations of two world matrices. */
+static float turn_angle(const mat4 a, const mat4 b)
+{
+    float tr = 0.0f;
+
+    for (int i = 0; i < 3; i++)
+        tr += glm_vec3_dot((float *)a[i], (float *)b[i]);
+    return acosf(glm_clamp(0.5f * (tr - 1.0f), -1.0f, 1.0f));
+}
+
+/* Frames between two key states: the time the hand needs to travel, and
+ * enough that no bone turns more than TURN_STEP in a frame at the eased
+ * middle of the way (whose speed is pi/2 the mean). A bone turns at most by
+ * its own joint's turn plus its parent's (parents come first): a hand that
+ * closes into a fist as the arm turns adds up along each finger, past the
+ * half turn that one world rotation can show. */
+static int frames_between(const struct skel *s, const float *a, const float *b)
+{
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    float far = 0.0f, turn[SKEL_MAX_BONES], most = 0.0f;
+
+    skel_fk(s, a, ga);
+    skel_fk(s, b, gb);
+    for (int i = 0; i < s->n; i++) {
+        mat4 ra, rb;
+        vec3 pa, pb;
+        int up = s->bones[i].parent;
+
+        skel_bone_end(s, ga, i, pa);
+        skel_bone_end(s, gb, i, pb);
+        far = fmaxf(far, glm_vec3_distance(pa, pb));
+        skel_euler(s->bones[i].order, &a[3 * i], ra);
+        skel_euler(s->bones[i].order, &b[3 * i], rb);
+        turn[i] = turn_angle(ra, rb) + (up >= 0 ? turn[up] : 0.0f);
+        most = fmaxf(most, turn[i]);
+    }
+    return (int)fmaxf((float)MIN_BETWEEN, fmaxf(ceilf(far / HAND_SPEED * MOTION_FPS),
+                                                  ceilf(0.5f * GLM_PIf * most / glm_rad(TURN_STEP))));
+}
+
 /* The frames of phase pi after its key state: movement (or wrist
  * movement), head movement, and the hold. */
 static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhands,
@@ -1095,21 +1280,22 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
     const struct desc_phase *ph = &sy->d->phase[pi];
     float pose[SKEL_MAX_BONES * 3];
     struct kept_out ko = {.clear = {-1.0f, -1.0f}};
+    struct moving mv;
     float cycles;
     int n, nhold, rc = 0;
 
     phase_lengths(ph, &n, &nhold, &cycles);
+    if (ph->has_movement)
+        moving_from_key(sy, hp, nhands, key, &mv);
     for (int f = 1; rc == 0 && f <= n; f++) {
         float t = (float)f / (float)n;
         vec3 disp[2] = {{0, 0, 0}, {0, 0, 0}};
 
         memcpy(pose, key, sizeof(pose[0]) * (size_t)sy->nchan);
         if (ph->has_movement) {
+            rc = moving_at(sy, pi, &mv, nhands, t, hp, disp);
             carry_arms(sy, hp, nhands, pose);
             sy->arm_body[HAND_LEFT].keep_elbow = sy->arm_body[HAND_RIGHT].keep_elbow = 1;
-            rc = movement_at(&ph->movement, 1.0f, t, disp[0]);
-            if (rc == 0 && nhands == 2)
-                rc = other_displacement(sy, &ph->movement, t, disp[1]);
             if (rc == 0)
                 rc = solve_hands(sy, pi, hp, nhands, (const vec3 *)disp, pose);
             if (rc == 0)
@@ -1127,24 +1313,6 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
     for (int f = 0; rc == 0 && f < nhold; f++)
         rc = push(sy, pose, face);
     return rc;
-}
-
-/* Frames between two key states: the time the hand needs to travel. */
-static int frames_between(const struct skel *s, const float *a, const float *b)
-{
-    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
-    float far = 0.0f;
-
-    skel_fk(s, a, ga);
-    skel_fk(s, b, gb);
-    for (int i = 0; i < s->n; i++) {
-        vec3 pa, pb;
-
-        skel_bone_end(s, ga, i, pa);
-        skel_bone_end(s, gb, i, pb);
-        far = fmaxf(far, glm_vec3_distance(pa, pb));
-    }
-    return (int)fmaxf((float)MIN_BETWEEN, ceilf(far / HAND_SPEED * MOTION_FPS));
 }
 
 /* --- the whole sign --- */
