@@ -124,6 +124,9 @@ test('the avatar at rest is drawn, and symmetric in the front view', async () =>
 test('a sign chosen from the list with the keyboard plays, and the figure moves', async () => {
   // A sign proper, not a one-frame posture.
   const button = page.locator('#sign-list button.sign[data-kind="sign"]').first();
+  // At a quarter speed, so that a loaded machine's slow software GL frames
+  // cannot carry the sign past both pauses.
+  await page.selectOption('#speed', '0.25');
   await button.focus();
   await page.keyboard.press('Enter');
   await page.waitForFunction(() => window.zhest.state().playing);
@@ -138,6 +141,7 @@ test('a sign chosen from the list with the keyboard plays, and the figure moves'
   const s = await state();
   assert.equal(String(s.sign), await button.getAttribute('data-sign'));
   assert.equal(await button.getAttribute('aria-current'), 'true');
+  await page.selectOption('#speed', '1');
   const caption = await page.textContent('#caption');
   assert.ok(caption.includes((await button.locator('.gloss').textContent()).trim()), caption);
 });

@@ -57,13 +57,18 @@ test('search as you type lists matches with kind and badges; a match plays and f
 test('the alphabet has the 33 letters in order, and a letter plays from the keyboard', async () => {
   const letters = await page.locator('#alphabet button').allTextContents();
   assert.equal(letters.join(''), 'АБВГҐДЕЄЖЗИІЇЙКЛМНОПРСТУФХЦЧШЩЬЮЯ');
+  // At a quarter speed, so that the letter is still playing when a loaded
+  // machine's slow software GL draws its next frame.
+  await page.selectOption('#speed', '0.25');
   await page.locator('#alphabet button', { hasText: 'Ж' }).focus();
   await page.keyboard.press('Enter');
   await page.waitForFunction(() => window.zhest.state().playing && window.zhest.state().segment?.gloss === 'Ж');
   assert.equal(await page.getAttribute('#alphabet button[aria-current="true"]', 'aria-label'), 'Літера Ж');
+  await page.selectOption('#speed', '1');
 });
 
 test('the sentence box plays text with a caption that follows the signs and the current word', async () => {
+  await page.selectOption('#speed', '0.25'); // each sign lasts long enough to be looked at
   await page.fill('#text', 'Дякую мама кіт');
   await page.keyboard.press('Enter');
   await page.waitForFunction(() => document.querySelectorAll('#caption .word').length === 3 && window.zhest.state().playing);
@@ -89,6 +94,7 @@ test('the sentence box plays text with a caption that follows the signs and the 
   assert.ok(captions.size >= 3, `the caption showed only ${[...captions]}`);
   assert.deepEqual(await page.locator('#caption .word').allTextContents(), ['Дякую', 'мама', 'кіт']);
   assert.match(decodeURIComponent(page.url()), /text=Дякую\+мама\+кіт/);
+  await page.selectOption('#speed', '1');
 });
 
 test('a link replays its state: sign, view, speed, loop, mirror, language', async () => {

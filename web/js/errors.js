@@ -44,6 +44,7 @@ const INVALID = [
   [/^not UTF-8$|^a string of Ukrainian text$/, 'err.textString'],
   [/^out of memory$/, 'err.unavailable'],
   [/^this avatar has no body surface there$/, 'err.noSurface'],
+  [/^has no face to place signs at$/, 'err.noFace'],
   [/^give one of description, hamnosys and sigml$/, 'err.oneNotation'],
   [/^one <hns_sign> here$/, 'err.oneSigml'],
   [/^1 to 64 letters, digits or - _ \. :$/, 'err.idempotencyKey'],
@@ -53,7 +54,7 @@ const INVALID = [
 const CODES = new Set([
   'offline', 'unknown_sign', 'unknown_avatar', 'no_motion', 'unavailable', 'internal', 'unauthorized',
   'forbidden', 'conflict', 'too_large', 'invalid_json', 'not_found', 'method_not_allowed', 'no_notation', 'unknown_answer',
-  'idempotency_conflict', 'busy',
+  'idempotency_conflict', 'busy', 'token_expired', 'body_too_large',
 ]);
 
 const number = (s) => Number(s).toLocaleString(t('err.locale'));
