@@ -124,17 +124,19 @@ build/fuzz_sequence: tests/fuzz/fuzz_sequence.c $(filter-out build/fuzzobj/net/h
 	$(FUZZ_LINK)
 
 build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) README.md \
-                         tests/hamnosys/corpus.tsv tests/unit/test_bvh.c tests/api/recorded.test.mjs
+                         tests/hamnosys/corpus.tsv tests/unit/test_bvh.c tests/api/recorded.test.mjs \
+                         tests/api/vrm0.mjs
 	node tests/fuzz/seeds.mjs build/fuzz-corpus
 	@touch $@
 
-# Each harness for $(1) seconds (the corpus it grows stays in
+# Each harness for $(1) seconds, inputs up to 64 KiB (256 KiB for an
+# avatar file: the seed figures are ~90 KB) (the corpus it grows stays in
 # build/fuzz-corpus/NAME.work, its log in NAME.log); a crash or a leak
 # stops the run with the log's end.
 define run_fuzz
 	@for f in $(FUZZ); do n=$${f#build/fuzz_}; mkdir -p build/fuzz-corpus/$$n.work; \
 	  echo "== $$f ($(1) s)"; \
-	  ZHEST_SCHEMA=schema ./$$f -max_total_time=$(1) -max_len=65536 -print_final_stats=1 \
+	  ZHEST_SCHEMA=schema ./$$f -max_total_time=$(1) -max_len=$$(if [ $$n = gltfin ]; then echo 262144; else echo 65536; fi) -print_final_stats=1 \
 	    -artifact_prefix=build/fuzz-corpus/$$n- build/fuzz-corpus/$$n.work build/fuzz-corpus/$$n \
 	    >build/fuzz-corpus/$$n.log 2>&1; rc=$$?; \
 	  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done [0-9]+ runs" build/fuzz-corpus/$$n.log; \

@@ -8,16 +8,20 @@
 // document of several), <dir>/bvh (the BVH files of the tests: the unit
 // tests' C strings and the API tests' template strings) and <dir>/sequence
 // (fuzz_sequence's requests: a first byte for GET or POST and the route,
-// then a query string or a body, made of the seed signs and texts).
+// then a query string or a body, made of the seed signs and texts) and
+// <dir>/gltfin (VRM 0.x figures made from the format's layout, as the API
+// tests make them: with the VRM extension, and named as Mixamo's).
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+
+import { makeVrm0 } from '../api/vrm0.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const out = process.argv[2];
 if (!out) throw new Error('usage: node tests/fuzz/seeds.mjs DIR');
 
-const corpora = { desc: [], text: [], query: [], clip: [], hamnosys: [], sigml: [], bvh: [], sequence: [] };
+const corpora = { desc: [], text: [], query: [], clip: [], hamnosys: [], sigml: [], bvh: [], sequence: [], gltfin: [makeVrm0(), makeVrm0({ mixamo: true })] };
 for (const file of ['lexicon.json', 'signs.json']) {
   const { signs } = JSON.parse(readFileSync(path.join(root, 'schema', 'seed', file), 'utf8'));
   for (const s of signs) {
