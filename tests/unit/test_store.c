@@ -180,19 +180,24 @@ static void test_settings(void **state)
     assert_string_equal(v, "41.5");
 }
 
-/* Seeding fills an empty database once: the default avatar, the neutral
- * posture first, every sign with a stored motion that starts from it. */
+/* Seeding fills an empty database once: the two built-in avatars (the
+ * default and the shorter "compact" of issue 11), the neutral posture
+ * first, every sign with a stored motion that starts from it. */
 static void test_seed(void **state)
 {
     struct fixture *f = *state;
     struct store_sign s;
     struct motion neutral, m;
-    char err[256] = "";
+    char err[256] = "", ids[4][AVATAR_ID_MAX];
     int n = 0, n2 = 0;
 
     assert_int_equal(seed_load(f->st, "schema", err, sizeof(err)), 0);
     assert_int_equal(store_count_avatars(f->st, &n), 0);
-    assert_int_equal(n, 1);
+    assert_int_equal(n, 2);
+    assert_int_equal(store_avatar_ids(f->st, ids, 4, &n), 0);
+    assert_int_equal(n, 2);
+    assert_string_equal(ids[0], "compact");
+    assert_string_equal(ids[1], "default");
     assert_int_equal(store_count_signs(f->st, &n), 0);
     assert_true(n >= 4);
     assert_int_equal(seed_load(f->st, "schema", err, sizeof(err)), 0);
