@@ -18,8 +18,12 @@ export function sweepCases(inventory) {
   for (const level of ids('location_levels')) {
     for (const side of ids('location_sides')) {
       for (const contact of [false, true]) {
-        // A flat hand, palm to the body, fingers up (down at the thigh).
-        const fingers = level === 'below_waist' ? 'down' : 'up';
+        // A flat hand, palm to the body, held as the lexicon holds it
+        // there: fingers across the body at the trunk (МІЙ, ЛЮБИТИ on the
+        // chest), down at the thigh, up elsewhere. Fingers up with the palm
+        // on the chest or waist would need the wrist bent past its range;
+        // that orientation is swept at the chest by the pairs above.
+        const fingers = { chest: 'left', waist: 'left', below_waist: 'down' }[level] ?? 'up';
         cases.push({
           name: `sweep ${level} ${side}${contact ? ' contact' : ''}`,
           // Contact above the head is refused by the notation.
