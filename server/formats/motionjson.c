@@ -72,34 +72,56 @@ static void put_string(struct out *o, const char *s)
     put(o, "\"", 1);
 }
 
-/* Writes v / 10^decimals as the shortest decimal (no trailing zeros, no
- * point for a whole number) at p, which has NUM_MAX bytes. Returns the
- * length. */
+/* "00" to "99", two digits at a time. */
+static const char pairs[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                               "8081828384858687888990919293949596979899";
+
+/* Writes u in decimal at p; returns the length. */
+static size_t whole(unsigned long long u, char *p)
+{
+    char tmp[NUM_MAX];
+    size_t n = sizeof tmp;
+
+    while (u >= 100) {
+        n -= 2;
+        memcpy(tmp + n, pairs + 2 * (u % 100), 2);
+        u /= 100;
+    }
+    if (u >= 10) {
+        n -= 2;
+        memcpy(tmp + n, pairs + 2 * u, 2);
+    } else {
+        tmp[--n] = (char)('0' + u);
+    }
+    memcpy(p, tmp + n, sizeof tmp - n);
+    return sizeof tmp - n;
+}
+
+/* Writes v / 10^decimals (decimals 0 to 3) as the shortest decimal (no
+ * trailing zeros, no point for a whole number) at p, which has NUM_MAX
+ * bytes. Returns the length. */
 static size_t fixed(long long v, int decimals, char *p)
 {
-    char digits[NUM_MAX];
+    static const unsigned scale[] = {1, 10, 100, 1000};
     unsigned long long u = v < 0 ? 0ull - (unsigned long long)v : (unsigned long long)v;
-    int n = 0, point, k = 0;
+    unsigned frac = (unsigned)(u % scale[decimals]);
     size_t len = 0;
+    char digits[3];
+    int keep = decimals;
 
-    do {
-        digits[n++] = (char)('0' + u % 10);
-        u /= 10;
-    } while (u);
-    while (n <= decimals)
-        digits[n++] = '0';
-    /* digits[] is reversed; drop the fraction's trailing zeros. */
-    while (k < decimals && digits[k] == '0')
-        k++;
-    point = decimals - k; /* fraction digits kept */
     if (v < 0)
         p[len++] = '-';
-    for (int i = n - 1; i >= k; i--) {
-        if (i == decimals - 1 && point > 0)
-            p[len++] = '.';
-        p[len++] = digits[i];
-    }
-    return len;
+    len += whole(u / scale[decimals], p + len);
+    if (frac == 0)
+        return len;
+    for (int i = decimals - 1; i >= 0; i--, frac /= 10)
+        digits[i] = (char)('0' + frac % 10);
+    while (digits[keep - 1] == '0')
+        keep--;
+    p[len++] = '.';
+    memcpy(p + len, digits, (size_t)keep);
+    return len + (size_t)keep;
 }
 
 /* A row of n numbers, each round(x[i] * scale) / 10^decimals: the same
@@ -110,10 +132,15 @@ static void put_row(struct out *o, const float *x, int n, int degrees, double sc
         return;
     o->p[o->len++] = '[';
     for (int i = 0; i < n; i++) {
-        double v = degrees ? (double)glm_deg(x[i]) * scale : (double)x[i] * scale;
+        double v;
 
         if (i)
             o->p[o->len++] = ',';
+        if (x[i] == 0.0f) { /* most of them: bones and morphs at rest */
+            o->p[o->len++] = '0';
+            continue;
+        }
+        v = degrees ? (double)glm_deg(x[i]) * scale : (double)x[i] * scale;
         /* Non-finite or beyond what a long long holds: never from a motion
          * that rendered, and written as 0 rather than as invalid JSON. */
         o->len += fixed(!(fabs(v) < 9e18) ? 0 : fabs(v) < 0x1p52 ? motion_round(v) : (long long)round(v), decimals,

@@ -914,6 +914,33 @@ int http_defer(const struct http_request *req, struct http_reply *rep)
     return 1;
 }
 
+/* Costly answers free megabytes of frames and JSON, which glibc keeps in
+ * the threads' heaps (its mmap threshold grows with every large block
+ * freed); given back, the peak RSS through 150 distinct heavy sentences is
+ * 152 MiB rather than 202 (tests/stress/rss.mjs). A fixed threshold
+ * (M_MMAP_THRESHOLD) did as well for memory but mapped every large block
+ * anew: searches, whose SQLite and hunspell work allocates such blocks,
+ * went from 600-1,500 to 80 a second. Trimming after every answer cost
+ * as much: at hundreds of sentences a second, a fifth of the CPU went to
+ * its madvise calls and their TLB flushes and two fifths of the rest to
+ * faulting the same pages in again. So the heaps are trimmed at most every
+ * TRIM_MS, by whichever job ends first after that: a heap holds at most
+ * what the answers of that long freed, and is reused meanwhile. */
+#define TRIM_MS 100
+
+static void trim_heaps(void)
+{
+    static _Atomic uint64_t last;
+    struct timespec ts;
+    uint64_t now, was;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    now = (uint64_t)ts.tv_sec * 1000u + (uint64_t)ts.tv_nsec / 1000000u;
+    was = atomic_load_explicit(&last, memory_order_relaxed);
+    if (now - was >= TRIM_MS && atomic_compare_exchange_strong(&last, &was, now))
+        malloc_trim(0);
+}
+
 /* The pool's job: runs the handler for a suspended request, keeps its
  * answer for on_request to send, and wakes the connection. */
 static void run_pooled(void *arg)
@@ -921,14 +948,7 @@ static void run_pooled(void *arg)
     struct http_request *req = arg;
 
     req->srv->handler(req->srv->ctx, req, &req->pool_rep);
-    /* A costly answer frees megabytes of frames and JSON, which glibc keeps
-     * in the threads' heaps (its mmap threshold grows with every large
-     * block freed); given back now, the peak RSS through 150 distinct heavy
-     * sentences is 152 MiB rather than 202 (tests/stress/rss.mjs). A fixed
-     * threshold (M_MMAP_THRESHOLD) did as well for memory but mapped
-     * every large block anew: searches, whose SQLite and hunspell work
-     * allocates such blocks, went from 600-1,500 to 80 a second. */
-    malloc_trim(0);
+    trim_heaps();
     req->pool_rep.deferred = 0;
     req->pooled = 1;
     MHD_resume_connection(req->conn);

@@ -157,6 +157,104 @@ static void test_json_without_words_or_segments(void **state)
     motion_free(&m);
 }
 
+/* Numbers of every length and kind over many frames: the streamed text
+ * parses to the tree's numbers, value for value. */
+static void test_json_numbers_over_a_sweep(void **state)
+{
+    enum { SWEEP_FRAMES = 400 };
+    struct motion m;
+    json_t *tree = NULL, *parsed;
+    char *text = NULL;
+    size_t len = 0;
+    int nchan = skel.n * 3;
+    unsigned seed = 12345;
+
+    (void)state;
+    make_motion(&m);
+    m.nframes = SWEEP_FRAMES;
+    m.frames = realloc(m.frames, sizeof(float) * SWEEP_FRAMES * (size_t)nchan);
+    m.morphs = realloc(m.morphs, sizeof(float) * SWEEP_FRAMES * MORPHS);
+    assert_non_null(m.frames);
+    assert_non_null(m.morphs);
+    for (int f = 0; f < SWEEP_FRAMES; f++) {
+        for (int c = 0; c < nchan; c++) {
+            int k = f * nchan + c;
+            float deg;
+
+            seed = seed * 1103515245u + 12345u;
+            switch (k % 4) {
+            case 0: /* every hundredth from -400 to 400 degrees, in turn */
+                deg = (float)(k % 80001 - 40000) / 100.0f;
+                break;
+            case 1: /* anywhere in +-1000 */
+                deg = (float)((seed >> 8) % 2000000) / 1000.0f - 1000.0f;
+                break;
+            case 2: /* large and small magnitudes */
+                deg = powf(10.0f, (float)((seed >> 8) % 1600) / 100.0f - 4.0f) * ((seed & 1) ? -1.0f : 1.0f);
+                break;
+            default:
+                deg = 0.0f;
+            }
+            m.frames[(size_t)k] = glm_rad(deg);
+        }
+        for (int i = 0; i < MORPHS; i++) /* thousandths from -0.5 to 1.5, and between */
+            m.morphs[f * MORPHS + i] = (float)((f * MORPHS + i) % 2001 - 500) / 1000.0f + (i == 2 ? 0.0004f : 0.0f);
+    }
+    assert_int_equal(motionjson_write(&m, &skel, "default", NULL, NULL, &text, &len), 0);
+    parsed = json_loadb(text, len, 0, NULL);
+    assert_non_null(parsed);
+    assert_int_equal(motion_to_json(&m, &skel, "default", NULL, &tree), 0);
+    assert_true(same(tree, parsed));
+    json_decref(parsed);
+    json_decref(tree);
+    free(text);
+    motion_free(&m);
+}
+
+/* A few numbers written by hand: shortest decimals, no trailing zeros,
+ * no point for a whole number, the sign only when not zero, and 0 for
+ * what is not a number (which the tree cannot hold). */
+static void test_json_numbers_as_written(void **state)
+{
+    static const struct {
+        float deg;
+        const char *text;
+    } angles[] = {{1.5f, "1.5"},     {100.0f, "100"},     {0.1f, "0.1"},       {12.34f, "12.34"},
+                  {-0.05f, "-0.05"}, {327.1f, "327.1"},   {-1234.56f, "-1234.56"}, {9.99f, "9.99"},
+                  {10.0f, "10"},     {-0.001f, "0"},      {99.995f, "100"},    {NAN, "0"},
+                  {-INFINITY, "0"}};
+    static const struct {
+        float w;
+        const char *text;
+    } weights[] = {{1.0f, "1"}, {0.1f, "0.1"}, {0.01f, "0.01"}, {0.001f, "0.001"}, {0.12f, "0.12"},
+                   {0.5005f, "0.501"}, {0.0f, "0"}};
+    struct motion m;
+    char *text = NULL, want[64];
+    size_t len = 0;
+    int nchan = skel.n * 3;
+
+    (void)state;
+    make_motion(&m);
+    m.nframes = 1;
+    memset(m.frames, 0, sizeof(float) * (size_t)nchan);
+    for (size_t i = 0; i < sizeof angles / sizeof *angles; i++)
+        m.frames[i] = glm_rad(angles[i].deg);
+    assert_int_equal(motionjson_write(&m, &skel, "a", NULL, NULL, &text, &len), 0);
+    for (size_t i = 0; i < sizeof angles / sizeof *angles; i++) {
+        snprintf(want, sizeof want, "%s%s,", i ? "," : "\"frames\":[[", angles[i].text);
+        assert_non_null(strstr(text, want));
+    }
+    free(text);
+    for (size_t i = 0; i < sizeof weights / sizeof *weights; i++) {
+        m.morphs[0] = weights[i].w;
+        assert_int_equal(motionjson_write(&m, &skel, "a", NULL, NULL, &text, &len), 0);
+        snprintf(want, sizeof want, "\"frames\":[[%s,", weights[i].text);
+        assert_non_null(strstr(strstr(text, "\"morphs\""), want));
+        free(text);
+    }
+    motion_free(&m);
+}
+
 static unsigned u16(const unsigned char *p)
 {
     return p[0] | (unsigned)p[1] << 8;
@@ -247,6 +345,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json_matches_the_tree),
         cmocka_unit_test(test_json_without_words_or_segments),
+        cmocka_unit_test(test_json_numbers_over_a_sweep),
+        cmocka_unit_test(test_json_numbers_as_written),
         cmocka_unit_test(test_binary_layout),
         cmocka_unit_test(test_refuses_a_motion_of_another_skeleton),
     };
