@@ -123,6 +123,9 @@ static int check_size(const struct avatar *a)
     uint64_t per_vertex = 4 * (3 + 3 + 2 + 3 + 4 + 3 * (uint64_t)m->nmorphs) + 4;
     uint64_t bytes = per_vertex * m->nverts + 12 * (uint64_t)m->ntris + 64 * (uint64_t)a->skel.n;
 
+    for (int i = 0; i < m->nimages && m->images; i++)
+        bytes += m->images[i].len;
+
     return bytes < UINT32_MAX / 2 ? 0 : -EINVAL;
 }
 
@@ -212,6 +215,8 @@ static int check_avatar(const struct avatar *a)
         err = check_floats(a);
     if (!err)
         err = check_names(a);
+    if (!err)
+        err = mesh_check_parts(&a->mesh);
     return err;
 }
 
@@ -575,26 +580,91 @@ static int add_morphs(struct builder *b, const struct mesh *m, json_t *mesh, jso
     return 0;
 }
 
-/* White, rough, not metallic: the vertex colours carry the look. */
-static int add_material(json_t *root)
+/* White, rough, not metallic: the vertex colours carry the look. Material
+ * 1 + i is the same with image i as its base colour (the vertex colours
+ * hold the file's baseColorFactor, by which glTF multiplies the image),
+ * the image's bytes a bufferView of their own, as they were read. Returns
+ * 0 or -ENOMEM. */
+static int add_materials(const struct mesh *m, struct builder *b, json_t *root)
 {
-    return attach(root, "materials",
-                  json_pack("[{s:s, s:{s:[f, f, f, f], s:f, s:f}, s:b}]", "name", "avatar",
-                            "pbrMetallicRoughness", "baseColorFactor", 1.0, 1.0, 1.0, 1.0,
-                            "metallicFactor", 0.0, "roughnessFactor", 0.8, "doubleSided", 0),
-                  NULL);
+    json_t *mats, *images = NULL, *textures = NULL;
+
+    if (attach(root, "materials", json_array(), &mats))
+        return -ENOMEM;
+    if (m->nimages > 0 && (attach(root, "images", json_array(), &images) ||
+                           attach(root, "textures", json_array(), &textures)))
+        return -ENOMEM;
+    for (int i = -1; i < m->nimages; i++) {
+        json_t *mat, *pbr;
+        size_t offset;
+
+        if (attach(mats, NULL,
+                   json_pack("{s:s, s:{s:[f, f, f, f], s:f, s:f}, s:b}", "name", "avatar",
+                             "pbrMetallicRoughness", "baseColorFactor", 1.0, 1.0, 1.0, 1.0,
+                             "metallicFactor", 0.0, "roughnessFactor", 0.8, "doubleSided", 0),
+                   &mat))
+            return -ENOMEM;
+        if (i < 0)
+            continue;
+        pbr = json_object_get(mat, "pbrMetallicRoughness");
+        if (bin_append(b, m->images[i].data, m->images[i].len, &offset) ||
+            attach(b->views, NULL,
+                   json_pack("{s:i, s:I, s:I}", "buffer", 0, "byteOffset", (json_int_t)offset,
+                             "byteLength", (json_int_t)m->images[i].len),
+                   NULL) ||
+            attach(images, NULL,
+                   json_pack("{s:I, s:s}", "bufferView", (json_int_t)json_array_size(b->views) - 1,
+                             "mimeType", m->images[i].mime),
+                   NULL) ||
+            attach(textures, NULL, json_pack("{s:i}", "source", i), NULL) ||
+            attach(pbr, "baseColorTexture", json_pack("{s:i}", "index", i), NULL))
+            return -ENOMEM;
+    }
+    return 0;
+}
+
+/* The indices of triangles first..first+ntris-1 as prim's. Returns 0,
+ * -EINVAL or -ENOMEM. */
+static int add_indices(struct builder *b, const struct mesh *m, uint32_t first, uint32_t ntris,
+                       json_t *prim)
+{
+    /* 16-bit indices suffice for most meshes; the decoder widens nothing. */
+    int narrow = b->meshopt && m->nverts <= UINT16_MAX + 1u;
+    struct elems e = {m->idx + 3 * (size_t)first, 3 * (size_t)ntris, narrow ? CT_USHORT : CT_UINT, 1, 0,
+                      narrow ? 2u : 4u, TARGET_ELEMENTS, MOPT_FILTER_NONE};
+    int index, err = add_elems(b, &e, &index);
+
+    if (err)
+        return err;
+    return attach(prim, "indices", json_integer(index), NULL);
+}
+
+/* One primitive more for each part after the first: the same attributes
+ * and targets, the part's triangles and material (1 + its image, or 0).
+ * Returns 0, -EINVAL or -ENOMEM. */
+static int add_parts(struct builder *b, const struct mesh *m, json_t *prims)
+{
+    json_t *first = json_array_get(prims, 0);
+
+    for (int i = 0; i < m->nparts; i++) {
+        json_t *prim = first;
+        int err;
+
+        if (i > 0 && attach(prims, NULL, json_deep_copy(first), &prim))
+            return -ENOMEM;
+        if (i > 0 && (err = add_indices(b, m, m->parts[i].first_tri, m->parts[i].ntris, prim)))
+            return err;
+        if (attach(prim, "material", json_integer(m->parts[i].image + 1), NULL))
+            return -ENOMEM;
+    }
+    return 0;
 }
 
 static int add_mesh(const struct avatar *a, struct builder *b, json_t *root)
 {
     const struct mesh *m = &a->mesh;
     json_t *meshes, *mesh, *prim;
-    /* 16-bit indices suffice for most meshes; the decoder widens nothing. */
-    int narrow = b->meshopt && m->nverts <= UINT16_MAX + 1u;
-    struct elems index_elems = {m->idx,          3 * (size_t)m->ntris, narrow ? CT_USHORT : CT_UINT,
-                                1,               0,
-                                narrow ? 2u : 4u, TARGET_ELEMENTS,     MOPT_FILTER_NONE};
-    int indices, err;
+    int err;
 
     if (attach(root, "meshes", json_array(), &meshes) ||
         attach(meshes, NULL,
@@ -606,17 +676,16 @@ static int add_mesh(const struct avatar *a, struct builder *b, json_t *root)
     err = add_vertex_attributes(b, m, json_object_get(prim, "attributes"));
     if (err)
         return err;
-    err = add_elems(b, &index_elems, &indices);
+    err = add_indices(b, m, 0, m->nparts > 0 ? m->parts[0].ntris : m->ntris, prim);
     if (err)
         return err;
-    if (attach(prim, "indices", json_integer(indices), NULL))
-        return -ENOMEM;
     if (m->nmorphs > 0) {
         err = add_morphs(b, m, mesh, prim);
         if (err)
             return err;
     }
-    return add_material(root);
+    err = add_parts(b, m, json_object_get(mesh, "primitives"));
+    return err ? err : add_materials(m, b, root);
 }
 
 /* Joints in skeleton order. The inverse bind matrices undo each bone's rest

@@ -14,6 +14,12 @@
  *   VEC4), UNSIGNED_INT indices, one POSITION target per morph; weights are
  *   zeros and extras.targetNames the morph names.
  * - material 0: white, metallic 0, roughness 0.8; vertex colours carry the look.
+ * - an avatar with textures (mesh.parts) has one primitive per part, all
+ *   sharing primitive 0's attributes and targets, with the part's
+ *   triangles as indices and material 1 + its image (0 for none);
+ *   material 1 + i is material 0 with baseColorTexture i, texture i has
+ *   source image i, whose PNG or JPEG bytes are a bufferView of their own
+ *   (plain in both forms).
  * - asset.extras: {"id", "name"} of the avatar.
  * - extensions.VRMC_vrm (formats/vrm.h) when the skeleton has VRM's
  *   required bones, listed in extensionsUsed.

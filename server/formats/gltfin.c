@@ -1,6 +1,7 @@
 #include "formats/gltfin.h"
 
 #include "formats/figure.h"
+#include "formats/gltfimg.h"
 
 #include <errno.h>
 #include <math.h>
@@ -31,6 +32,8 @@ struct doc {
     int *parent;       /* nnodes */
     mat4 *world;       /* nnodes */
     int *bone_of_node; /* nnodes: our bone, -1 for none */
+    int *image_of;     /* the file's images: ours, -1 for not read yet */
+    size_t image_bytes;
     struct gltf_fault *fault;
 };
 
@@ -578,6 +581,18 @@ static int alloc_mesh(struct figure *fg)
     return 0;
 }
 
+static int alloc_images(struct doc *d)
+{
+    size_t n = json_array_size(json_object_get(d->root, "images"));
+
+    d->image_of = malloc(sizeof(int) * (n ? n : 1));
+    if (!d->image_of)
+        return -ENOMEM;
+    for (size_t i = 0; i < n; i++)
+        d->image_of[i] = -1;
+    return 0;
+}
+
 /* Our bones and weights of one vertex from the file's (joints into the
  * skin's joint list), merged per bone, the 4 heaviest kept, summing to 1. */
 static void vertex_weights(const struct doc *d, const int *skin_joints, size_t njoints, const float *j,
@@ -798,6 +813,66 @@ static int add_targets(struct doc *d, struct figure *fg, const json_t *prim, int
     return 0;
 }
 
+/* Our image of primitive `prim` (-1: none), read from the file the first
+ * time a primitive names it, within the limits on count and bytes. */
+static int prim_image(struct doc *d, struct mesh *m, const json_t *prim, int *out)
+{
+    struct mesh_image img, *grown;
+    const uint8_t *bytes = NULL;
+    size_t len = 0, stride;
+    long image, view;
+    char field[64];
+    int rc = gltfimg_source(d->root, prim, &image, &view, d->fault);
+
+    *out = -1;
+    if (rc < 0 || image < 0)
+        return rc;
+    if (d->image_of[image] >= 0) {
+        *out = d->image_of[image];
+        return 0;
+    }
+    snprintf(field, sizeof(field), "images[%ld]", image);
+    if (m->nimages == GLTFIMG_MAX_IMAGES)
+        return fail(d, -EFBIG, field, "the file has more than %d base-colour images", GLTFIMG_MAX_IMAGES);
+    if (view >= 0 && (rc = view_bytes(d, (size_t)view, field, &bytes, &len, &stride)) < 0)
+        return rc;
+    rc = gltfimg_read(d->root, image, bytes, len, &img, d->fault);
+    if (rc < 0)
+        return rc;
+    if (d->image_bytes + img.len > GLTFIMG_MAX_TOTAL) {
+        free(img.data);
+        return fail(d, -EFBIG, field, "the base-colour images take more than %u MiB", GLTFIMG_MAX_TOTAL >> 20);
+    }
+    grown = realloc(m->images, sizeof(*grown) * (size_t)(m->nimages + 1));
+    if (!grown) {
+        free(img.data);
+        return -ENOMEM;
+    }
+    m->images = grown;
+    m->images[m->nimages] = img;
+    d->image_bytes += img.len;
+    *out = d->image_of[image] = m->nimages++;
+    return 0;
+}
+
+/* Adds ntris triangles drawn with `image` to the mesh's parts, joining
+ * the last part when it has the same image. */
+static int add_part(struct mesh *m, uint32_t first, uint32_t ntris, int image)
+{
+    struct mesh_part *grown;
+
+    if (m->nparts > 0 && m->parts[m->nparts - 1].image == image) {
+        m->parts[m->nparts - 1].ntris += ntris;
+        return 0;
+    }
+    grown = realloc(m->parts, sizeof(*grown) * (size_t)(m->nparts + 1));
+    if (!grown)
+        return -ENOMEM;
+    m->parts = grown;
+    m->parts[m->nparts++] = (struct mesh_part){first, ntris, image};
+    return 0;
+}
+
 /* Appends primitive `prim` of node `node` to the figure's mesh. */
 static int add_prim(struct doc *d, struct figure *fg, int node, int mesh, const json_t *prim,
                     const struct skin_mats *sk, const char *field)
@@ -808,8 +883,16 @@ static int add_prim(struct doc *d, struct figure *fg, int node, int mesh, const 
     size_t nidx;
     mat4 *vm = NULL; /* each vertex's rest matrix */
     vec3 colour;
-    int rc = read_prim(d, prim, sk != NULL, field, &p), fallback = bone_above(d, node);
+    int image = -1, rc = read_prim(d, prim, sk != NULL, field, &p), fallback = bone_above(d, node);
 
+    if (rc == 0)
+        rc = prim_image(d, m, prim, &image);
+    if (rc == 0 && image >= 0 && !p.uv.v) {
+        char f[96];
+
+        snprintf(f, sizeof(f), "%s.attributes.TEXCOORD_0", field);
+        rc = fail(d, -EINVAL, f, "is missing, and the primitive's base colour is an image");
+    }
     if (rc < 0)
         goto out;
     nidx = p.idx.v ? p.idx.count : p.pos.count;
@@ -868,6 +951,9 @@ static int add_prim(struct doc *d, struct figure *fg, int node, int mesh, const 
     }
     for (size_t i = 0; !p.nrm.v && i < p.pos.count; i++)
         glm_vec3_normalize(&m->nrm[3 * (v0 + i)]);
+    rc = add_part(m, m->ntris, (uint32_t)(nidx / 3), image);
+    if (rc < 0)
+        goto out;
     m->nverts += (uint32_t)p.pos.count;
     m->ntris += (uint32_t)(nidx / 3);
 out:
@@ -952,9 +1038,16 @@ int gltfin_read(const uint8_t *data, size_t len, struct avatar *out, struct gltf
     if (rc == 0)
         rc = alloc_mesh(fg);
     if (rc == 0)
+        rc = alloc_images(&d);
+    if (rc == 0)
         rc = read_mesh(&d, fg);
     if (rc < 0)
         goto out;
+    if (fg->m.nimages == 0) { /* untextured: one run, as the built-in avatars */
+        free(fg->m.parts);
+        fg->m.parts = NULL;
+        fg->m.nparts = 0;
+    }
     /* morph_pos was laid out for the counted vertices; both passes read
      * the same primitives, so the counts agree. */
     if (fg->m.nverts != fg->cap_verts) {
@@ -978,6 +1071,7 @@ out:
     free(d.parent);
     free(d.world);
     free(d.bone_of_node);
+    free(d.image_of);
     free(fg);
     return rc;
 }

@@ -15,7 +15,10 @@
  * pose, the others on the bone above their node), with up to 4 weights
  * per vertex moved from the file's joints onto the nearest human bone at
  * or above each. The colour is the material's base colour factor times
- * COLOR_0 (textures are not kept). Face morphs become ARKit morphs
+ * COLOR_0; a base-colour texture (PNG or JPEG, in the GLB or a data URI,
+ * sampled at TEXCOORD_0) is kept as its bytes, the primitive's triangles
+ * a part of the mesh drawn with it (formats/gltfimg.h; alpha, samplers
+ * and the other maps are not kept). Face morphs become ARKit morphs
  * (vrmin_morphs). Capsules are fitted to the skin (avatar_fit_capsules).
  *
  * Everything read is bounds-checked: offsets and lengths against the

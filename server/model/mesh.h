@@ -8,6 +8,23 @@
 
 #define MESH_MORPH_NAME_MAX 32
 #define MESH_INFLUENCES 4
+#define MESH_MIME_MAX 16
+
+/* A base-colour image as the file carried it: PNG or JPEG bytes, kept as
+ * they are (never decoded on the server). */
+struct mesh_image {
+    char mime[MESH_MIME_MAX]; /* "image/png" or "image/jpeg" */
+    uint8_t *data;
+    uint32_t len;
+};
+
+/* A run of triangles drawn with one base-colour image (-1: none; the
+ * vertex colours alone), sampled at TEXCOORD_0. */
+struct mesh_part {
+    uint32_t first_tri;
+    uint32_t ntris;
+    int image;
+};
 
 struct mesh {
     uint32_t nverts;
@@ -22,7 +39,20 @@ struct mesh {
     int nmorphs;
     char (*morph_names)[MESH_MORPH_NAME_MAX]; /* nmorphs ARKit names */
     float *morph_pos; /* nmorphs * 3 * nverts position offsets (TM_m) */
+    /* Textures: nparts runs covering the triangles in order, each naming
+     * one of nimages images or none. nparts 0: one untextured run. The
+     * vertex colours hold the material's baseColorFactor (times COLOR_0),
+     * by which glTF multiplies the image. */
+    int nparts;
+    struct mesh_part *parts;
+    int nimages;
+    struct mesh_image *images;
 };
+
+/* Whether m's parts cover its triangles in order, each naming one of its
+ * images (or none), and its images are non-empty PNG or JPEG bytes.
+ * Returns 0 or -EINVAL. */
+int mesh_check_parts(const struct mesh *m);
 
 /* Frees a mesh's arrays (not the struct itself) and zeroes it. Safe on a
  * zeroed mesh. */

@@ -24,6 +24,9 @@ enum {
     Q_AVATAR_PUT,
     Q_AVATAR_GET,
     Q_AVATAR_IDS,
+    Q_IMAGES_DELETE,
+    Q_IMAGE_PUT,
+    Q_IMAGES_GET,
     Q_SIGN_INSERT,
     Q_WORD_INSERT,
     Q_SIGN_GET,
@@ -63,14 +66,17 @@ static const char *const sql[Q_COUNT] = {
     [Q_COUNT_SIGNS] = "SELECT count(*) FROM signs",
     [Q_COUNT_AVATARS] = "SELECT count(*) FROM avatars",
     [Q_AVATAR_PUT] = "INSERT INTO avatars (id, name, skeleton, nverts, ntris, pos, nrm, uv, color,"
-                     " idx, joints, weights, morph_names, morph_pos, capsules, revision)"
-                     " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, 1)"
+                     " idx, joints, weights, morph_names, morph_pos, capsules, parts, revision)"
+                     " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, 1)"
                      " ON CONFLICT (id) DO UPDATE SET name = ?2, skeleton = ?3, nverts = ?4,"
                      " ntris = ?5, pos = ?6, nrm = ?7, uv = ?8, color = ?9, idx = ?10,"
                      " joints = ?11, weights = ?12, morph_names = ?13, morph_pos = ?14,"
-                     " capsules = ?15, revision = revision + 1",
+                     " capsules = ?15, parts = ?16, revision = revision + 1",
     [Q_AVATAR_GET] = "SELECT name, skeleton, nverts, ntris, pos, nrm, uv, color, idx, joints,"
-                     " weights, morph_names, morph_pos, capsules, revision FROM avatars WHERE id = ?1",
+                     " weights, morph_names, morph_pos, capsules, revision, parts FROM avatars WHERE id = ?1",
+    [Q_IMAGES_DELETE] = "DELETE FROM avatar_images WHERE avatar_id = ?1",
+    [Q_IMAGE_PUT] = "INSERT INTO avatar_images (avatar_id, n, mime, data) VALUES (?1, ?2, ?3, ?4)",
+    [Q_IMAGES_GET] = "SELECT n, mime, data FROM avatar_images WHERE avatar_id = ?1 ORDER BY n",
     [Q_AVATAR_IDS] = "SELECT id FROM avatars ORDER BY id",
     [Q_SIGN_INSERT] = "INSERT INTO signs (gloss, kind, description, keys, provenance, verified, demo,"
                       " provenance_uk) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -536,15 +542,150 @@ out:
     return rc;
 }
 
+/* Copies column col, which must hold exactly n bytes, into a new buffer. */
+static int column_copy(sqlite3_stmt *s, int col, size_t n, void **out)
+{
+    const void *p = sqlite3_column_blob(s, col);
+
+    if ((size_t)sqlite3_column_bytes(s, col) != n || (n > 0 && !p))
+        return -EIO;
+    *out = malloc(n ? n : 1);
+    if (!*out)
+        return -ENOMEM;
+    memcpy(*out, p, n);
+    return 0;
+}
+
+/* The mesh's parts as the avatars table keeps them, NULL for none (and
+ * for want of memory, told by *rc). Owned by the caller (free()). */
+static char *parts_json(const struct mesh *m, int *rc)
+{
+    json_t *arr = m->nparts > 0 ? json_array() : NULL;
+    char *text = NULL;
+
+    *rc = 0;
+    for (int i = 0; arr && i < m->nparts; i++)
+        json_array_append_new(arr, json_pack("[I, I, i]", (json_int_t)m->parts[i].first_tri,
+                                             (json_int_t)m->parts[i].ntris, m->parts[i].image));
+    if (arr && json_array_size(arr) == (size_t)m->nparts)
+        text = json_dumps(arr, JSON_COMPACT);
+    if (m->nparts > 0 && !text)
+        *rc = -ENOMEM;
+    json_decref(arr);
+    return text;
+}
+
+static int parts_parse(const char *text, struct mesh *m)
+{
+    json_t *arr = text ? json_loads(text, 0, NULL) : NULL, *p;
+    size_t i;
+    int rc = text ? -EIO : 0;
+
+    if (!text)
+        return 0;
+    if (!json_is_array(arr) || json_array_size(arr) == 0 || json_array_size(arr) > m->ntris)
+        goto out;
+    m->parts = calloc(json_array_size(arr), sizeof(*m->parts));
+    rc = m->parts ? -EIO : -ENOMEM;
+    json_array_foreach(arr, i, p) {
+        json_int_t first, n;
+        int image;
+
+        if (!m->parts || json_unpack(p, "[I, I, i]", &first, &n, &image) < 0 || first < 0 || n < 0 ||
+            first > UINT32_MAX || n > UINT32_MAX)
+            goto out;
+        m->parts[i] = (struct mesh_part){(uint32_t)first, (uint32_t)n, image};
+        m->nparts++;
+    }
+    rc = 0;
+out:
+    json_decref(arr);
+    return rc;
+}
+
+/* Replaces the stored images of avatar a with its mesh's. */
+static int images_put(struct store *st, const struct avatar *a)
+{
+    sqlite3_stmt *s = stmt(st, Q_IMAGES_DELETE);
+    int rc;
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_text(s, 1, a->id, -1, SQLITE_STATIC);
+    rc = step_done(s);
+    for (int i = 0; rc == 0 && i < a->mesh.nimages; i++) {
+        const struct mesh_image *img = &a->mesh.images[i];
+
+        s = stmt(st, Q_IMAGE_PUT);
+        if (!s)
+            return -EIO;
+        sqlite3_bind_text(s, 1, a->id, -1, SQLITE_STATIC);
+        sqlite3_bind_int(s, 2, i);
+        sqlite3_bind_text(s, 3, img->mime, -1, SQLITE_STATIC);
+        rc = bind_blob(s, 4, img->data, img->len);
+        if (rc == 0)
+            rc = step_done(s);
+        sqlite3_clear_bindings(s);
+    }
+    return rc;
+}
+
+/* Loads the stored images of avatar id into m, numbered 0, 1, ... */
+static int images_get(struct store *st, const char *id, struct mesh *m)
+{
+    sqlite3_stmt *s = stmt(st, Q_IMAGES_GET);
+    int rc;
+
+    if (!s)
+        return -EIO;
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+        struct mesh_image *grown, *img;
+        const char *mime = (const char *)sqlite3_column_text(s, 1);
+        size_t len = (size_t)sqlite3_column_bytes(s, 2);
+
+        if (sqlite3_column_int(s, 0) != m->nimages || !mime || strlen(mime) >= MESH_MIME_MAX ||
+            len == 0 || len > UINT32_MAX) {
+            rc = -EIO;
+            break;
+        }
+        grown = realloc(m->images, sizeof(*grown) * (size_t)(m->nimages + 1));
+        if (!grown) {
+            rc = -ENOMEM;
+            break;
+        }
+        m->images = grown;
+        img = &m->images[m->nimages];
+        memset(img, 0, sizeof(*img));
+        rc = column_copy(s, 2, len, (void **)&img->data);
+        if (rc < 0)
+            break;
+        snprintf(img->mime, sizeof(img->mime), "%s", mime);
+        img->len = (uint32_t)len;
+        m->nimages++;
+    }
+    sqlite3_reset(s);
+    if (rc == SQLITE_DONE)
+        rc = 0;
+    else if (rc > 0)
+        rc = -EIO;
+    return rc == 0 ? (mesh_check_parts(m) < 0 ? -EIO : 0) : rc;
+}
+
 int store_avatar_put(struct store *st, const struct avatar *a)
 {
     const struct mesh *m = &a->mesh;
     size_t nv = m->nverts, f = sizeof(float);
     sqlite3_stmt *s = stmt(st, Q_AVATAR_PUT);
-    char *skel = skeleton_json(&a->skel), *names = names_json(m->nmorphs, m->morph_names);
-    int rc = -ENOMEM;
+    char *skel = skeleton_json(&a->skel), *names = names_json(m->nmorphs, m->morph_names), *parts;
+    int rc;
 
-    if (!skel || !names)
+    parts = parts_json(m, &rc);
+    if (rc == 0 && mesh_check_parts(m) < 0)
+        rc = -EINVAL;
+    if (rc == 0 && (!skel || !names))
+        rc = -ENOMEM;
+    if (rc < 0)
         goto out;
     rc = -EIO;
     if (!s)
@@ -562,27 +703,18 @@ int store_avatar_put(struct store *st, const struct avatar *a)
         bind_blob(s, 15, a->capsule_radius, (size_t)a->skel.n * f) < 0)
         goto out;
     sqlite3_bind_text(s, 13, names, -1, SQLITE_STATIC);
+    if (parts)
+        sqlite3_bind_text(s, 16, parts, -1, SQLITE_STATIC);
     rc = step_done(s);
+    if (rc == 0)
+        rc = images_put(st, a);
 out:
     if (s)
         sqlite3_clear_bindings(s);
     free(skel);
     free(names);
+    free(parts);
     return rc;
-}
-
-/* Copies column col, which must hold exactly n bytes, into a new buffer. */
-static int column_copy(sqlite3_stmt *s, int col, size_t n, void **out)
-{
-    const void *p = sqlite3_column_blob(s, col);
-
-    if ((size_t)sqlite3_column_bytes(s, col) != n || (n > 0 && !p))
-        return -EIO;
-    *out = malloc(n ? n : 1);
-    if (!*out)
-        return -ENOMEM;
-    memcpy(*out, p, n);
-    return 0;
 }
 
 static int read_mesh(sqlite3_stmt *s, struct avatar *a)
@@ -611,6 +743,8 @@ static int read_mesh(sqlite3_stmt *s, struct avatar *a)
         rc = column_copy(s, 10, 4 * nv * f, (void **)&m->weights);
     if (rc == 0)
         rc = column_copy(s, 12, (size_t)m->nmorphs * 3 * nv * f, (void **)&m->morph_pos);
+    if (rc == 0)
+        rc = parts_parse((const char *)sqlite3_column_text(s, 15), m);
     return rc;
 }
 
@@ -640,6 +774,8 @@ int store_avatar_get(struct store *st, const char *id, struct avatar *a)
         rc = -EIO;
 out:
     sqlite3_reset(s);
+    if (rc == 0)
+        rc = images_get(st, id, &a->mesh);
     if (rc < 0)
         avatar_free(a);
     return rc;

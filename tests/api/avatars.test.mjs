@@ -12,8 +12,13 @@ import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
 
 import { rawRequest, request, startServer, zhestd, repoRoot } from './lib.mjs';
-import { makeVrm0, naturalBones, pack } from './vrm0.mjs';
+import { createRequire } from 'node:module';
+
+import { makeVrm0, naturalBones, pack, TEXTURED } from './vrm0.mjs';
 import { parseGlb } from '../meaning/glb.mjs';
+import { encodePng } from '../browser/png.mjs';
+
+const validator = createRequire(import.meta.url)('gltf-validator');
 
 const schema = process.env.ZHEST_SCHEMA || path.join(repoRoot, 'schema');
 let srv;
@@ -55,6 +60,15 @@ function editGlb(buf, edit) {
   const blen = buf.readUInt32LE(20 + jlen);
   edit(json);
   return pack(json, buf.subarray(28 + jlen, 28 + jlen + blen));
+}
+
+// A GLB's JSON and BIN chunk, and the bytes of bufferView v.
+function chunks(buf) {
+  const jlen = buf.readUInt32LE(12);
+  const json = JSON.parse(buf.subarray(20, 20 + jlen).toString('utf8'));
+  const bin = buf.subarray(28 + jlen, 28 + jlen + buf.readUInt32LE(20 + jlen));
+  const view = (v) => bin.subarray(json.bufferViews[v].byteOffset ?? 0, (json.bufferViews[v].byteOffset ?? 0) + json.bufferViews[v].byteLength);
+  return { json, bin, view };
 }
 
 const ids = async () => (await getJson('/api/v1/avatars')).avatars.map((a) => a.id);
@@ -142,6 +156,73 @@ test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back it
   assert.deepEqual(back.mesh, def.mesh);
 });
 
+test('base-colour textures are kept: the images\' bytes as sent, drawn on their triangles at TEXCOORD_0, in both forms of model.glb', async () => {
+  const r = await post(makeVrm0({ texture: true }), 'Shirt figure');
+  assert.equal(r.status, 201, r.body.toString());
+  const url = `${srv.url}/api/v1/avatars/${r.json().id}/model.glb`;
+  const plain = (await request(`${url}?compress=none`)).body;
+  const packed = (await request(url)).body;
+  for (const bytes of [plain, packed]) {
+    const { json, view } = chunks(bytes);
+    // The shirt's image was in the file's BIN chunk, the belt's a data URI:
+    // both are bufferViews now, the same PNG bytes.
+    assert.equal(json.images.length, 2);
+    json.images.forEach((img, k) => {
+      assert.equal(img.mimeType, 'image/png');
+      assert.ok(view(img.bufferView).equals(TEXTURED[k].png()), `image ${k} changed`);
+    });
+    // One primitive per run of triangles: the shirt's two boxes (24
+    // triangles), the belt's one (12), drawn with textures 0 and 1.
+    const prims = json.meshes[0].primitives;
+    const tex = (p) => json.materials[p.material].pbrMetallicRoughness.baseColorTexture?.index;
+    const drawn = prims.filter((p) => tex(p) !== undefined).map((p) => [json.textures[tex(p)].source, json.accessors[p.indices].count / 3]);
+    assert.deepEqual(drawn.sort(), [[0, 24], [1, 12]]);
+    assert.equal(prims.reduce((n, p) => n + json.accessors[p.indices].count / 3, 0), (await getJson(`/api/v1/avatars/${r.json().id}`)).mesh.triangles);
+    const report = await validator.validateBytes(new Uint8Array(bytes), { maxIssues: 50 });
+    assert.equal(report.issues.numErrors, 0, JSON.stringify(report.issues.messages.filter((m) => m.severity === 0)));
+  }
+  // The plain form's numbers: the belt's vertices carry its pink
+  // baseColorFactor, and every textured vertex the corner of the image the
+  // fixture gave it.
+  const { json, view } = chunks(plain);
+  const typed = (Type, a) => { const b = view(json.accessors[a].bufferView); return new Type(b.buffer.slice(b.byteOffset, b.byteOffset + b.length)); };
+  const floats = (a) => typed(Float32Array, a);
+  const ints = (a) => typed(Uint32Array, a);
+  const prims = json.meshes[0].primitives;
+  const colour = floats(prims[0].attributes.COLOR_0);
+  const uv = floats(prims[0].attributes.TEXCOORD_0);
+  for (const p of prims) {
+    const t = json.materials[p.material].pbrMetallicRoughness.baseColorTexture;
+    if (!t) continue;
+    for (const v of ints(p.indices)) {
+      assert.ok([0, 1].includes(uv[2 * v]) && [0, 1].includes(uv[2 * v + 1]), `uv ${uv[2 * v]}, ${uv[2 * v + 1]}`);
+      const want = TEXTURED[json.textures[t.index].source].factor;
+      for (let c = 0; c < 3; c++) assert.ok(Math.abs(colour[3 * v + c] - want[c]) < 1e-6, `colour ${colour.subarray(3 * v, 3 * v + 3)}`);
+    }
+  }
+});
+
+test('textures that cannot be kept are refused with the field named', async () => {
+  const before = await ids();
+  const good = makeVrm0({ texture: true });
+  const cases = [
+    [(j) => { j.images[0].mimeType = 'image/webp'; }, 400, 'images[0].mimeType'],
+    [(j) => { j.images[1].uri = 'belt.png'; }, 400, 'images[1].uri'],
+    [(j) => { j.images[1].uri = `data:image/png;base64,${Buffer.from('GIF89a, not a PNG').toString('base64')}`; }, 400, 'images[1].uri'],
+    [(j) => { j.images[1].uri = `data:image/png;base64,${encodePng(5000, 1, () => [0, 0, 0]).toString('base64')}`; }, 413, 'images[1].uri'],
+    [(j) => { delete j.textures[0].source; }, 400, 'textures[0].source'],
+    [(j) => { j.materials[1].pbrMetallicRoughness.baseColorTexture.texCoord = 1; }, 400, 'materials[1].pbrMetallicRoughness.baseColorTexture.texCoord'],
+    [(j) => { delete j.meshes[1].primitives[0].attributes.TEXCOORD_0; }, 400, 'meshes[1].primitives[0].attributes.TEXCOORD_0'],
+  ];
+  for (const [edit, status, field] of cases) {
+    const r = await post(editGlb(good, edit), 'Bad texture');
+    assert.equal(r.status, status, `${field}: ${r.body}`);
+    assert.equal(r.json().error.field, field, r.body.toString());
+    assert.ok(r.json().error.message.length > 10);
+  }
+  assert.deepEqual(await ids(), before);
+});
+
 test('bad files are refused with the field named, and nothing is written', async () => {
   const before = await ids();
   const good = makeVrm0();
@@ -175,7 +256,7 @@ test('zhestd avatar import FILE stores an avatar the daemon then serves; a bad f
   const db = path.join(dir, 'cli.db');
   const good = path.join(dir, 'box.vrm');
   const bad = path.join(dir, 'bad.vrm');
-  await writeFile(good, makeVrm0());
+  await writeFile(good, makeVrm0({ texture: true }));
   await writeFile(bad, makeVrm0({ drop: ['rightHand'] }));
   const no = spawnSync(zhestd, ['avatar', 'import', bad, '--db', db, '--schema', schema], { encoding: 'utf8' });
   assert.notEqual(no.status, 0);
@@ -188,6 +269,9 @@ test('zhestd avatar import FILE stores an avatar the daemon then serves; a bad f
     assert.deepEqual(list.sort(), ['box', 'compact', 'default']);
     const m = await fetch(`${other.url}/api/v1/signs/1/motion?avatar=box`);
     assert.equal(m.status, 200);
+    // Its textures were stored with it and are served from the database.
+    const { json, view } = chunks(Buffer.from(await (await fetch(`${other.url}/api/v1/avatars/box/model.glb`)).arrayBuffer()));
+    assert.deepEqual(json.images.map((img) => view(img.bufferView).equals(TEXTURED[json.images.indexOf(img)].png())), [true, true]);
   } finally {
     await other.stop();
   }

@@ -7,8 +7,11 @@
 // are VRM 0.x's thumbProximal, thumbIntermediate and thumbDistal, weights
 // are normalised bytes, joints 16-bit, and one morph target is a sparse
 // accessor. The body is boxes, one per bone, each skinned to its bone.
-// Its proportions are its own (a figure 1.60 m tall), written below in the
+// With opts.texture it has three meshes, two of them with base-colour
+// images (TEXTURED). Its proportions are its own (a figure 1.60 m tall), written below in the
 // frame a person measures in (facing +Z, left on +X, metres): `natural`.
+
+import { encodePng } from '../browser/png.mjs';
 
 // [VRM 0.x bone name, parent, start (x, y, z), box half-sizes (x, y, z) or
 // null, where the box ends (the child's start unless `to` is given)].
@@ -59,6 +62,19 @@ export function naturalBones() {
   }
   return out;
 }
+
+// The textured figure's (makeVrm0({texture: true})) two more meshes: the
+// chest and spine boxes in a shirt whose image is in the GLB (left half
+// blue, right half yellow), the hips' box in a belt whose image is a data
+// URI (grey), times a pink baseColorFactor.
+export const SHIRT_BLUE = [30, 90, 230];
+export const SHIRT_YELLOW = [240, 200, 30];
+export const TEXTURED = [
+  { name: 'Shirt', bones: ['chest', 'spine'], factor: [1, 1, 1, 1],
+    png: () => encodePng(8, 8, (x) => (x < 4 ? SHIRT_BLUE : SHIRT_YELLOW)) },
+  { name: 'Belt', bones: ['hips'], factor: [1, 0.5, 0.5, 1], uri: true,
+    png: () => encodePng(4, 4, () => [200, 200, 200]) },
+];
 
 // Every bone: { name (VRM 0.x), node name, parent bone name, natural start,
 // box, box end }.
@@ -176,12 +192,10 @@ export function makeVrm0(opts = {}) {
   }
   for (const n of nodes) if (!n.children.length) delete n.children;
 
-  // The mesh: a box per bone with a box, skinned to it with weight 1.
-  const pos = [];
-  const nrm = [];
-  const idx = [];
-  const joints = [];
-  const weights = [];
+  // The mesh: a box per bone with a box, skinned to it with weight 1. With
+  // opts.texture the torso's boxes are two meshes of their own (see
+  // TEXTURED), each face mapped onto the whole of its image.
+  const groups = [0, 1, 2].map(() => ({ pos: [], nrm: [], idx: [], uv: [], joints: [], weights: [] }));
   const jointNodes = list.map((b) => index.get(b.name));
   list.forEach((b, j) => {
     if (!b.box) return;
@@ -189,20 +203,33 @@ export function makeVrm0(opts = {}) {
     const child = list.find((x) => x.parent === b.name && !/UpperLeg|Shoulder|Eye/.test(x.name));
     const end = b.to ?? (child ? child.start : b.start);
     const bx = box(toFile(b.start), toFile(end), b.box);
-    const base = pos.length / 3;
-    pos.push(...bx.pos);
-    nrm.push(...bx.nrm);
-    idx.push(...bx.idx.map((i) => i + base));
-    for (let v = 0; v < bx.pos.length / 3; v++) { joints.push(j, 0, 0, 0); weights.push(255, 0, 0, 0); }
+    const g = groups[opts.texture ? TEXTURED.findIndex((t) => t.bones.includes(b.name)) + 1 : 0];
+    const base = g.pos.length / 3;
+    g.pos.push(...bx.pos);
+    g.nrm.push(...bx.nrm);
+    g.idx.push(...bx.idx.map((i) => i + base));
+    for (let v = 0; v < bx.pos.length / 3; v++) {
+      g.joints.push(j, 0, 0, 0);
+      g.weights.push(255, 0, 0, 0);
+      g.uv.push(...[[0, 1], [1, 1], [1, 0], [0, 0]][v % 4]);
+    }
   });
+  const attributes = (g) => {
+    const n = g.pos.length / 3;
+    const lo = [0, 1, 2].map((k) => Math.min(...g.pos.filter((_, i) => i % 3 === k)));
+    const hi = [0, 1, 2].map((k) => Math.max(...g.pos.filter((_, i) => i % 3 === k)));
+    return {
+      POSITION: accessor({ bufferView: add(new Float32Array(g.pos), 34962), componentType: 5126, count: n, type: 'VEC3', min: lo, max: hi }),
+      NORMAL: accessor({ bufferView: add(new Float32Array(g.nrm), 34962), componentType: 5126, count: n, type: 'VEC3' }),
+      JOINTS_0: accessor({ bufferView: add(new Uint16Array(g.joints), 34962), componentType: 5123, count: n, type: 'VEC4' }),
+      WEIGHTS_0: accessor({ bufferView: add(new Uint8Array(g.weights), 34962), componentType: 5121, normalized: true, count: n, type: 'VEC4' }),
+    };
+  };
+  const indices = (g) => accessor({ bufferView: add(new Uint16Array(g.idx), 34963), componentType: 5123, count: g.idx.length, type: 'SCALAR' });
+  const { pos, joints } = groups[0];
   const count = pos.length / 3;
-  const lo = [0, 1, 2].map((k) => Math.min(...pos.filter((_, i) => i % 3 === k)));
-  const hi = [0, 1, 2].map((k) => Math.max(...pos.filter((_, i) => i % 3 === k)));
-  const aPos = accessor({ bufferView: add(new Float32Array(pos), 34962), componentType: 5126, count, type: 'VEC3', min: lo, max: hi });
-  const aNrm = accessor({ bufferView: add(new Float32Array(nrm), 34962), componentType: 5126, count, type: 'VEC3' });
-  const aJnt = accessor({ bufferView: add(new Uint16Array(joints), 34962), componentType: 5123, count, type: 'VEC4' });
-  const aWgt = accessor({ bufferView: add(new Uint8Array(weights), 34962), componentType: 5121, normalized: true, count, type: 'VEC4' });
-  const aIdx = accessor({ bufferView: add(new Uint16Array(idx), 34963), componentType: 5123, count: idx.length, type: 'SCALAR' });
+  const body = attributes(groups[0]);
+  const aIdx = indices(groups[0]);
 
   // Morph targets on the head's box: 0 opens the mouth (the front face's
   // lower corners down), 1 closes the eyes (the front face's upper corners
@@ -251,7 +278,7 @@ export function makeVrm0(opts = {}) {
     nodes,
     meshes: [{
       name: 'Body',
-      primitives: [{ attributes: { POSITION: aPos, NORMAL: aNrm, JOINTS_0: aJnt, WEIGHTS_0: aWgt }, indices: aIdx, material: 0,
+      primitives: [{ attributes: body, indices: aIdx, material: 0,
         targets: [{ POSITION: aT0 }, { POSITION: aT1 }, { POSITION: aT2 }] }],
       extras: { targetNames: ['Fcl_MTH_A', 'Fcl_EYE_Close', 'Fcl_MTH_Joy'] },
     }],
@@ -278,6 +305,22 @@ export function makeVrm0(opts = {}) {
       },
     },
   };
+  if (opts.texture) {
+    TEXTURED.forEach((t, k) => {
+      const g = groups[k + 1];
+      const uv = accessor({ bufferView: add(new Float32Array(g.uv), 34962), componentType: 5126, count: g.uv.length / 2, type: 'VEC2' });
+      json.meshes.push({ name: t.name, primitives: [{ attributes: { ...attributes(g), TEXCOORD_0: uv }, indices: indices(g), material: k + 1 }] });
+      json.nodes.push({ name: t.name, mesh: k + 1, skin: 0 });
+      json.scenes[0].nodes.push(json.nodes.length - 1);
+      json.materials.push({ name: t.name, pbrMetallicRoughness: { baseColorFactor: t.factor, baseColorTexture: { index: k } } });
+      json.textures = [...(json.textures ?? []), { source: k }];
+      const png = t.png();
+      json.images = [...(json.images ?? []), t.uri
+        ? { uri: `data:image/png;base64,${png.toString('base64')}` }
+        : { bufferView: add(new Uint8Array(png)), mimeType: 'image/png' }];
+    });
+    json.buffers[0].byteLength = binLen;
+  }
   if (opts.mixamo) {
     delete json.extensions;
     delete json.extensionsUsed;

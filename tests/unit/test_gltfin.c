@@ -14,6 +14,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -379,6 +380,135 @@ static void test_mutations(void **state)
     json_decref(doc);
 }
 
+/* A JPEG as far as its frame header (64 x 32 pixels), which is all the
+ * reader looks at: start of image, a JFIF segment, SOF0, end of image. */
+static const uint8_t jpeg[] = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x10, 'J',  'F',  'I',  'F',  0x00, 0x01, 0x01,
+                               0x00, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00, 0xFF, 0xC0, 0x00, 0x11, 0x08, 0x00,
+                               0x20, 0x00, 0x40, 0x03, 0x01, 0x22, 0x00, 0x02, 0x11, 0x01, 0x03, 0x11, 0x01,
+                               0xFF, 0xD9};
+
+/* A data URI of n bytes, in base64 (RFC 4648). Owned by the caller. */
+static char *data_uri(const char *mime, const uint8_t *b, size_t n)
+{
+    static const char abc[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    char *out = malloc(strlen(mime) + 16 + 4 * (n / 3 + 1)), *p;
+
+    assert_non_null(out);
+    p = out + sprintf(out, "data:%s;base64,", mime);
+    for (size_t i = 0; i < n; i += 3) {
+        uint32_t v = (uint32_t)b[i] << 16 | (i + 1 < n ? (uint32_t)b[i + 1] << 8 : 0) | (i + 2 < n ? b[i + 2] : 0);
+
+        *p++ = abc[v >> 18 & 63];
+        *p++ = abc[v >> 12 & 63];
+        *p++ = i + 1 < n ? abc[v >> 6 & 63] : '=';
+        *p++ = i + 2 < n ? abc[v & 63] : '=';
+    }
+    *p = '\0';
+    return out;
+}
+
+/* The default avatar's file with its material drawing image 0, a data URI
+ * of bytes b (n) said to be `mime` (NULL: not said). */
+static json_t *textured_doc(const uint8_t *b, size_t n, const char *mime)
+{
+    json_t *doc = file_json(), *img;
+    char *uri = data_uri("image/jpeg", b, n);
+
+    json_object_set_new(json_object_get(json_array_get(json_object_get(doc, "materials"), 0), "pbrMetallicRoughness"),
+                        "baseColorTexture", json_pack("{s:i}", "index", 0));
+    json_object_set_new(doc, "textures", json_pack("[{s:i}]", "source", 0));
+    img = json_pack("{s:s}", "uri", uri);
+    if (mime)
+        json_object_set_new(img, "mimeType", json_string(mime));
+    json_object_set_new(doc, "images", json_pack("[o]", img));
+    free(uri);
+    return doc;
+}
+
+/* A base-colour image is kept as its bytes, the triangles drawn with it a
+ * part of the mesh; glb_write gives it back in the GLB (a bufferView),
+ * where the reader finds the same bytes again. */
+static void test_textures(void **state)
+{
+    json_t *doc = textured_doc(jpeg, sizeof(jpeg), "image/jpeg");
+    struct avatar a, b;
+    struct gltf_fault f;
+    uint8_t *glb;
+    size_t len;
+
+    (void)state;
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    json_decref(doc);
+    assert_int_equal(a.mesh.nimages, 1);
+    assert_string_equal(a.mesh.images[0].mime, "image/jpeg");
+    assert_int_equal(a.mesh.images[0].len, sizeof(jpeg));
+    assert_memory_equal(a.mesh.images[0].data, jpeg, sizeof(jpeg));
+    assert_int_equal(a.mesh.nparts, 1);
+    assert_int_equal(a.mesh.parts[0].first_tri, 0);
+    assert_int_equal(a.mesh.parts[0].ntris, def.mesh.ntris);
+    assert_int_equal(a.mesh.parts[0].image, 0);
+    assert_memory_equal(a.mesh.uv, def.mesh.uv, 2 * sizeof(float) * def.mesh.nverts);
+
+    /* Split into two parts, written and read again. */
+    a.mesh.parts = realloc(a.mesh.parts, 2 * sizeof(*a.mesh.parts));
+    a.mesh.parts[0] = (struct mesh_part){0, 100, -1};
+    a.mesh.parts[1] = (struct mesh_part){100, a.mesh.ntris - 100, 0};
+    a.mesh.nparts = 2;
+    assert_int_equal(glb_write(&a, &glb, &len), 0);
+    assert_int_equal(gltfin_read(glb, len, &b, &f), 0);
+    free(glb);
+    assert_int_equal(b.mesh.nimages, 1);
+    assert_memory_equal(b.mesh.images[0].data, jpeg, sizeof(jpeg));
+    assert_int_equal(b.mesh.nparts, 2);
+    assert_int_equal(b.mesh.parts[1].first_tri, 100);
+    assert_int_equal(b.mesh.parts[1].image, 0);
+    assert_int_equal(b.mesh.parts[0].image, -1);
+    avatar_free(&b);
+    /* So does the compressed writer; parts that do not cover the mesh are
+     * not written. */
+    assert_int_equal(glb_write_meshopt(&a, &glb, &len), 0);
+    free(glb);
+    a.mesh.parts[1].ntris--;
+    assert_int_equal(glb_write(&a, &glb, &len), -EINVAL);
+    avatar_free(&a);
+}
+
+static void test_texture_refusals(void **state)
+{
+    static const uint8_t gif[] = "GIF89a\x10\x00\x10\x00";
+    uint8_t big[sizeof(jpeg)];
+    json_t *doc;
+
+    (void)state;
+    doc = textured_doc(gif, sizeof(gif), NULL);
+    expect_fault(doc, -EINVAL, "images[0].uri");
+    doc = textured_doc(jpeg, sizeof(jpeg), "image/png");
+    expect_fault(doc, -EINVAL, "images[0].mimeType");
+    memcpy(big, jpeg, sizeof(jpeg));
+    big[25] = 0x20; /* 8224 pixels high */
+    doc = textured_doc(big, sizeof(big), NULL);
+    expect_fault(doc, -EFBIG, "images[0].uri");
+    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "uri", json_string("skin.png"));
+    expect_fault(doc, -EINVAL, "images[0].uri");
+    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "uri",
+                        json_string("data:image/png;base64,#not64#"));
+    expect_fault(doc, -EINVAL, "images[0].uri");
+    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    json_object_set_new(json_object_get(json_object_get(json_array_get(json_object_get(doc, "materials"), 0),
+                                                        "pbrMetallicRoughness"),
+                                        "baseColorTexture"),
+                        "texCoord", json_integer(1));
+    expect_fault(doc, -EINVAL, "materials[0].pbrMetallicRoughness.baseColorTexture.texCoord");
+    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    json_object_del(json_array_get(json_object_get(doc, "textures"), 0), "source");
+    expect_fault(doc, -EINVAL, "textures[0].source");
+    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "bufferView", json_integer(9999));
+    expect_fault(doc, -EINVAL, "images[0]");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -388,6 +518,8 @@ int main(void)
         cmocka_unit_test(test_optional_bones),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_mutations),
+        cmocka_unit_test(test_textures),
+        cmocka_unit_test(test_texture_refusals),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);

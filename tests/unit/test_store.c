@@ -108,6 +108,57 @@ static void test_avatar_round_trip(void **state)
     avatar_free(&a);
 }
 
+/* An avatar's textures (parts and PNG/JPEG bytes) come back as put;
+ * putting it again replaces them; parts that do not cover the triangles
+ * are refused, and nothing of them is written. */
+static void test_avatar_textures(void **state)
+{
+    static const uint8_t png[] = {0x89, 'P', 'N', 'G', 1, 2, 3}, jpg[] = {0xFF, 0xD8, 0xFF, 9};
+    struct fixture *f = *state;
+    struct avatar a, b;
+    struct mesh *m = &a.mesh;
+
+    assert_int_equal(avatar_generate(&a), 0);
+    m->nparts = 3;
+    m->parts = calloc(3, sizeof(*m->parts));
+    m->parts[0] = (struct mesh_part){0, 10, 1};
+    m->parts[1] = (struct mesh_part){10, 5, -1};
+    m->parts[2] = (struct mesh_part){15, m->ntris - 15, 0};
+    m->nimages = 2;
+    m->images = calloc(2, sizeof(*m->images));
+    m->images[0] = (struct mesh_image){"image/png", malloc(sizeof(png)), sizeof(png)};
+    m->images[1] = (struct mesh_image){"image/jpeg", malloc(sizeof(jpg)), sizeof(jpg)};
+    memcpy(m->images[0].data, png, sizeof(png));
+    memcpy(m->images[1].data, jpg, sizeof(jpg));
+    assert_int_equal(store_avatar_put(f->st, &a), 0);
+    assert_int_equal(store_avatar_get(f->st, a.id, &b), 0);
+    assert_int_equal(b.mesh.nparts, 3);
+    assert_memory_equal(b.mesh.parts, m->parts, 3 * sizeof(*m->parts));
+    assert_int_equal(b.mesh.nimages, 2);
+    for (int i = 0; i < 2; i++) {
+        assert_string_equal(b.mesh.images[i].mime, m->images[i].mime);
+        assert_int_equal(b.mesh.images[i].len, m->images[i].len);
+        assert_memory_equal(b.mesh.images[i].data, m->images[i].data, m->images[i].len);
+    }
+    avatar_free(&b);
+    /* One image fewer: the second is gone from the store too. */
+    m->parts[0].image = 0;
+    m->nimages = 1;
+    assert_int_equal(store_avatar_put(f->st, &a), 0);
+    assert_int_equal(store_avatar_get(f->st, a.id, &b), 0);
+    assert_int_equal(b.mesh.nimages, 1);
+    assert_int_equal(b.mesh.parts[0].image, 0);
+    avatar_free(&b);
+    m->parts[2].ntris--;
+    assert_int_equal(store_avatar_put(f->st, &a), -EINVAL);
+    assert_int_equal(store_avatar_get(f->st, a.id, &b), 0);
+    assert_int_equal(b.revision, 2);
+    assert_int_equal(b.mesh.parts[2].ntris, m->ntris - 15);
+    avatar_free(&b);
+    m->nimages = 2; /* so that avatar_free frees both */
+    avatar_free(&a);
+}
+
 static int collect(void *ctx, const struct store_sign *s)
 {
     char *out = ctx;
@@ -320,6 +371,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_migrated, setup, teardown),
         cmocka_unit_test_setup_teardown(test_avatar_round_trip, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_avatar_textures, setup, teardown),
         cmocka_unit_test_setup_teardown(test_signs_and_search, setup, teardown),
         cmocka_unit_test_setup_teardown(test_rollback_writes_nothing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_settings, setup, teardown),
