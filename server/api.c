@@ -1916,7 +1916,8 @@ static void post_sequence(struct route_args *r)
     const char *text = http_body(r->req, &len), *name;
     json_error_t jerr;
     json_t *body = json_loadb(text ? text : "", len, JSON_REJECT_DUPLICATES, &jerr), *signs, *sigml, *v;
-    char fps[16] = "", speed[32] = "", *array = NULL;
+    struct sigml_doc doc = {0};
+    char fps[16] = "", speed[32] = "", *array = NULL, err[256];
     int rc = 0, keyed;
 
     if (!json_is_object(body)) {
@@ -1962,14 +1963,22 @@ static void post_sequence(struct route_args *r)
         http_reply_error(r->rep, 413, "too_large", "the text is longer than 2000 bytes", "text");
         rc = -E2BIG;
     }
-    /* The array compact, so that spacing in the body does not matter. */
+    /* The array compact and the SiGML as read, so that spacing in the body
+     * (and in the XML: attribute order, comments) does not matter. */
     if (rc == 0 && signs && !(array = json_dumps(signs, JSON_COMPACT)))
         rc = -ENOMEM;
-    keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : sigml ? "sigml" : "text", signs ? array : text,
-                               &key) == 0;
+    if (rc == 0 && sigml && (rc = sigml_parse(text, json_string_length(sigml), &doc, err, sizeof(err))) == -EINVAL)
+        bad_input(r, "sigml", err);
+    else if (rc == 0 && sigml)
+        rc = sigml_canonical(&doc, &array);
+    if (rc == -ENOMEM)
+        http_reply_error(r->rep, 503, "unavailable", "out of memory", NULL);
+    keyed = rc == 0 && seq_key(r, &ask, signs ? "array" : sigml ? "sigml" : "text",
+                               signs || sigml ? array : text, &key) == 0;
     free(array);
     if (rc < 0 || (keyed && seq_cached(r, &key)) || http_defer(r->req, r->rep) ||
         !(q = seq_new(r, &ask))) {
+        sigml_free(&doc);
         json_decref(body);
         return;
     }
@@ -1979,13 +1988,14 @@ static void post_sequence(struct route_args *r)
         rc = seq_refused(r, q, sentence_sign(&q->sen, v, i));
     }
     if (rc == 0 && sigml)
-        rc = seq_refused(r, q, sentence_sigml(&q->sen, text, json_string_length(sigml), &r->api->inv));
+        rc = seq_refused(r, q, sentence_sigml(&q->sen, &doc, &r->api->inv));
     else if (rc == 0 && !signs)
         rc = seq_refused(r, q, sentence_text(&q->sen, text));
     if (rc == 0)
         seq_answer(r, q, keyed ? &key : NULL);
     seq_free(q);
     free(q);
+    sigml_free(&doc);
     json_decref(body);
 }
 

@@ -202,6 +202,30 @@ void sigml_free(struct sigml_doc *doc)
     memset(doc, 0, sizeof(*doc));
 }
 
+int sigml_canonical(const struct sigml_doc *doc, char **out)
+{
+    json_t *all = json_array();
+    int rc = all ? 0 : -ENOMEM;
+
+    *out = NULL;
+    for (int i = 0; rc == 0 && i < doc->nsigns; i++) {
+        const struct sigml_sign *s = &doc->signs[i];
+        json_t *syms = json_array();
+
+        for (int k = 0; syms && k < s->nsyms; k++)
+            if (json_array_append_new(syms, json_integer(s->syms[k])) < 0)
+                rc = -ENOMEM;
+        /* "o" takes syms (even on failure); "O" keeps notes the sign's */
+        if (json_array_append_new(all, json_pack("[s,o,s?,s?,s?,s?,O]", s->gloss, syms, s->face.brows,
+                                                 s->face.eyes, s->face.mouth, s->face.head, s->notes)) < 0)
+            rc = -ENOMEM;
+    }
+    if (rc == 0 && !(*out = json_dumps(all, JSON_COMPACT)))
+        rc = -ENOMEM;
+    json_decref(all);
+    return rc;
+}
+
 int sigml_sign_description(const struct sigml_sign *s, const struct inventory *inv, json_t **desc,
                            json_t *notes, struct hns_error *err)
 {

@@ -34,6 +34,14 @@ int sigml_parse(const char *xml, size_t len, struct sigml_doc *doc, char *err, s
 
 void sigml_free(struct sigml_doc *doc);
 
+/* What doc says, as one text (malloc'd into *out, the caller frees): each
+ * sign's gloss, symbols, face and left-out non-manual tags. Two documents
+ * that differ only in what a reader ignores (spacing, attribute order,
+ * comments, the XML declaration, character references, unknown
+ * attributes) give the same text, so that answers are keyed on it.
+ * Returns 0 or -ENOMEM. */
+int sigml_canonical(const struct sigml_doc *doc, char **out);
+
 /* Parses and maps sign s to a native description (*desc, the caller's),
  * appending its non-manual notes and the approximations to notes. Returns
  * 0, -EINVAL (err says where) or -ENOMEM. */

@@ -308,22 +308,15 @@ static int sigml_entry(struct sentence *s, const struct sigml_doc *doc, int i, c
     return 0;
 }
 
-int sentence_sigml(struct sentence *s, const char *xml, size_t len, const struct inventory *inv)
+int sentence_sigml(struct sentence *s, const struct sigml_doc *doc, const struct inventory *inv)
 {
-    struct sigml_doc doc;
-    char err[256];
-    int rc = sigml_parse(xml, len, &doc, err, sizeof(err));
+    int rc = 0;
 
-    if (rc == -EINVAL)
-        return fail(s, rc, 400, "invalid", "sigml", "%s", err);
-    if (rc < 0)
-        return fail(s, rc, 503, "unavailable", "sigml", "out of memory");
     /* SIGML_MAX_SIGNS (100) is below SENTENCE_MAX_SIGNS: the parser bounds it */
     s->words = json_array();
     if (!s->words)
         rc = fail(s, -ENOMEM, 503, "unavailable", "sigml", "out of memory");
-    for (int i = 0; rc == 0 && i < doc.nsigns; i++)
-        rc = sigml_entry(s, &doc, i, inv);
-    sigml_free(&doc);
+    for (int i = 0; rc == 0 && i < doc->nsigns; i++)
+        rc = sigml_entry(s, doc, i, inv);
     return rc;
 }

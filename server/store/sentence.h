@@ -15,6 +15,7 @@
 #include "engine/sequence.h"
 #include "notation/inv.h"
 #include "notation/morph.h"
+#include "notation/sigml.h"
 #include "store/lexicon.h"
 #include "store/store.h"
 
@@ -64,13 +65,13 @@ int sentence_sign(struct sentence *s, const json_t *item, size_t i);
  * too many signs, the store cannot be read). */
 int sentence_text(struct sentence *s, const char *text);
 
-/* Adds the signs of a SiGML document (len bytes of xml, notation/sigml.h):
+/* Adds the signs of a SiGML document (read by sigml_parse, notation/sigml.h):
  * each <hns_sign> becomes an entry made on the spot, not stored: id
  * -(1 + its index), kind "sign", its gloss and its description as JSON
  * text, read against inv. s->words gets one {"text": gloss, "how":
  * "sigml", "approximations": [...]} per sign, and each sign renders its
  * own. Returns 0, or < 0 with s->err set (field "sigml", the message
  * naming the sign by number and gloss and the symbol by position). */
-int sentence_sigml(struct sentence *s, const char *xml, size_t len, const struct inventory *inv);
+int sentence_sigml(struct sentence *s, const struct sigml_doc *doc, const struct inventory *inv);
 
 #endif

@@ -38,7 +38,9 @@ const call = async (method, p, { body, auth } = {}) => {
 };
 
 before(async () => {
-  srv = await startServer();
+  // one worker and one job a client: a request the cache cannot answer while another is being built
+  // is refused (503) at once, which shows whether a SiGML sentence was answered from the cache
+  srv = await startServer({ args: ['--workers', '1', '--max-jobs-per-ip', '1'] });
   token = execFileSync(zhestd, ['token', 'create', 'hamnosys-test', '--db', path.join(srv.tmp, 'zhest.db'),
     '--schema', path.join(repoRoot, 'schema')], { encoding: 'utf8' }).trim();
 });
@@ -178,6 +180,42 @@ test('a SiGML document of several signs is a sentence, each sign with what it be
   assert.equal(other.status, 200);
   assert.notEqual(other.headers.get('content-location'), r.headers.get('content-location'));
   assert.deepEqual(other.body.words[2].approximations, []);
+});
+
+test('a SiGML sentence differing only in spacing, attribute order and comments is answered from the cache', async () => {
+  const signs = [sign('ОДИН', ['hamfinger2', 'hamextfingeru', 'hampalml', 'hamchest']),
+    sign('КОЛО', ['hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcirclei'])];
+  const sigml = `<sigml>${signs.join('')}</sigml>`;
+  const first = await call('POST', '/api/v1/sequence', { body: { sigml } });
+  assert.equal(first.status, 200);
+  // the same signs as another editor writes them
+  const same = `<?xml version="1.0" encoding="UTF-8"?>\n<!-- two signs -->\n<sigml>\n` +
+    signs.map((s) => s.replace('<hns_sign gloss=', '<hns_sign\n    timing="1" gloss=').replace(/></g, '>\n  <')
+      .replace('<hamnosys_manual>', '<hamnosys_manual> <!-- manual -->')).join('\n') + '\n</sigml>\n';
+  const list = (await call('GET', '/api/v1/signs?limit=200')).body.signs.filter((s) => s.kind === 'sign');
+  const busy = (salt) => fetch(`${srv.url}/api/v1/sequence?signs=` +
+    `${Array.from({ length: 100 }, (_, i) => list[(i * 7 + salt) % list.length].id).join(',')}&transition=smooth`);
+  const unseen = (n) => call('POST', '/api/v1/sequence', {
+    body: { sigml: `<sigml>${sign(`НОВИЙ-${n}`, ['hamfist', 'hamextfingeru', 'hampalml', 'hamchest'])}</sigml>` },
+  });
+  // while a long sentence holds this client's one job: an unseen document is refused, the
+  // reformatted one is answered (from the cache), and an unseen one is refused again after it
+  // (so the long sentence was still being built); tried again if the window closed too soon
+  let seen = null;
+  for (let attempt = 0; attempt < 5 && !seen; attempt++) {
+    const long = busy(attempt);
+    let before;
+    for (let i = 0; i < 50 && (before = await unseen(`${attempt}-${i}`)).status !== 503; i++)
+      await new Promise((r) => setTimeout(r, 20));
+    const again = await call('POST', '/api/v1/sequence', { body: { sigml: same } });
+    const after = await unseen(`${attempt}-after`);
+    if (before.status === 503 && after.status === 503) seen = again;
+    await (await long).arrayBuffer();
+  }
+  assert.ok(seen, 'the long sentence never held the pool while the documents were sent');
+  assert.equal(seen.status, 200, JSON.stringify(seen.body));
+  assert.equal(seen.headers.get('content-location'), first.headers.get('content-location'));
+  assert.deepEqual(seen.body, first.body);
 });
 
 test('a SiGML sentence that cannot be read names the sign and the symbol', async () => {

@@ -628,6 +628,81 @@ static void test_sigml(void **state)
     json_decref(notes);
 }
 
+/* The canonical text of a document (its parse), or fails the test. */
+static char *canonical(const char *xml)
+{
+    struct sigml_doc sd;
+    char msg[256], *out = NULL;
+
+    assert_int_equal(sigml_parse(xml, strlen(xml), &sd, msg, sizeof(msg)), 0);
+    assert_int_equal(sigml_canonical(&sd, &out), 0);
+    sigml_free(&sd);
+    return out;
+}
+
+/* Documents that a SiGML reader cannot tell apart key one answer; any
+ * difference in what they say (gloss, a symbol, the order of symbols or
+ * signs, a non-manual tag) keys another. */
+static void test_sigml_canonical(void **state)
+{
+#define SIGN_ONE                                                                                   \
+    "<hns_sign gloss=\"ONE\" timing=\"t\"><hamnosys_nonmanual><hnm_eyebrows tag=\"RB\"/>"                \
+    "<hnm_mouthpicture picture=\"a\"/></hamnosys_nonmanual><hamnosys_manual><hamflathand/>"            \
+    "<hamextfingeru/><hampalml/><hamchest/></hamnosys_manual></hns_sign>"
+#define SIGN_TWO                                                                                   \
+    "<hns_sign gloss=\"TWO\"><hamnosys_manual><hamfist/><hamextfingero/><hampalmd/><hamcircleo/>"    \
+    "</hamnosys_manual></hns_sign>"
+    static const char base[] = "<sigml>" SIGN_ONE SIGN_TWO "</sigml>";
+    static const char *const same[] = {
+        /* the XML declaration, spacing and line breaks, comments, attribute order, a character
+         * reference in the gloss, an element written open and closed, a processing instruction */
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- a lexicon -->\n<sigml>\n  <hns_sign "
+        "timing=\"t\"   gloss=\"&#x4F;NE\">\n    <hamnosys_nonmanual>\n      <hnm_eyebrows tag='RB' />\n"
+        "      <hnm_mouthpicture picture=\"a\"/>\n    </hamnosys_nonmanual>\n    <hamnosys_manual>\n"
+        "      <hamflathand></hamflathand> <!-- flat -->\n      <hamextfingeru/>\n      <hampalml/>\n"
+        "      <hamchest/>\n    </hamnosys_manual>\n  </hns_sign>\n  <?editor keep?>\n  <hns_sign "
+        "gloss=\"TWO\">\n    <hamnosys_manual>\n      <hamfist/><hamextfingero/><hampalmd/><hamcircleo/>\n"
+        "    </hamnosys_manual>\n  </hns_sign>\n</sigml>\n",
+        /* the manual tier before the non-manual one: the same sign */
+        "<sigml><hns_sign gloss=\"ONE\"><hamnosys_manual><hamflathand/><hamextfingeru/><hampalml/>"
+        "<hamchest/></hamnosys_manual><hamnosys_nonmanual><hnm_eyebrows tag=\"RB\"/><hnm_mouthpicture/>"
+        "</hamnosys_nonmanual></hns_sign><hns_sign gloss=\"TWO\"><hamnosys_manual><hamfist/>"
+        "<hamextfingero/><hampalmd/><hamcircleo/></hamnosys_manual></hns_sign></sigml>",
+    };
+    static const char *const other[][2] = {
+        {"gloss=\"TWO\"", "gloss=\"TW0\""},          /* another gloss */
+        {"<hamcircleo/>", "<hamcirclei/>"},          /* another symbol */
+        {"<hampalml/><hamchest/>", "<hamchest/><hampalml/>"}, /* symbols in another order */
+        {"tag=\"RB\"", "tag=\"FU\""},                 /* another brow */
+        {"<hnm_mouthpicture picture=\"a\"/>", ""},   /* a left-out tag less */
+    };
+    char *want, *got, alt[1024];
+
+    (void)state;
+    want = canonical(base);
+    for (size_t i = 0; i < sizeof(same) / sizeof(same[0]); i++) {
+        got = canonical(same[i]);
+        assert_string_equal(got, want);
+        free(got);
+    }
+    for (size_t i = 0; i < sizeof(other) / sizeof(other[0]); i++) {
+        const char *at = strstr(base, other[i][0]);
+
+        assert_non_null(at);
+        snprintf(alt, sizeof(alt), "%.*s%s%s", (int)(at - base), base, other[i][1],
+                 at + strlen(other[i][0]));
+        got = canonical(alt);
+        assert_string_not_equal(got, want);
+        free(got);
+    }
+    got = canonical("<sigml>" SIGN_TWO SIGN_ONE "</sigml>"); /* the signs in another order */
+    assert_string_not_equal(got, want);
+    free(got);
+#undef SIGN_ONE
+#undef SIGN_TWO
+    free(want);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -637,6 +712,7 @@ int main(void)
         cmocka_unit_test(test_meaning_hand),
         cmocka_unit_test(test_meaning_movement),
         cmocka_unit_test(test_sigml),
+        cmocka_unit_test(test_sigml_canonical),
         cmocka_unit_test(test_seed_round_trip),
         cmocka_unit_test(test_corpus),
     };
