@@ -11,11 +11,13 @@ import { avatarContext, formatReport, readKnown, runMeaning, writeReport, REPORT
 
 let server;
 let base;
+let context;
 let ctx;
 before(async () => {
   server = await startServer();
   base = `${server.url}/api/v1`;
-  ({ ctx } = await avatarContext(base));
+  context = await avatarContext(base);
+  ({ ctx } = context);
 });
 after(async () => { await server.stop(); });
 
@@ -138,7 +140,7 @@ test('naturalness checks on hand-built motions of the real avatar', () => {
 });
 
 test('every synthesised sign shows what its description says (known failures aside)', { timeout: 600000 }, async () => {
-  const run = await runMeaning(base);
+  const run = await runMeaning(base, '', context);
   const known = await readKnown();
   const rep = formatReport(run, known);
   await writeReport(rep.text);

@@ -34,11 +34,31 @@ export async function avatarContext(base) {
   return { ctx: makeContext(avatar.skeleton.bones, parseGlb(glb), inventory), inventory };
 }
 
+// Yields what each of `loads` (functions returning promises) resolves to,
+// in order, the next one started before this one is handed over: the daemon
+// synthesises the next motion while this process measures the last. One
+// request at a time is in flight, within the daemon's per-address limit.
+async function* ahead(loads) {
+  const start = (i) => {
+    if (i >= loads.length) return null;
+    const p = loads[i]();
+    p.catch(() => {}); // awaited below; not an unhandled rejection meanwhile
+    return p;
+  };
+  let next = start(0);
+  for (let i = 0; i < loads.length; i++) {
+    const got = await next;
+    next = start(i + 1);
+    yield got;
+  }
+}
+
 // Runs everything against a zhestd at `base` (.../api/v1). Returns
 // { failures, errors, skipped, entries, sites }. `only` keeps the
-// entries whose name contains it.
-export async function runMeaning(base, only = '') {
-  const { ctx, inventory } = await avatarContext(base);
+// entries whose name contains it; `context` is avatarContext(base)'s
+// answer where the caller has it already.
+export async function runMeaning(base, only = '', context = null) {
+  const { ctx, inventory } = context ?? await avatarContext(base);
   const failures = [];
   const errors = [];
   const skipped = [];
@@ -50,11 +70,12 @@ export async function runMeaning(base, only = '') {
     offset += page.signs.length;
     if (!page.signs.length || offset >= page.total) break;
   }
-  for (const s of list) {
-    if (!s.gloss.includes(only)) continue;
+  const signs = list.filter((s) => s.gloss.includes(only)).map((s) => async () => {
     const sign = (await getJson(`${base}/signs/${s.id}`)).body;
+    return { s, sign, motion: sign.description ? (await getJson(`${base}/signs/${s.id}/motion`)).body : null };
+  });
+  for await (const { s, sign, motion } of ahead(signs)) {
     if (!sign.description) { skipped.push(`${s.gloss}: no description (hand-keyed)`); continue; }
-    const motion = (await getJson(`${base}/signs/${s.id}/motion`)).body;
     entries++;
     try {
       failures.push(...evaluate(ctx, s.gloss, sign.description, motion));
@@ -62,9 +83,9 @@ export async function runMeaning(base, only = '') {
       errors.push(`${s.gloss}: ${err.stack}`);
     }
   }
-  for (const c of sweepCases(inventory)) {
-    if (!c.name.includes(only)) continue;
-    const r = await getJson(`${base}/synthesize`, { method: 'POST', body: JSON.stringify({ description: c.description }) });
+  const cases = sweepCases(inventory).filter((c) => c.name.includes(only)).map((c) => async () =>
+    ({ c, r: await getJson(`${base}/synthesize`, { method: 'POST', body: JSON.stringify({ description: c.description }) }) }));
+  for await (const { c, r } of ahead(cases)) {
     if (r.status !== 200) {
       if (c.mayRefuse) skipped.push(`${c.name}: refused (${r.body.error?.message})`);
       else failures.push({ entry: c.name, phase: '-', hand: '-', check: 'synthesize', measured: `${r.status} ${JSON.stringify(r.body.error)}`, wanted: '200 and a motion' });
