@@ -81,3 +81,24 @@ test('the words a person reads: ranges with the decimal comma, the field named a
   assert.equal(errorText({ code: 'invalid', message: 'something new' }), 'Error: something new');
   setLang('uk');
 });
+
+test('what the model reader cannot show is worded in both languages, naming what it is', async () => {
+  const { ModelError } = await import('../../web/js/model-error.js');
+  const WEB = new URL('../../web/js/', import.meta.url);
+  const codes = new Set();
+  for (const f of readdirSync(WEB)) {
+    for (const m of readFileSync(new URL(f, WEB), 'utf8').matchAll(/new ModelError\('([a-z_]+)'/g)) codes.add(m[1]);
+  }
+  assert.ok(codes.size >= 5, `only ${[...codes]}`);
+  for (const lang of ['uk', 'en']) {
+    setLang(lang);
+    for (const code of codes) {
+      const text = errorText(new ModelError(code, { name: 'KHR_x', where: 'meshes[1].primitives[0]', message: 'why' }, 'English'));
+      assert.doesNotMatch(text, /English|err\.|\{/, `${lang} ${code}: ${text}`);
+    }
+  }
+  setLang('en');
+  assert.match(errorText(new ModelError('model_extension', { name: 'KHR_draco_mesh_compression' }, 'x')), /KHR_draco_mesh_compression/);
+  setLang('uk');
+  assert.match(errorText(new ModelError('model_mode', { where: 'meshes[1].primitives[1]' }, 'x')), /meshes\[1\]\.primitives\[1\].*лінії/);
+});

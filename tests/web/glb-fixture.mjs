@@ -70,6 +70,11 @@ export function makeGlb() {
       extras: { targetNames: ['jawOpen'] },
     }],
   };
+  return pack(json, bin);
+}
+
+/** The GLB container of glTF `json` and its binary chunk `bin` (an ArrayBuffer). */
+function pack(json, bin) {
   const text = new TextEncoder().encode(JSON.stringify(json));
   const jsonLength = (text.length + 3) & ~3;
   const out = new Uint8Array(12 + 8 + jsonLength + 8 + bin.byteLength);
@@ -85,4 +90,83 @@ export function makeGlb() {
   dv.setUint32(24 + jsonLength, 0x004e4942, true);
   out.set(new Uint8Array(bin), 28 + jsonLength);
   return out.buffer;
+}
+
+/**
+ * The arm of makeGlb as a file from another tool would carry it: its
+ * skinned mesh, a vertex bound to a twist joint the skeleton does not
+ * have (node "armTwist" under "arm"), the morph a sparse accessor, a
+ * camera rig of nodes that are no bones; and a second mesh, not skinned,
+ * on node "hat" under "arm" (translation (0, 1, 0), turned 90° about Z,
+ * scaled by 0.5), whose triangle is quantised (KHR_mesh_quantization:
+ * SHORT positions, normalised BYTE normals, normalised UNSIGNED_BYTE
+ * texture coordinates) and drawn with a PNG image (`png`), plus a line
+ * primitive, which the page cannot draw. `edit(json)` may change the
+ * document before it is packed.
+ */
+export function makeSceneGlb(png, edit = () => {}) {
+  const chunks = [];
+  let length = 0;
+  const views = [];
+  const view = (typed, byteStride) => {
+    const bytes = new Uint8Array(typed.buffer, typed.byteOffset, typed.byteLength);
+    length = (length + 3) & ~3;
+    views.push({ buffer: 0, byteOffset: length, byteLength: bytes.length, ...(byteStride ? { byteStride } : {}) });
+    chunks.push([length, bytes]);
+    length += bytes.length;
+    return views.length - 1;
+  };
+  const accessors = [];
+  const accessor = (a) => accessors.push(a) - 1;
+  const pos = accessor({ bufferView: view(new Float32Array(POSITIONS)), componentType: 5126, count: 3, type: 'VEC3', min: [0.5, 0, 0], max: [2, 0.1, 0] });
+  const nrm = accessor({ bufferView: view(new Float32Array(NORMALS)), componentType: 5126, count: 3, type: 'VEC3' });
+  // Joint 2 is the twist joint; vertex 1 is bound to it.
+  const jnt = accessor({ bufferView: view(new Uint8Array([1, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 0])), componentType: 5121, count: 3, type: 'VEC4' });
+  const wgt = accessor({ bufferView: view(new Uint8Array(WEIGHTS)), componentType: 5121, normalized: true, count: 3, type: 'VEC4' });
+  const idx = accessor({ bufferView: view(new Uint16Array([0, 1, 2])), componentType: 5123, count: 3, type: 'SCALAR' });
+  const ibm = accessor({ bufferView: view(new Float32Array([...IBM.flat(), ...IBM[0]])), componentType: 5126, count: 3, type: 'MAT4' });
+  const morph = accessor({
+    componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [0, 0.5, 0],
+    sparse: { count: 1, indices: { bufferView: view(new Uint8Array([1, 0, 0, 0])), componentType: 5121 }, values: { bufferView: view(new Float32Array([0, 0.5, 0])) } },
+  });
+  // Each quantised element padded to 4 bytes, as the extension asks.
+  const hatPos = accessor({ bufferView: view(new Int16Array([0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0]), 8), componentType: 5122, count: 3, type: 'VEC3', min: [0, 0, 0], max: [2, 2, 0] });
+  const hatNrm = accessor({ bufferView: view(new Int8Array([0, 0, 127, 0, 0, 0, 127, 0, 0, 0, 127, 0]), 4), componentType: 5120, normalized: true, count: 3, type: 'VEC3' });
+  const hatUv = accessor({ bufferView: view(new Uint8Array([0, 0, 255, 0, 0, 255, 0, 0])), componentType: 5121, normalized: true, count: 3, type: 'VEC2' });
+  const image = view(png);
+  const s = Math.SQRT1_2;
+  const json = {
+    asset: { version: '2.0' },
+    extensionsUsed: ['KHR_mesh_quantization'],
+    extensionsRequired: ['KHR_mesh_quantization'],
+    buffers: [{ byteLength: length }],
+    bufferViews: views,
+    accessors,
+    nodes: [
+      { name: 'root', children: [1] },
+      { name: 'arm', translation: [1, 0, 0], children: [3, 4] },
+      { name: 'avatar', mesh: 0, skin: 0 },
+      { name: 'armTwist', translation: [0.5, 0, 0] },
+      { name: 'hat', translation: [0, 1, 0], rotation: [0, 0, s, s], scale: [0.5, 0.5, 0.5], mesh: 1 },
+      { name: 'cameraRig', children: [6], translation: [0, 5, 5] },
+      { name: 'camera' },
+    ],
+    scenes: [{ nodes: [0, 2, 5] }],
+    skins: [{ joints: [1, 0, 3], inverseBindMatrices: ibm }],
+    materials: [{ pbrMetallicRoughness: { baseColorFactor: [1, 0.5, 0.25, 1], baseColorTexture: { index: 0 } } }],
+    textures: [{ source: 0 }],
+    images: [{ bufferView: image, mimeType: 'image/png' }],
+    meshes: [
+      { primitives: [{ attributes: { POSITION: pos, NORMAL: nrm, JOINTS_0: jnt, WEIGHTS_0: wgt }, indices: idx, targets: [{ POSITION: morph }] }],
+        extras: { targetNames: ['jawOpen'] } },
+      { primitives: [
+        { attributes: { POSITION: hatPos, NORMAL: hatNrm, TEXCOORD_0: hatUv }, material: 0 },
+        { attributes: { POSITION: hatPos }, mode: 1 },
+      ] },
+    ],
+  };
+  const bin = new Uint8Array((length + 3) & ~3);
+  for (const [at, bytes] of chunks) bin.set(bytes, at);
+  edit(json);
+  return pack(json, bin.buffer);
 }

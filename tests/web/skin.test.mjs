@@ -41,9 +41,12 @@ test('skin joints are mapped to skeleton bones by name', () => {
   assert.deepEqual(mesh.morphs.map((m) => m.name), ['jawOpen']);
 });
 
-test('a joint the skeleton lacks is an error, not a silent mis-skin', () => {
+test('a joint the skeleton lacks hands its vertices to the bone above it; one with no bone above is named', () => {
   const skeleton = createSkeleton({ bones: [SKELETON.bones[0]] });
-  assert.throws(() => readSkinnedMesh(parseGlb(makeGlb()), skeleton), /arm/);
+  const mesh = readSkinnedMesh(parseGlb(makeGlb()), skeleton);
+  assert.deepEqual([...mesh.joints], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
+  const other = createSkeleton({ bones: [{ ...SKELETON.bones[0], name: 'pelvis' }] });
+  assert.throws(() => readSkinnedMesh(parseGlb(makeGlb()), other), (e) => e.code === 'model_joint' && e.params.name === 'arm');
 });
 
 test('the rest pose gives back the bind-pose mesh', () => {

@@ -57,6 +57,9 @@ const CODES = new Set([
   'idempotency_conflict', 'busy', 'token_expired', 'body_too_large',
 ]);
 
+/** The model reader's codes (model.js, glb.js). */
+const MODEL_CODES = new Set(['model_extension', 'model_no_mesh', 'model_joint', 'model_broken', 'model_mode', 'model_image']);
+
 const number = (s) => Number(s).toLocaleString(t('err.locale'));
 
 /** The editor's label of each field an API path ends in. */
@@ -93,6 +96,8 @@ function sentence(e) {
     }
   }
   if (CODES.has(code)) return t(`err.${code}`);
+  // What the page's model reader cannot show (model-error.js), with what it names.
+  if (MODEL_CODES.has(code)) return t(`err.${code}`, e.params);
   return t('err.other', { message: e?.message || String(e) });
 }
 

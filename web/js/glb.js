@@ -9,6 +9,7 @@
  * copies into web/vendor/.
  */
 import { MeshoptDecoder } from '../vendor/meshopt_decoder.mjs';
+import { ModelError } from './model-error.js';
 
 const MESHOPT = 'EXT_meshopt_compression';
 /** The extensions this reader understands when a file requires them. */
@@ -61,7 +62,7 @@ export function parseGlb(buffer) {
 export async function loadGlb(buffer) {
   const gltf = parseGlb(buffer);
   const unknown = (gltf.json.extensionsRequired || []).filter((e) => !UNDERSTOOD.has(e));
-  if (unknown.length) throw new Error(`GLB requires ${unknown.join(', ')}`);
+  if (unknown.length) throw new ModelError('model_extension', { name: unknown.join(', ') }, `GLB requires ${unknown.join(', ')}`);
   const views = [];
   const packed = (gltf.json.bufferViews || []).map((bv) => bv.extensions?.[MESHOPT]);
   if (packed.some(Boolean)) await MeshoptDecoder.ready;
@@ -77,11 +78,12 @@ export async function loadGlb(buffer) {
 }
 
 /** The bytes of bufferView `i`: decoded, or a window on the binary chunk. */
-function viewData(gltf, i, accessor) {
-  const bv = gltf.json.bufferViews[i];
+function viewData(gltf, i, what) {
+  const bv = gltf.json.bufferViews?.[i];
   if (gltf.views?.[i]) return gltf.views[i];
-  if (bv.buffer !== 0 || !gltf.bin) throw new Error(`accessor ${accessor}: data outside the GLB binary chunk`);
-  if ((bv.byteOffset || 0) + bv.byteLength > gltf.bin.byteLength) throw new Error(`accessor ${accessor}: runs past its buffer view`);
+  if (!bv) throw new Error(`${what}: bufferView ${i} is not in the file`);
+  if (bv.buffer !== 0 || !gltf.bin) throw new Error(`${what}: data outside the GLB binary chunk`);
+  if ((bv.byteOffset || 0) + bv.byteLength > gltf.bin.byteLength) throw new Error(`${what}: runs past its buffer view`);
   return new DataView(gltf.bin.buffer, gltf.bin.byteOffset + (bv.byteOffset || 0), bv.byteLength);
 }
 
@@ -90,18 +92,35 @@ const LITTLE_ENDIAN = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
 
 /**
  * Accessor `index` as a packed typed array of count × width elements: its
- * own component type, or Float32Array when it is normalized.
+ * own component type, or Float32Array when it is normalized. A sparse
+ * accessor's substitutions are applied over its base (zeros without one).
  */
 export function readAccessor(gltf, index) {
-  const acc = gltf.json.accessors[index];
-  if (acc.sparse) throw new Error(`accessor ${index}: sparse accessors are not supported`);
+  const acc = gltf.json.accessors?.[index];
+  if (!acc) throw new Error(`accessor ${index} is not in the file`);
+  const out = readElements(gltf, acc, index);
+  if (!acc.sparse) return out;
+  const { count, indices, values } = acc.sparse;
+  const width = WIDTHS[acc.type];
+  const at = readElements(gltf, { ...indices, count, type: 'SCALAR' }, index);
+  const subst = readElements(gltf, { ...values, count, type: acc.type, componentType: acc.componentType, normalized: acc.normalized }, index);
+  for (let e = 0; e < count; e++) {
+    if (at[e] >= acc.count) throw new Error(`accessor ${index}: a sparse index ${at[e]} is past its ${acc.count} elements`);
+    out.set(subst.subarray(e * width, e * width + width), at[e] * width);
+  }
+  return out;
+}
+
+/** The elements accessor-like `acc` (of accessor `index`, for errors) describes. */
+function readElements(gltf, acc, index) {
   const comp = COMPONENTS[acc.componentType];
   const width = WIDTHS[acc.type];
   if (!comp || !width) throw new Error(`accessor ${index}: unknown type ${acc.componentType} ${acc.type}`);
   const out = new (acc.normalized ? Float32Array : comp.Array)(acc.count * width);
   if (acc.bufferView === undefined) return out; // all zeros, as glTF specifies
-  const bv = gltf.json.bufferViews[acc.bufferView];
-  const data = viewData(gltf, acc.bufferView, index);
+  const bv = gltf.json.bufferViews?.[acc.bufferView];
+  if (!bv) throw new Error(`accessor ${index}: bufferView ${acc.bufferView} is not in the file`);
+  const data = viewData(gltf, acc.bufferView, `accessor ${index}`);
   const stride = bv.byteStride || comp.size * width;
   const start = acc.byteOffset || 0;
   const end = start + stride * (acc.count - 1) + comp.size * width;
@@ -130,4 +149,21 @@ export function readAccessor(gltf, index) {
     }
   }
   return out;
+}
+
+/**
+ * The bytes and MIME type of image `index`: a bufferView of the GLB, or a
+ * base64 data URI; null for an image in an outside file, which the page
+ * does not fetch.
+ */
+export function readImage(gltf, index) {
+  const image = gltf.json.images?.[index];
+  if (!image) return null;
+  if (image.bufferView !== undefined) {
+    const data = viewData(gltf, image.bufferView, `image ${index}`);
+    return { bytes: new Uint8Array(data.buffer, data.byteOffset, data.byteLength), mimeType: image.mimeType };
+  }
+  const m = /^data:([^;,]*)(;base64)?,(.*)$/s.exec(image.uri || '');
+  if (!m || !m[2]) return null;
+  return { bytes: Uint8Array.from(atob(m[3]), (c) => c.charCodeAt(0)), mimeType: image.mimeType || m[1] };
 }

@@ -307,7 +307,9 @@ say(() => t('status.loadingAvatar'));
 async function boot() {
   await Promise.all([stage.avatar || stage.loadAvatar(api, state.avatar), loadSigns(), loadAlphabet()]);
   ui.canvas.dataset.ready = '1';
-  say('');
+  // What of the avatar's model could not be shown (points, lines, images of other kinds).
+  const [skipped] = stage.avatar.mesh.skipped || [];
+  say(skipped ? () => errorLine(skipped) : '');
   syncControls();
   if (state.text) await playText(state.text);
   else if (state.sign) await playSign({ id: state.sign });

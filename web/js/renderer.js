@@ -152,19 +152,25 @@ export class Renderer {
   }
 
   /**
-   * Uploads what never changes, once. `image` is an ImageBitmap for the
-   * base-colour texture, or null for plain vertex colours.
+   * Uploads what never changes, once. `images` are ImageBitmaps of the
+   * base-colour textures mesh.groups name (each group of indices is drawn
+   * with its own, or with plain vertex colours for image -1).
    */
-  setMesh(mesh, image) {
+  setMesh(mesh, images = []) {
     const { gl } = this;
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
+    const plain = this.texture(null);
+    const textures = images.map((image) => this.texture(image));
     this.mesh = {
       vao,
-      count: mesh.indices.length,
+      groups: (mesh.groups || [{ start: 0, count: mesh.indices.length, image: -1 }]).map((g) => ({
+        offset: 4 * g.start,
+        count: g.count,
+        texture: g.image >= 0 ? textures[g.image] : plain,
+      })),
       positions: attributeBuffer(gl, LOC.position, 3, mesh.positions, gl.DYNAMIC_DRAW),
       normals: attributeBuffer(gl, LOC.normal, 3, mesh.normals, this.gpu ? gl.STATIC_DRAW : gl.DYNAMIC_DRAW),
-      texture: this.texture(image),
     };
     attributeBuffer(gl, LOC.color, 3, mesh.colors, gl.STATIC_DRAW);
     attributeBuffer(gl, LOC.uv, 2, mesh.uvs, gl.STATIC_DRAW);
@@ -264,8 +270,6 @@ export class Renderer {
       gl.useProgram(mesh.program);
       gl.uniformMatrix4fv(mesh.uniforms.uViewProj, false, viewProj);
       gl.uniform3fv(mesh.uniforms.uEye, camera.eye());
-      gl.activeTexture(gl.TEXTURE0);
-      gl.bindTexture(gl.TEXTURE_2D, this.mesh.texture);
       gl.uniform1i(mesh.uniforms.uBaseColor, 0);
       if (this.gpu) {
         gl.activeTexture(gl.TEXTURE1);
@@ -273,7 +277,11 @@ export class Renderer {
         gl.uniform1i(mesh.uniforms.uJoints, 1);
       }
       gl.bindVertexArray(this.mesh.vao);
-      gl.drawElements(gl.TRIANGLES, this.mesh.count, gl.UNSIGNED_INT, 0);
+      gl.activeTexture(gl.TEXTURE0);
+      for (const g of this.mesh.groups) {
+        gl.bindTexture(gl.TEXTURE_2D, g.texture);
+        gl.drawElements(gl.TRIANGLES, g.count, gl.UNSIGNED_INT, g.offset);
+      }
     }
     gl.bindVertexArray(null);
   }

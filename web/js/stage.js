@@ -44,8 +44,8 @@ export async function fetchAvatar(api, listed) {
   const info = await described;
   const skeleton = createSkeleton(info.skeleton);
   const mesh = readSkinnedMesh(await loadGlb(await glb), skeleton);
-  const image = mesh.image && (await createImageBitmap(new Blob([mesh.image.bytes], { type: mesh.image.mimeType })));
-  return { info, skeleton, mesh, image, rest: await posture };
+  const images = await Promise.all(mesh.images.map((im) => createImageBitmap(new Blob([im.bytes], { type: im.mimeType }))));
+  return { info, skeleton, mesh, images, rest: await posture };
 }
 
 export class Stage {
@@ -118,9 +118,9 @@ export class Stage {
    * Shows an avatar from fetchAvatar, in its neutral posture, on the next
    * animation frame: a clip loaded before then is drawn instead, once.
    */
-  setAvatar({ info, skeleton, mesh, image, rest }) {
+  setAvatar({ info, skeleton, mesh, images, rest }) {
     this.rest = rest && bindMotion(rest, skeleton, mesh.morphs.map((m) => m.name));
-    this.renderer.setMesh(mesh, image);
+    this.renderer.setMesh(mesh, images);
     this.avatar = {
       id: info.id,
       skeleton,
