@@ -49,6 +49,10 @@ struct kind {
     profile_fn profile; /* progress over the time of one traversal */
     int closed;         /* ends where it started: repeats are laps, not returns */
     int y_hand;         /* Y follows the hand too (vertical two-handed directions) */
+    /* Arcs and waves are drawn travelling +X and bending +Y, then set on
+     * `travel` (their own way, or the movement's) and `bend` (the bulge or
+     * the waves' swing, at right angles to the travel); zero for the rest. */
+    vec3 travel, bend;
 };
 
 /* Minimum jerk: the speed profile of a natural point-to-point reach, at
@@ -94,14 +98,14 @@ static void straight(float s, vec3 arg, vec3 out)
     glm_vec3_scale(arg, s, out);
 }
 
-/* Half a circle whose diameter is the chord to (1, 0, 0); arg: the unit
- * direction it bulges in (down, up, away, towards the body). */
+/* Half a circle whose diameter is the chord to (1, 0, 0), bulging +Y
+ * (the kind's bend sets it on its way). */
 static void semicircle(float s, vec3 arg, vec3 out)
 {
-    vec3 chord = {0.5f * (1.0f - cosf(GLM_PIf * s)), 0.0f, 0.0f};
-
-    glm_vec3_copy(chord, out);
-    glm_vec3_muladds(arg, 0.5f * sinf(GLM_PIf * s), out);
+    (void)arg;
+    out[0] = 0.5f * (1.0f - cosf(GLM_PIf * s));
+    out[1] = 0.5f * sinf(GLM_PIf * s);
+    out[2] = 0.0f;
 }
 
 /* A circle of diameter 1 in the frontal plane hanging from the start (its
@@ -156,8 +160,8 @@ static void rhombus(float s, vec3 arg, vec3 out)
     glm_vec3_lerp(corner[e], corner[e + 1], minjerk(4.0f * s - (float)e), out);
 }
 
-/* Sideways travel of 1 with WAVE_CYCLES vertical sine oscillations, rising
- * first; arg[0]: their amplitude. */
+/* Travel of 1 along +X with WAVE_CYCLES sine oscillations along +Y (the
+ * kind's bend), that way first; arg[0]: their amplitude. */
 static void wave(float s, vec3 arg, vec3 out)
 {
     out[0] = s;
@@ -222,16 +226,22 @@ static const struct kind directions[MOVE_N] = {
     [MOVE_DOWN_SELF] = DIRECTION(0, -DIAG, -DIAG, minjerk, 0),
 };
 
+/* An arc or a wave of the path's shape, travelling (x, y, z) and bending
+ * (bx, by, bz). */
+#define TRAVELLED(shape, amp, x, y, z, bx, by, bz) {shape, {amp, 0, 0}, minjerk, 0, 0, {x, y, z}, {bx, by, bz}}
+
 static const struct kind paths[PATH_N] = {
-    [PATH_SEMICIRCLE_DOWN] = {semicircle, {0, -1, 0}, minjerk, 0, 0},
-    [PATH_SEMICIRCLE_UP] = {semicircle, {0, 1, 0}, minjerk, 0, 0},
-    [PATH_SEMICIRCLE_AWAY] = {semicircle, {0, 0, 1}, minjerk, 0, 0},
-    [PATH_SEMICIRCLE_SELF] = {semicircle, {0, 0, -1}, minjerk, 0, 0},
+    [PATH_SEMICIRCLE_DOWN] = TRAVELLED(semicircle, 0, 1, 0, 0, 0, -1, 0),
+    [PATH_SEMICIRCLE_UP] = TRAVELLED(semicircle, 0, 1, 0, 0, 0, 1, 0),
+    [PATH_SEMICIRCLE_AWAY] = TRAVELLED(semicircle, 0, 1, 0, 0, 0, 0, 1),
+    [PATH_SEMICIRCLE_SELF] = TRAVELLED(semicircle, 0, 1, 0, 0, 0, 0, -1),
+    [PATH_SEMICIRCLE_LEFT] = TRAVELLED(semicircle, 0, 0, 1, 0, 1, 0, 0),
+    [PATH_SEMICIRCLE_RIGHT] = TRAVELLED(semicircle, 0, 0, 1, 0, -1, 0, 0),
     [PATH_CIRCLE_CW] = {circle, {1, 0, 0}, minjerk, 1, 0},
     [PATH_CIRCLE_CCW] = {circle, {-1, 0, 0}, minjerk, 1, 0},
     [PATH_RHOMBUS] = {rhombus, {0.5f, 0, 0}, linear, 1, 0},
-    [PATH_WAVE_SHALLOW] = {wave, {0.15f, 0, 0}, minjerk, 0, 0},
-    [PATH_WAVE_DEEP] = {wave, {0.35f, 0, 0}, minjerk, 0, 0},
+    [PATH_WAVE_SHALLOW] = TRAVELLED(wave, 0.15f, 1, 0, 0, 0, 1, 0),
+    [PATH_WAVE_DEEP] = TRAVELLED(wave, 0.35f, 1, 0, 0, 0, 1, 0),
     [PATH_CURVE] = {curve, {DIAG, DIAG, 0}, minjerk, 0, 0},
     [PATH_STEPPED] = {stepped, {DIAG, -DIAG, 0}, linear, 0, 0},
     [PATH_CIRCLE_H_CW] = {circle_horizontal, {1, 0, 0}, minjerk, 1, 0},
@@ -252,8 +262,34 @@ static const struct {
     [SPEED_INTERMITTENT] = {1.0f, 3},
 };
 
-/* The kind of a valid movement, copied out; -EINVAL names no field, the
- * notation's validator does that. */
+/* Sets an arc's or a wave's travel to the movement's own (m->travel) and
+ * its bend at right angles to it: the bend's part across the travel. Where
+ * nothing is left of it (an arc that would bulge the way it travels) an arc
+ * is refused, and waves swing sideways (+X: waves travelling up or down).
+ * Nothing else may travel another way. */
+static int travel_frame(const struct desc_movement *m, struct kind *k)
+{
+    vec3 side = {1.0f, 0.0f, 0.0f}, along;
+
+    if (m->travel == 0)
+        return 0;
+    if (m->travel < 0 || m->travel > MOVE_N || glm_vec3_norm(k->travel) == 0.0f ||
+        directions[m->travel - 1].y_hand || m->travel - 1 == MOVE_TOGETHER_H || m->travel - 1 == MOVE_APART_H)
+        return -EINVAL;
+    glm_vec3_copy((float *)directions[m->travel - 1].arg, k->travel);
+    glm_vec3_scale(k->travel, glm_vec3_dot(k->bend, k->travel), along);
+    glm_vec3_sub(k->bend, along, k->bend);
+    if (glm_vec3_norm(k->bend) < 1e-3f) {
+        if (k->shape == semicircle)
+            return -EINVAL;
+        glm_vec3_copy(side, k->bend);
+    }
+    glm_vec3_normalize(k->bend);
+    return 0;
+}
+
+/* The kind of a valid movement, copied out, set on its travel; -EINVAL
+ * names no field, the notation's validator does that. */
 static int movement_kind(const struct desc_movement *m, struct kind *k)
 {
     if (!m || !(m->size >= MOVE_SIZE_MIN && m->size <= MOVE_SIZE_MAX) || m->repeat < 1 ||
@@ -265,7 +301,7 @@ static int movement_kind(const struct desc_movement *m, struct kind *k)
         *k = paths[m->path];
     else
         return -EINVAL;
-    return 0;
+    return travel_frame(m, k);
 }
 
 /* The shapes take a mutable arg (cglm's functions do), so hand them a copy. */
@@ -399,28 +435,6 @@ static float start_offset(const struct kind *k, const struct desc_movement *m)
     return at;
 }
 
-/* An arc or a wave sent another way (m->travel) than its own, +X: p
- * turned with +X onto it about the axis at right angles to both (the
- * level ways keep the bulge and the waves vertical), or mirrored for the
- * opposite way. */
-static void travel_turn(const struct desc_movement *m, vec3 p)
-{
-    vec3 x = {1.0f, 0.0f, 0.0f}, t, axis;
-
-    if (m->travel <= 0 || m->travel > MOVE_N)
-        return;
-    glm_vec3_copy((float *)directions[m->travel - 1].arg, t);
-    if (glm_vec3_dot(x, t) < -0.999f) {
-        p[0] = -p[0];
-        return;
-    }
-    glm_vec3_cross(x, t, axis);
-    if (glm_vec3_norm(axis) < 1e-6f)
-        return;
-    glm_vec3_normalize(axis);
-    glm_vec3_rotate(p, acosf(glm_clamp(glm_vec3_dot(x, t), -1.0f, 1.0f)), axis);
-}
-
 /* On error `out` is left as it was. */
 int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
@@ -440,7 +454,13 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
     kind_point(&k, s, p);
     kind_point(&k, s0, p0);
     glm_vec3_sub(p, p0, p);
-    travel_turn(m, p);
+    if (glm_vec3_norm(k.travel) > 0.0f) { /* drawn along +X, bending +Y */
+        vec3 q;
+
+        glm_vec3_scale(k.travel, p[0], q);
+        glm_vec3_muladds(k.bend, p[1], q);
+        glm_vec3_copy(q, p);
+    }
     glm_vec3_scale(p, m->size, p);
     vec3 mirror = {hand, k.y_hand ? hand : 1.0f, 1.0f};
     glm_vec3_mul(p, mirror, out);

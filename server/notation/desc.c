@@ -247,26 +247,38 @@ static int read_start(struct ctx *c, const json_t *mv, struct desc_movement *m)
                    "(up, up_left, ... for circle_cw; away, away_left, ... horizontally; up, up_away, ... sagittally)");
 }
 
-/* The way an arc or a wave travels (its own: to the signer's left): a
- * level direction, at right angles to the arc's bulge and the waves. */
+/* The way an arc (semicircle_up/down/left/right) or a wave travels (its
+ * own: to the signer's left; up for the arcs that bulge sideways): any
+ * one-handed movement direction but the two along an arc's bulge. */
 static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
 {
-    static const char *const level[] = {"left", "right", "away", "self",
-                                        "away_left", "away_right", "self_left", "self_right"};
+    static const struct {
+        int path;
+        const char *along[2]; /* the ways an arc cannot travel: along its bulge */
+    } arcs[] = {
+        {PATH_SEMICIRCLE_UP, {"up", "down"}},      {PATH_SEMICIRCLE_DOWN, {"up", "down"}},
+        {PATH_SEMICIRCLE_LEFT, {"left", "right"}}, {PATH_SEMICIRCLE_RIGHT, {"left", "right"}},
+        {PATH_WAVE_SHALLOW, {NULL, NULL}},         {PATH_WAVE_DEEP, {NULL, NULL}},
+    };
+    static const char *const two_handed[] = {"together_horizontal", "apart_horizontal", "together_vertical",
+                                             "apart_vertical", "alternate_up_down"};
     const char *id = json_string_value(json_object_get(mv, "travel"));
-    int arc = m->path == PATH_SEMICIRCLE_UP || m->path == PATH_SEMICIRCLE_DOWN ||
-              m->path == PATH_WAVE_SHALLOW || m->path == PATH_WAVE_DEEP;
+    int found = id ? phon_find(PHON_MOVE, id) : -1;
 
     m->travel = 0;
     if (!json_object_get(mv, "travel"))
         return 0;
-    for (size_t i = 0; arc && id && i < sizeof(level) / sizeof(level[0]); i++)
-        if (!strcmp(level[i], id)) {
-            m->travel = 1 + phon_find(PHON_MOVE, id);
+    for (size_t i = 0; found >= 0 && i < sizeof(two_handed) / sizeof(two_handed[0]); i++)
+        if (!strcmp(two_handed[i], id))
+            found = -1;
+    for (size_t i = 0; found >= 0 && i < sizeof(arcs) / sizeof(arcs[0]); i++)
+        if (arcs[i].path == m->path && !(arcs[i].along[0] && (!strcmp(arcs[i].along[0], id) ||
+                                                              !strcmp(arcs[i].along[1], id)))) {
+            m->travel = 1 + found;
             return 0;
         }
-    return fail_at(c, "travel", "the way a semicircle_up/down or a wave travels: left, right, away, self, "
-                   "away_left, away_right, self_left or self_right");
+    return fail_at(c, "travel", "the way a semicircle_up/down/left/right or a wave travels: a one-handed "
+                   "movement direction (left, up, away_left, ...), not along the semicircle's bulge");
 }
 
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)

@@ -755,43 +755,45 @@ static void read_common_mods(struct reader *r, int nd, json_t *mv)
         read_mod(r, c, mv);
 }
 
+/* The arcs and waves a straight movement's modifier makes: the path, the
+ * way it travels of its own (HamNoSys letters) and the two ways it cannot
+ * travel (along an arc's bulge). */
+static const struct arc {
+    const char *mod, *path, *own, *along[2];
+} arcs[] = {
+    {"hamarcu", "semicircle_up", "l", {"u", "d"}},   {"hamarcd", "semicircle_down", "l", {"u", "d"}},
+    {"hamarcl", "semicircle_left", "u", {"l", "r"}}, {"hamarcr", "semicircle_right", "u", {"l", "r"}},
+    {"hamwavy", "wave_shallow", "l", {"", ""}},      {"hamzigzag", "wave_deep", "l", {"", ""}},
+};
+#define NARCS ((int)(sizeof(arcs) / sizeof(arcs[0])))
+
 /* A straight movement with its arc or wave: a direction or a path. */
 static void read_straight(struct reader *r, int nd, json_t *mv)
 {
     const char *d = dir_suffix(name_of(r, nd), "hammove");
     const char *dir = d[1] ? move_diagonal(d) : dir_id(d[0]);
-    const char *path = NULL;
+    const struct arc *a = NULL;
 
-    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next) {
-        const char *m = name_of(r, c);
-
-        if (!strcmp(m, "hamarcu"))
-            path = "semicircle_up";
-        else if (!strcmp(m, "hamarcd"))
-            path = !strcmp(d, "ul") ? "curve" : "semicircle_down";
-        else if (!strcmp(m, "hamwavy"))
-            path = "wave_shallow";
-        else if (!strcmp(m, "hamzigzag"))
-            path = "wave_deep";
-        else if (cls_of(r, c) == HC_ARC)
-            path = "semicircle_up";
-        else
-            continue;
-        if (cls_of(r, c) == HC_ARC && strcmp(m, "hamarcu") && strcmp(m, "hamarcd"))
-            note(r, c, "semicircle_up");
-        if (!strcmp(m, "hamzigzag"))
-            note(r, c, "wave_deep");
+    for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next)
+        for (int i = 0; i < NARCS; i++)
+            if (!strcmp(name_of(r, c), arcs[i].mod)) {
+                a = &arcs[i];
+                if (!strcmp(arcs[i].mod, "hamzigzag"))
+                    note(r, c, "wave_deep");
+            }
+    if (a && !strcmp(a->mod, "hamarcd") && !strcmp(d, "ul")) {
+        json_object_set_new(mv, "path", json_string("curve"));
+        return;
     }
-    if (path) {
-        const char *own = !strcmp(path, "curve") ? "ul" : "l";
-        /* arcs and waves travel any level way (a native "travel") */
-        int level = strcmp(path, "curve") && !strchr(d, 'u') && !strchr(d, 'd') && dir;
+    if (a) {
+        /* arcs and waves travel any way but along an arc's bulge (a native "travel") */
+        int along = !strcmp(d, a->along[0]) || !strcmp(d, a->along[1]);
 
-        if (level && strcmp(d, own))
+        if (dir && !along && strcmp(d, a->own))
             json_object_set_new(mv, "travel", json_string(dir));
-        else if (strcmp(d, own))
-            note(r, nd, "%s, travelling to the signer's left", path);
-        json_object_set_new(mv, "path", json_string(path));
+        else if (strcmp(d, a->own))
+            note(r, nd, "%s, travelling %s", a->path, dir_id(a->own[0]));
+        json_object_set_new(mv, "path", json_string(a->path));
         return;
     }
     if (!dir) {
@@ -1562,13 +1564,9 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         {"circle_horizontal_ccw", "hamcircleu"},
         {"circle_forward", "hamcirclel"},
         {"circle_backward", "hamcircler"},
-        {"semicircle_up", "hammovel hamarcu"},
-        {"semicircle_down", "hammovel hamarcd"},
         {"semicircle_away", "hamseqbegin hammoveol hammoveil hamseqend"},
         {"semicircle_self", "hamseqbegin hammoveil hammoveol hamseqend"},
         {"rhombus", "hamseqbegin hammovedl hammovedr hammoveur hammoveul hamseqend"},
-        {"wave_shallow", "hammovel hamwavy"},
-        {"wave_deep", "hammovel hamzigzag"},
         {"curve", "hammoveul hamarcd"},
         {"stepped", "hamseqbegin hammovel hammoved hamseqend hamrepeatcontinueseveral"},
     };
@@ -1599,18 +1597,17 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         snprintf(name, sizeof(name), "hammove%s", letters);
         put(w, name);
     }
-    if (path && str(mv, "travel", NULL)) { /* an arc or a wave another way: its own modifier */
-        char letters[3];
+    for (int i = 0; path && i < NARCS; i++) /* an arc or a wave: the way it travels, its modifier */
+        if (!strcmp(arcs[i].path, path)) {
+            char letters[3];
 
-        move_letters(str(mv, "travel", NULL), letters);
-        snprintf(name, sizeof(name), "hammove%s", letters);
-        put(w, name);
-        put(w, !strcmp(path, "semicircle_up")     ? "hamarcu"
-               : !strcmp(path, "semicircle_down") ? "hamarcd"
-               : !strcmp(path, "wave_shallow")    ? "hamwavy"
-                                                  : "hamzigzag");
-        path = NULL;
-    }
+            if (str(mv, "travel", NULL))
+                move_letters(str(mv, "travel", NULL), letters);
+            snprintf(name, sizeof(name), "hammove%s", str(mv, "travel", NULL) ? letters : arcs[i].own);
+            put(w, name);
+            put(w, arcs[i].mod);
+            path = NULL;
+        }
     for (size_t i = 0; path && i < sizeof(paths) / sizeof(paths[0]); i++)
         if (!strcmp(paths[i][0], path))
             put(w, paths[i][1]);

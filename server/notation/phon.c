@@ -31,7 +31,8 @@ static const char *const path[] = {"semicircle_down", "semicircle_up", "semicirc
                                    "semicircle_self", "circle_cw",     "circle_ccw",
                                    "rhombus",         "wave_shallow",  "wave_deep",
                                    "curve",           "stepped",       "circle_horizontal_cw",
-                                   "circle_horizontal_ccw", "circle_forward", "circle_backward"};
+                                   "circle_horizontal_ccw", "circle_forward", "circle_backward",
+                                   "semicircle_left", "semicircle_right"};
 static const char *const speed[] = {"normal", "fast", "slow", "intermittent"};
 static const char *const wrist[] = {"twist", "nod", "wag"};
 static const char *const symmetry[] = {"mirror", "parallel", "alternate"};

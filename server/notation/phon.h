@@ -116,6 +116,7 @@ enum phon_path {
     PATH_STEPPED,
     PATH_CIRCLE_H_CW, PATH_CIRCLE_H_CCW, /* horizontal circles, as seen from above */
     PATH_CIRCLE_FORWARD, PATH_CIRCLE_BACKWARD, /* sagittal circles, by the top's way */
+    PATH_SEMICIRCLE_LEFT, PATH_SEMICIRCLE_RIGHT, /* arcs bulging sideways, travelling up */
     PATH_N
 };
 

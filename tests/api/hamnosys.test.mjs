@@ -21,7 +21,7 @@ const code = {
   hamnose: 0xE045, hamtouch: 0xE0D1, hammoveo: 0xE089, hammoved: 0xE084, hamsmallmod: 0xE0C6,
   hamrepeatfromstart: 0xE0D8, hamcirclei: 0xE093, hamseqbegin: 0xE0E0, hamlrat: 0xE059,
   hamshoulders: 0xE051, hamcircleo: 0xE092, hamclockl: 0xE0B2, hammoveol: 0xE088, hammover: 0xE082, hammoveu: 0xE080,
-  hamarcu: 0xE0BA,
+  hamarcu: 0xE0BA, hamarcl: 0xE0B9,
 };
 const ham = (...names) => String.fromCodePoint(...names.map((n) => code[n]));
 const sign = (gloss, manual, nonmanual = '') =>
@@ -151,6 +151,18 @@ test('a circle starts where its clock position says, an arc travels any level wa
   const refused = await call('POST', '/api/v1/synthesize', { body: { description: wrongWay } });
   assert.equal(refused.status, 400);
   assert.equal(refused.body.error.field, 'description.phases[0].movement.travel');
+  // an arc that bulges sideways, travelling away: hamarcl after hammoveo, and back in HamNoSys
+  const side = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hammoveo', 'hamarcl') },
+  });
+  assert.equal(side.status, 200, JSON.stringify(side.body));
+  assert.deepEqual(side.body.description.phases[0].movement, { path: 'semicircle_left', travel: 'away' });
+  assert.deepEqual(side.body.approximations, []);
+  const sideways = circle('left');
+  sideways.phases[0].movement = { path: 'semicircle_left', travel: 'right' };
+  const along = await call('POST', '/api/v1/synthesize', { body: { description: sideways } });
+  assert.equal(along.status, 400);
+  assert.equal(along.body.error.field, 'description.phases[0].movement.travel');
 });
 
 test('a SiGML document of several signs is a sentence, each sign with what it became', async () => {

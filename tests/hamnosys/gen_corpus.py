@@ -126,6 +126,12 @@ for a in ["hamarcl", "hamarcu", "hamarcr", "hamarcd"]:
 for w in ["hamwavy", "hamzigzag"]:
     for d in ["l", "r", "o"]:
         ok("wave", *CFG, "hammove" + d, w)
+# arcs and waves in any direction: the diagonals, up and down
+for a in ["hamarcl", "hamarcu", "hamarcr", "hamarcd"]:
+    for d in ["ur", "dl", "ol", "ir", "uo", "di", "d"]:
+        ok("arc in any direction", *CFG, "hammove" + d, a)
+for d in ["u", "d", "ul", "do", "i"]:
+    ok("wave in any direction", *CFG, "hammove" + d, "hamwavy")
 for size in ["hamsmallmod", "hamlargemod"]:
     ok("size of a straight movement", *CFG, "hammoveu", size)
     ok("size of a circle", *CFG, "hamcircleo", size)
@@ -221,6 +227,8 @@ bad("clock position after a straight movement", 5, "hamclocku", *CFG, "hammoveu"
 bad("arc after a circle", 5, "hamarcu", *CFG, "hamcircleo", "hamarcu")
 bad("ellipse after a straight movement", 5, "hamellipseh", *CFG, "hammoveo", "hamellipseh")
 bad("wave after a circle", 5, "hamwavy", *CFG, "hamcircleo", "hamwavy")
+bad("arc without a movement", 4, "hamarcl", *CFG, "hamarcl")
+bad("arc before its movement", 4, "hamarcr", *CFG, "hamarcr", "hammoveu")
 bad("orientation among the movements", 5, "hamextfingeru", *CFG, "hammoveu", "hamextfingeru")
 bad("handshape among the movements", 5, "hamfist", *CFG, "hammoveu", "hamfist")
 bad("a second handshape", 1, "hamfist", "hamflathand", "hamfist", "hamextfingeru", "hampalmd")

@@ -1,7 +1,8 @@
 // The inventory sweep through /synthesize: every palm x fingers pair at a
 // neutral site (chest centre, no contact; pairs with the palm facing along
 // the fingers are refused by the notation and left out), every level x side
-// x contact with a flat hand, every movement direction and path.
+// x contact with a flat hand, every movement direction and path, and the
+// arcs and waves sent other ways.
 const FLAT = 'flat';
 const PARALLEL = { up: 'down', down: 'up', left: 'right', right: 'left', self: 'away', away: 'self' };
 
@@ -43,6 +44,16 @@ export function sweepCases(inventory) {
   }
   for (const p of inventory.sets.movement_paths) {
     cases.push({ name: `sweep path ${p.id}`, description: one(at, { movement: { path: p.id, size: 0.15 } }) });
+  }
+  // arcs and waves sent other ways: up, down, away and two diagonals, each
+  // across the arc's bulge
+  const along = { semicircle_up: 'up down', semicircle_down: 'up down', semicircle_left: 'left right',
+    semicircle_right: 'left right', wave_shallow: '', wave_deep: '' };
+  for (const [path, bulge] of Object.entries(along)) {
+    for (const travel of ['up', 'down', 'away', 'up_left', 'down_away']) {
+      if (bulge.split(' ').includes(travel)) continue;
+      cases.push({ name: `sweep path ${path} travel ${travel}`, description: one(at, { movement: { path, travel, size: 0.15 } }) });
+    }
   }
   return cases;
 }

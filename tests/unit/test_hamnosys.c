@@ -359,6 +359,51 @@ static void test_meaning_movement(void **state)
             json_decref(d);
         }
     }
+    /* arcs and waves in any direction: the modifier names the bulge (u, d, l, r, the signer's
+     * own), the movement the way it travels; the way of the path's own is no "travel" */
+    {
+        static const char *const ways[][3] = {
+            {"hammoveo hamarcl", "semicircle_left", "away"},
+            {"hammoveu hamarcr", "semicircle_right", NULL},
+            {"hammoved hamarcl", "semicircle_left", "down"},
+            {"hammoveur hamarcu", "semicircle_up", "up_right"},
+            {"hammovedi hamarcd", "semicircle_down", "down_self"},
+            {"hammoveil hamarcr", "semicircle_right", "self_left"},
+            {"hammovel hamarcd", "semicircle_down", NULL},
+            {"hammoveu hamwavy", "wave_shallow", "up"},
+            {"hammovedo hamwavy", "wave_shallow", "down_away"},
+        };
+        char names[128], hns[HNSMAP_MAX];
+
+        for (size_t i = 0; i < sizeof(ways) / sizeof(ways[0]); i++) {
+            json_t *back, *wn = json_array();
+            struct hns_error e;
+
+            snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", ways[i][0]);
+            d = read_names(names, notes);
+            assert_string_equal(mv(d, "path"), ways[i][1]);
+            if (ways[i][2])
+                assert_string_equal(mv(d, "travel"), ways[i][2]);
+            else
+                assert_null(mv(d, "travel"));
+            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
+            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
+            assert_true(json_equal(d, back));
+            assert_int_equal(json_array_size(wn), 0);
+            json_decref(back);
+            json_decref(wn);
+            json_decref(d);
+        }
+        assert_int_equal(json_array_size(notes), 0);
+        /* along its own bulge an arc cannot go: approximated, travelling its own way */
+        d = read_names("hamflathand hamextfingero hampalmd hamchest hammoveu hamarcu", notes);
+        assert_string_equal(mv(d, "path"), "semicircle_up");
+        assert_null(mv(d, "travel"));
+        assert_int_equal(json_array_size(notes), 1);
+        assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 0), "symbol")), "hammoveu");
+        json_array_clear(notes);
+        json_decref(d);
+    }
     /* a change of handshape is a second key state */
     d = read_names("hamflathand hamextfingero hampalmd hamchest hammoved hamreplace hamfist", notes);
     assert_int_equal(json_array_size(json_object_get(d, "phases")), 2);

@@ -255,7 +255,8 @@ static void test_closed(void **state)
     for (int i = 0; i < NKINDS; i++) {
         struct desc_movement m = kind(i, 3, SPEED_NORMAL);
         int want = i == MOVE_N + PATH_CIRCLE_CW || i == MOVE_N + PATH_CIRCLE_CCW ||
-                   i == MOVE_N + PATH_RHOMBUS || i >= MOVE_N + PATH_CIRCLE_H_CW;
+                   i == MOVE_N + PATH_RHOMBUS ||
+                   (i >= MOVE_N + PATH_CIRCLE_H_CW && i <= MOVE_N + PATH_CIRCLE_BACKWARD);
 
         assert_int_equal(movement_closed(&m), want);
         if (!want)
@@ -372,8 +373,8 @@ static void test_circle_start(void **state)
 }
 
 /* An arc or a wave sent another way: it ends a size away that way, the
- * arc's top half way there, the bulge and the waves still vertical; the
- * left hand's is the mirror image. */
+ * arc's top half way there, the bulge and the waves still vertical when
+ * the way is level; the left hand's is the mirror image. */
 static void test_travel(void **state)
 {
     static const struct {
@@ -384,6 +385,12 @@ static void test_travel(void **state)
         {PATH_SEMICIRCLE_DOWN, MOVE_RIGHT, {-1, 0, 0}, {-0.5f, -0.5f, 0}},
         {PATH_SEMICIRCLE_UP, MOVE_AWAY_LEFT, {D, 0, D}, {D / 2, 0.5f, D / 2}},
         {PATH_SEMICIRCLE_UP, MOVE_LEFT, {1, 0, 0}, {0.5f, 0.5f, 0}},
+        /* the arcs that bulge sideways travel up of their own, or any way across their bulge */
+        {PATH_SEMICIRCLE_LEFT, -1, {0, 1, 0}, {0.5f, 0.5f, 0}},
+        {PATH_SEMICIRCLE_RIGHT, MOVE_AWAY, {0, 0, 1}, {-0.5f, 0, 0.5f}},
+        /* a diagonal way: the bulge is the part of its own that is across the chord */
+        {PATH_SEMICIRCLE_UP, MOVE_UP_LEFT, {D, D, 0}, {0, D, 0}},
+        {PATH_SEMICIRCLE_DOWN, MOVE_DOWN_AWAY, {0, -D, D}, {0, -D, 0}},
     };
     vec3 p;
 
@@ -392,7 +399,7 @@ static void test_travel(void **state)
         for (int h = 0; h < 2; h++) {
             struct desc_movement m = mv(-1, c[k].path, SIZE, 1, SPEED_NORMAL);
 
-            m.travel = 1 + c[k].travel;
+            m.travel = c[k].travel < 0 ? 0 : 1 + c[k].travel;
             at(&m, hands[h], 1.0f, p);
             assert_near3(p, hands[h] * SIZE * c[k].end[0], SIZE * c[k].end[1], SIZE * c[k].end[2], 1e-5f);
             at(&m, hands[h], 0.5f, p);
@@ -411,6 +418,35 @@ static void test_travel(void **state)
             high = fmaxf(high, fabsf(p[1]));
         }
         assert_true(high > 0.1f * SIZE);
+    }
+    {
+        /* a wave travelling up swings sideways, in the frontal plane */
+        struct desc_movement w = mv(-1, PATH_WAVE_DEEP, SIZE, 1, SPEED_NORMAL);
+        float wide = 0.0f;
+
+        w.travel = 1 + MOVE_UP;
+        at(&w, 1, 1.0f, p);
+        assert_near3(p, 0, SIZE, 0, 1e-4f);
+        for (int i = 0; i <= 40; i++) {
+            at(&w, 1, i / 40.0f, p);
+            assert_float_equal(p[2], 0, 1e-5f);
+            wide = fmaxf(wide, fabsf(p[0]));
+        }
+        assert_true(wide > 0.3f * SIZE);
+    }
+    {
+        /* an arc cannot travel along its bulge; nothing but arcs and waves travels */
+        struct desc_movement a = mv(-1, PATH_SEMICIRCLE_UP, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement c = mv(-1, PATH_CIRCLE_CW, SIZE, 1, SPEED_NORMAL);
+        struct desc_movement d = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
+
+        a.travel = 1 + MOVE_DOWN;
+        c.travel = d.travel = 1 + MOVE_LEFT;
+        assert_int_equal(movement_check(&a), -EINVAL);
+        assert_int_equal(movement_check(&c), -EINVAL);
+        assert_int_equal(movement_check(&d), -EINVAL);
+        a.travel = 1 + MOVE_TOGETHER_H;
+        assert_int_equal(movement_check(&a), -EINVAL);
     }
 }
 
