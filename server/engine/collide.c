@@ -577,6 +577,6 @@ int collide_arm_body(const struct collide_body *cb, const struct collide_solids 
     fore = skel_find(&a->skel, name);
     if (upper < 0 || fore < 0)
         return -EINVAL;
-    *out = (struct ik_body){solids_depth, solids, a->capsule_radius[upper], a->capsule_radius[fore], 0, 0};
+    *out = (struct ik_body){solids_depth, solids, a->capsule_radius[upper], a->capsule_radius[fore], 0, 0, 0};
     return 0;
 }

@@ -21,6 +21,13 @@
  * some swivel keeps every angle in range, otherwise as nearly as the clamped
  * angles allow (position first).
  *
+ * Asked with ik_body.nearest (a key state of a hand in the air), a solve
+ * whose pose a reader would take for another one (the palm or the fingers
+ * more than 30 degrees off, the elbow raised over the shoulder) is tried
+ * again for the nearest orientation that the ranges allow with the elbow
+ * down, found by a pattern search over the swivel, the pronation and the
+ * wrist's two angles; that pose is kept when it reads wrong in fewer ways.
+ *
  * The left and right arms run the same code: `sign` is +1 for the left arm
  * (bones along +X) and -1 for the right. */
 #include "engine/ik.h"
@@ -50,6 +57,20 @@
 #define IK_BODY_SLACK 0.01f           /* metres: the capsules are rounder than the skin */
 #define IK_ARMPIT 0.4f                /* of the upper arm from the shoulder: meets the chest's side */
 #define IK_WRIST_END 0.6f             /* of the forearm from the elbow: beyond, the hand's contact */
+#define IK_NEAR_BELOW 3e-3f           /* squared radians out of range (3 degrees) the clamp may take */
+#define IK_NEAR_LIFTED 0.03f          /* upper arms the elbow may rise before an orientation is sought */
+#define IK_NEAR_RAISED 0.01f          /* metres: a solved pose's elbow higher over the shoulder is raised */
+#define IK_NEAR_RANGE 100.0f          /* per squared radian out of range, in that search */
+#define IK_NEAR_LIFT 2000.0f          /* per squared upper arm the elbow rises, in that search */
+#define IK_NEAR_READ glm_rad(24.0f)   /* the palm or the fingers this far off read as another direction: */
+#define IK_NEAR_FAR_WEIGHT 20.0f      /* per squared radian beyond */
+#define IK_NEAR_PLACE 3               /* fixed-point steps of the wrist for a tried orientation */
+#define IK_NEAR_FINEST glm_rad(0.5f)
+#define IK_NEAR_ROUNDS 60
+#define IK_NEAR_FIRST 10.0f           /* the weight of the palm (or fingers) kept first */
+#define IK_NEAR_KEPT glm_rad(27.0f)   /* kept: read as the asked direction, with a margin */
+#define IK_NEAR_READS glm_rad(30.0f)  /* a solved pose's palm or fingers further off read as another direction */
+#define IK_NEAR_BAD 1e3f              /* a pose's score for each thing a reader takes for another sign */
 
 enum { UPPER, FORE, HAND, NARM };
 
@@ -369,18 +390,16 @@ static float body_depth(const struct arm *arm, const struct ik_body *body, const
                  body->depth(body->ctx, elbow, b, body->fore_radius));
 }
 
-/* The cost of swivel φ: leaving the ranges, lifting the elbow or putting
- * the arm into the body costs far more than leaving the natural elbow. */
-static float swivel_cost(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float phi,
-                         float *angles)
+/* What makes swivel φ unnatural, in the units of range_excess: far from
+ * the natural elbow, the elbow lifted, the arm in the body. */
+static float swivel_terms(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float phi)
 {
     float lift = elbow_lift(arm, g, phi), cost, moved;
     vec3 elbow;
 
     elbow_from_shoulder(g, phi, elbow);
     moved = glm_vec3_distance(elbow, (float *)arm->elbow0) / arm->upper;
-    pose_at_swivel(arm, goal, g, phi, angles);
-    cost = range_excess(arm, angles) + IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
+    cost = IK_SWIVEL_WEIGHT * phi * phi + IK_LIFT_WEIGHT * lift * lift;
     if (goal->body && goal->body->keep_elbow)
         cost += IK_KEEP_WEIGHT * moved * moved;
     if (goal->body) {
@@ -389,6 +408,15 @@ static float swivel_cost(const struct arm *arm, const struct goal *goal, const s
         cost += IK_BODY_WEIGHT * depth * depth;
     }
     return cost;
+}
+
+/* The cost of swivel φ: leaving the ranges, lifting the elbow or putting
+ * the arm into the body costs far more than leaving the natural elbow. */
+static float swivel_cost(const struct arm *arm, const struct goal *goal, const struct reach_geom *g, float phi,
+                         float *angles)
+{
+    pose_at_swivel(arm, goal, g, phi, angles);
+    return range_excess(arm, angles) + swivel_terms(arm, goal, g, phi);
 }
 
 /* The swivel of the elbow in the pose solved from, in g's geometry. */
@@ -436,19 +464,220 @@ static float best_swivel(const struct arm *arm, const struct goal *goal, const s
     return phi;
 }
 
-/* The analytic pose, clamped. Returns false when the wrist is beyond the
- * straight arm. */
-static bool solve_analytic(const struct arm *arm, const struct goal *goal, float *angles)
+/* The two-bone geometry of the wrist that puts goal's point on its target
+ * with goal's orientation; returns how far (metres) that wrist is outside
+ * the arm's reach. */
+static float goal_geom(const struct arm *arm, const struct goal *goal, struct reach_geom *g)
 {
-    struct reach_geom g;
     vec3 wrist;
+    float d;
 
     glm_mat4_mulv3((vec4 *)goal->rot, (float *)goal->point, 0.0f, wrist);
     glm_vec3_sub((float *)goal->target, wrist, wrist);
-    two_bone(arm, wrist, &g);
-    pose_at_swivel(arm, goal, &g, best_swivel(arm, goal, &g, angles), angles);
+    two_bone(arm, wrist, g);
+    d = glm_vec3_distance(wrist, (float *)arm->joint);
+    return fabsf(d - g->d);
+}
+
+/* The analytic pose at swivel *phi (NULL: the best one), clamped. Returns
+ * false when the wrist is beyond the straight arm. */
+static bool solve_analytic(const struct arm *arm, const struct goal *goal, const float *phi, float *angles)
+{
+    struct reach_geom g;
+
+    goal_geom(arm, goal, &g);
+    pose_at_swivel(arm, goal, &g, phi ? *phi : best_swivel(arm, goal, &g, angles), angles);
     arm_clamp(arm, angles);
     return g.reach || g.flex > 0.5f * IK_MAX_FLEX;
+}
+
+/* The search for the nearest reachable orientation runs over the swivel,
+ * the forearm's pronation and the wrist's flexion and deviation, the last
+ * three held in their ranges, so that every pose tried is one the forearm
+ * and wrist can take. */
+enum { N_SWIVEL, N_PRON, N_FLEX, N_DEV, NNEAR };
+
+/* The search's first step of each variable, degrees. */
+static const float near_step[NNEAR] = {15.0f, 16.0f, 16.0f, 8.0f};
+
+/* How far (squared radians) the upper arm is outside its range. */
+static float upper_excess(const struct arm *arm, const float *angles)
+{
+    float sum = 0;
+
+    for (int k = 0; k < 3; k++) {
+        float v = angles[3 * arm->bone[UPPER] + k];
+        float e = fmaxf(arm->lo[UPPER][k] - v, 0) + fmaxf(v - arm->hi[UPPER][k], 0);
+
+        sum += e * e;
+    }
+    return sum;
+}
+
+/* The arm's angles for variables v (the forearm and wrist clamped into
+ * their ranges) with the wrist in g; rot gets the hand's world rotation. */
+static void near_pose(const struct arm *arm, const struct reach_geom *g, vec4 v, float *angles, mat4 rot)
+{
+    mat4 w[NARM];
+    vec3 e1, f;
+
+    v[N_PRON] = glm_clamp(v[N_PRON], arm->lo[FORE][0], arm->hi[FORE][0]);
+    v[N_FLEX] = glm_clamp(v[N_FLEX], arm->lo[HAND][2], arm->hi[HAND][2]);
+    v[N_DEV] = glm_clamp(v[N_DEV], arm->lo[HAND][1], arm->hi[HAND][1]);
+    swivel_frame(arm, g, v[N_SWIVEL], e1, f);
+    solve_upper(arm, e1, f, angles);
+    glm_vec3_copy((vec3){v[N_PRON], flexion_angle(arm, g->flex), 0}, &angles[3 * arm->bone[FORE]]);
+    glm_vec3_copy((vec3){0, v[N_DEV], v[N_FLEX]}, &angles[3 * arm->bone[HAND]]);
+    arm_fk(arm, angles, w);
+    rotation_of(w[HAND], rot);
+}
+
+/* How far (radians) orientation rot is from the asked one: off[0] the
+ * palm's normal, off[1] the fingers' axis. */
+static void near_off(const struct goal *goal, const mat4 rot, float off[2])
+{
+    off[0] = glm_vec3_angle((float *)rot[1], (float *)goal->rot[1]);
+    off[1] = glm_vec3_angle((float *)rot[0], (float *)goal->rot[0]);
+}
+
+/* The pose of variables v with the hand point on the target: the wrist is
+ * where the hand's orientation puts it, which the orientation itself
+ * depends on, so it is found by a few fixed-point steps from the asked
+ * orientation's. Returns how far (metres) the wrist is outside the arm's
+ * reach; trial->rot gets the orientation, g the last geometry. */
+static float near_place(const struct arm *arm, const struct goal *goal, vec4 v, struct goal *trial,
+                        struct reach_geom *g, float *angles)
+{
+    float out = 0;
+
+    glm_mat4_copy((vec4 *)goal->rot, trial->rot);
+    for (int i = 0; i < IK_NEAR_PLACE; i++) {
+        out = goal_geom(arm, trial, g);
+        near_pose(arm, g, v, angles, trial->rot);
+    }
+    return out;
+}
+
+/* The cost of v: the palm's and the fingers' squared angles off the asked
+ * ones, weighed by weight[0] and weight[1] (beyond IK_NEAR_READ, where a
+ * reader takes either for another direction, far more), the upper arm out
+ * of its range and the elbow raised over the shoulder (a hand in the air
+ * below the face never is) far more again, the wrist beyond the arm's
+ * reach, and what makes a swivel unnatural. */
+static float near_cost(const struct arm *arm, const struct goal *goal, vec4 v, const float weight[2],
+                       struct goal *trial, float *angles)
+{
+    struct reach_geom g;
+    float off[2], cost = 0, out = near_place(arm, goal, v, trial, &g, angles), lift;
+
+    near_off(goal, trial->rot, off);
+    for (int k = 0; k < 2; k++) {
+        float far = fmaxf(off[k] - IK_NEAR_READ, 0.0f);
+
+        cost += weight[k] * (off[k] * off[k] + IK_NEAR_FAR_WEIGHT * far * far);
+    }
+    lift = elbow_lift(arm, &g, v[N_SWIVEL]);
+    return cost + IK_NEAR_RANGE * upper_excess(arm, angles) + IK_NEAR_LIFT * lift * lift +
+           IK_BODY_WEIGHT * out * out + swivel_terms(arm, trial, &g, v[N_SWIVEL]);
+}
+
+/* A pattern search from v (updated): each variable up and down, the steps
+ * halved where none helps. */
+static void near_search(const struct arm *arm, const struct goal *goal, vec4 v, const float weight[2],
+                        struct goal *trial, float *angles)
+{
+    vec4 step;
+    float best = near_cost(arm, goal, v, weight, trial, angles);
+
+    for (int k = 0; k < NNEAR; k++)
+        step[k] = glm_rad(near_step[k]);
+    for (int round = 0; round < IK_NEAR_ROUNDS && step[N_PRON] >= IK_NEAR_FINEST; round++) {
+        bool moved = false;
+
+        for (int k = 0; k < 2 * NNEAR; k++) {
+            vec4 t;
+            float c;
+
+            glm_vec4_copy(v, t);
+            t[k / 2] += k % 2 ? -step[k / 2] : step[k / 2];
+            c = near_cost(arm, goal, t, weight, trial, angles);
+            if (c < best) {
+                best = c;
+                glm_vec4_copy(t, v);
+                moved = true;
+            }
+        }
+        if (!moved)
+            glm_vec4_scale(step, 0.5f, step);
+    }
+}
+
+/* Where no swivel keeps the arm in its ranges with the asked orientation
+ * (fingers pointing back at the chest, past what the wrist bends and the
+ * forearm turns), clamping the angles would turn the hand wherever the
+ * clamp falls, and a swivel that eases the wrist may lift the elbow. So
+ * the orientation nearest the asked one that the ranges allow with the
+ * elbow down is sought instead, together with its swivel, from the clamped
+ * pose at the asked orientation's best swivel: the elbow and forearm take
+ * what the wrist cannot. Where the palm and the fingers cannot both be
+ * near, one kept is better than both lost: the search runs with the two
+ * weighed alike, the palm first and the fingers first, and the result with
+ * the fewer beyond IK_NEAR_KEPT (then the lower even cost) is taken.
+ * Returns false, goal untouched, when the asked orientation is (all but)
+ * reachable; else goal->rot and *phi get what was found. */
+static bool nearest_orientation(const struct arm *arm, struct goal *goal, float *angles, float *phi)
+{
+    static const float weights[3][2] = {{1, 1}, {IK_NEAR_FIRST, 1}, {1, IK_NEAR_FIRST}};
+    struct reach_geom g;
+    struct goal trial = *goal;
+    vec4 start[IK_SWIVEL_SAMPLES], pick;
+    float best = INFINITY, phi0;
+
+    goal_geom(arm, goal, &g);
+    phi0 = best_swivel(arm, goal, &g, angles);
+    pose_at_swivel(arm, goal, &g, phi0, angles);
+    if (range_excess(arm, angles) < IK_NEAR_BELOW && elbow_lift(arm, &g, phi0) < IK_NEAR_LIFTED)
+        return false;
+    /* the clamped poses round the circle: the searches start from the best
+     * of them for their weights (a raised hand's best elbow may be far from
+     * the one that suits the asked orientation) */
+    for (int i = 0; i < IK_SWIVEL_SAMPLES; i++) {
+        float *v = start[i];
+
+        v[N_SWIVEL] = phi0 + 2 * GLM_PIf * (float)i / IK_SWIVEL_SAMPLES;
+        pose_at_swivel(arm, goal, &g, v[N_SWIVEL], angles);
+        v[N_PRON] = angles[3 * arm->bone[FORE]];
+        v[N_FLEX] = angles[3 * arm->bone[HAND] + 2];
+        v[N_DEV] = angles[3 * arm->bone[HAND] + 1];
+    }
+    glm_vec4_copy(start[0], pick);
+    for (int k = 0; k < 3; k++) {
+        vec4 v;
+        float off[2], c, low = INFINITY;
+
+        for (int i = 0; i < IK_SWIVEL_SAMPLES; i++) {
+            vec4 t;
+
+            glm_vec4_copy(start[i], t);
+            c = near_cost(arm, goal, t, weights[k], &trial, angles);
+            if (c < low) {
+                low = c;
+                glm_vec4_copy(t, v);
+            }
+        }
+        near_search(arm, goal, v, weights[k], &trial, angles);
+        c = near_cost(arm, goal, v, weights[0], &trial, angles);
+        near_off(goal, trial.rot, off);
+        c += IK_NEAR_BAD * (float)((off[0] > IK_NEAR_KEPT) + (off[1] > IK_NEAR_KEPT));
+        if (c < best) {
+            best = c;
+            glm_vec4_copy(v, pick);
+        }
+    }
+    near_place(arm, goal, pick, &trial, &g, angles);
+    glm_mat4_copy(trial.rot, goal->rot);
+    *phi = pick[N_SWIVEL];
+    return true;
 }
 
 /* The world axes about which bone i's three angles (x, y, z) turn, for
@@ -562,7 +791,7 @@ static float reach_position(const struct arm *arm, const struct goal *goal, floa
         memcpy(trial, angles, sizeof(float) * 3 * (size_t)arm->s->n);
         arm_fk(arm, trial, g);
         rotation_of(g[HAND], relaxed.rot);
-        solve_analytic(arm, &relaxed, trial);
+        solve_analytic(arm, &relaxed, NULL, trial);
         m = refine(arm, goal, trial);
         if (m < miss) {
             miss = m;
@@ -570,6 +799,42 @@ static float reach_position(const struct arm *arm, const struct goal *goal, floa
         }
     }
     return miss;
+}
+
+/* Solves for goal at swivel *phi (NULL: the best one): the analytic pose
+ * refined to the target, position first. Returns the distance left. */
+static float solve_goal(const struct arm *arm, const struct goal *goal, const float *phi, float *angles)
+{
+    vec3 p;
+
+    /* beyond the straight arm the analytic pose is the nearest; a wrist too
+     * near the shoulder for this orientation may still let the point be
+     * reached with another one, so that is refined all the same */
+    if (solve_analytic(arm, goal, phi, angles))
+        return reach_position(arm, goal, angles, refine(arm, goal, angles));
+    arm_point(arm, goal, angles, p);
+    return glm_vec3_distance(p, (float *)goal->target);
+}
+
+/* How a solved pose reads against the asked orientation, lower better:
+ * what a reader takes for another sign costs most (the palm or the fingers
+ * beyond IK_NEAR_READS, the elbow raised, the target missed), then the
+ * squared angles off. */
+static float pose_score(const struct arm *arm, const struct goal *asked, const float *angles, float miss)
+{
+    const float *up = arm->torso[1];
+    mat4 w[NARM];
+    vec3 elbow, wrist;
+    float off[2], lift;
+
+    arm_fk(arm, angles, w);
+    near_off(asked, w[HAND], off);
+    glm_vec3_sub(w[FORE][3], (float *)arm->joint, elbow);
+    glm_vec3_sub(w[HAND][3], (float *)arm->joint, wrist);
+    lift = glm_vec3_dot(elbow, (float *)up) - fmaxf(glm_vec3_dot(wrist, (float *)up), 0.0f);
+    return IK_NEAR_BAD * (float)((off[0] > IK_NEAR_READS) + (off[1] > IK_NEAR_READS) + (lift > IK_NEAR_RAISED) +
+                          (miss > IK_REACHED)) +
+           off[0] * off[0] + off[1] * off[1];
 }
 
 static bool goal_finite(const vec3 target, const mat4 rot, const vec3 point)
@@ -586,7 +851,7 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
 {
     struct arm arm;
     struct goal goal;
-    vec3 p;
+    float score;
     int rc;
 
     if (!s || !angles || !miss || (side != HAND_LEFT && side != HAND_RIGHT) ||
@@ -599,18 +864,28 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
     rotation_of(hand_rot, goal.rot);
     glm_vec3_copy((float *)hand_point, goal.point);
     goal.body = body;
-    /* beyond the straight arm the analytic pose is the nearest; a wrist too
-     * near the shoulder for this orientation may still let the point be
-     * reached with another one, so that is refined all the same */
     if (body && body->wrist_share > 0) {
         glm_vec3_scale(arm.lo[HAND], body->wrist_share, arm.lo[HAND]);
         glm_vec3_scale(arm.hi[HAND], body->wrist_share, arm.hi[HAND]);
     }
-    if (solve_analytic(&arm, &goal, angles)) {
-        *miss = reach_position(&arm, &goal, angles, refine(&arm, &goal, angles));
-    } else {
-        arm_point(&arm, &goal, angles, p);
-        *miss = glm_vec3_distance(p, goal.target);
+    *miss = solve_goal(&arm, &goal, NULL, angles);
+    /* the frames of a movement (keep_elbow) turn from the orientation their
+     * key state reached; a search of theirs could pick another from frame
+     * to frame */
+    if (body && body->nearest && !body->keep_elbow && (score = pose_score(&arm, &goal, angles, *miss)) >= IK_NEAR_BAD) {
+        struct goal near = goal;
+        float trial[3 * SKEL_MAX_BONES], phi, m;
+
+        memcpy(trial, angles, sizeof(float) * 3 * (size_t)s->n);
+        if (nearest_orientation(&arm, &near, trial, &phi)) {
+            m = solve_goal(&arm, &near, &phi, trial);
+            /* only for fewer of what a reader takes for another sign: the
+             * plain solve's pose is the one its neighbours expect */
+            if (floorf(pose_score(&arm, &goal, trial, m) / IK_NEAR_BAD) < floorf(score / IK_NEAR_BAD)) {
+                memcpy(angles, trial, sizeof(float) * 3 * (size_t)s->n);
+                *miss = m;
+            }
+        }
     }
     if (*miss < IK_REACHED)
         *miss = 0;

@@ -28,6 +28,12 @@ struct ik_body {
      * frames of a movement, so that the arm never flips to another branch);
      * 0: only the natural elbow counts (a key state, solved from rest) */
     int keep_elbow;
+    /* 1: where no swivel gives the asked orientation inside the joint
+     * ranges, the nearest orientation that the ranges allow there is
+     * sought, the forearm and elbow taking what the wrist cannot (a key
+     * state of a hand in the air); 0: the angles are clamped and the point
+     * brought back, position first */
+    int nearest;
 };
 
 /* Solves the arm of side (enum hand_side) of skeleton s. `angles` (s->n

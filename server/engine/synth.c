@@ -582,7 +582,17 @@ static int solve_from(struct synth *sy, int pi, struct placed hp[2], int nhands,
             collide_solids_add_hand(sy->cb, g, hp[0].side, &sy->solids); /* HAND_LEFT is 0 */
         }
         glm_vec3_add(hp[i].target, (float *)disp[i], t);
+        /* a hand held still in the air before the torso takes the nearest
+         * orientation its arm allows there. Not a contact: its orientation
+         * is tilted to fit its site (tilt_contacts); not one close before
+         * the face, whose fingers would turn into it; not one of two hands,
+         * which their relation puts against each other and whose places
+         * are not settled (settle_hands) to what a turned hand shifts; not
+         * a moving one, whose frames turn to the asked orientation */
+        sy->arm_body[hp[i].side].nearest = !hp[i].h.contact && !is_face_level(hp[i].h.level) && nhands == 1 &&
+                                           !sy->d->phase[pi].has_movement;
         rc = reach(sy, &hp[i], t, pose, &miss);
+        sy->arm_body[hp[i].side].nearest = 0;
         /* the second hand's lean would move the first one */
         if (rc == -ERANGE && miss > REACH_SLACK && hp[i].h.contact && i == 0)
             rc = lean_to_reach(sy, &hp[i], t, pose, &miss);

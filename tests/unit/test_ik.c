@@ -4,7 +4,8 @@
  * orientations the wrist's range forbids are reported with the reachable
  * one; unreachable targets give -ERANGE; the two arms mirror each other;
  * contacts with body sites land on the skin; given the body's solids, the
- * arm keeps out of them. */
+ * arm keeps out of them; asked for the nearest orientation, an unreachable
+ * one is given up with the elbow kept down. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -470,13 +471,73 @@ static void test_einval(void **state)
                      -EINVAL);
 }
 
+/* The right hand before the chest's centre, palm up, fingers away: with
+ * the wrist's flexion kept to 78% of its range, the asked orientation at
+ * the swivel that keeps every angle in range lifts the elbow over the
+ * shoulder (the forearm pointing forward from in front of the shoulder
+ * needs more supination than the forearm turns, so the whole arm turns
+ * out). Asked for the nearest orientation (ik_body.nearest), the arm keeps
+ * its elbow below the shoulder, every angle in range and the palm centre
+ * on the target, and turns the hand as little as that allows: at least one
+ * of the palm and the fingers stays within 30 degrees of the asked
+ * direction. Where the asked orientation reads right without the search
+ * (palm down, fingers away, to the right) the pose is the plain solve's. */
+static void test_nearest_orientation(void **state)
+{
+    static struct collide_body cb;
+    struct collide_solids solids;
+    struct ik_body body;
+    mat4 g[SKEL_MAX_BONES], rot;
+    float rest[3 * SKEL_MAX_BONES] = {0};
+    int hand = side_bone(HAND_RIGHT, "Hand");
+    vec3 point, target = {0.0f, 1.27f, 0.37f}, palm, fingers;
+    struct result r, plain;
+
+    (void)state;
+    assert_int_equal(collide_init(&avatar, &cb), 0);
+    assert_int_equal(skel_fk(skel, rest, g), 0);
+    collide_solids_pose(&cb, g, &solids);
+    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    body.wrist_share = 0.78f;
+    body.nearest = 1;
+    palm_point(HAND_RIGHT, point);
+    orientation(HAND_RIGHT, (vec3){0, 1, 0}, (vec3){0, 0, 1}, rot);
+    solve_with(HAND_RIGHT, target, rot, point, &body, &r);
+    assert_int_equal(skel_fk(skel, r.angles, g), 0);
+    glm_vec3_negate_to(g[hand][1], palm);
+    glm_vec3_negate_to(g[hand][0], fingers);
+    print_message("palm up, fingers away: palm %.0f deg off, fingers %.0f deg off, elbow %.1f cm over the shoulder\n",
+                  glm_deg(glm_vec3_angle(palm, (vec3){0, 1, 0})), glm_deg(glm_vec3_angle(fingers, (vec3){0, 0, 1})),
+                  100 * (r.elbow[1] - r.shoulder[1]));
+    assert_int_equal(r.rc, 0);
+    assert_true(r.pos_err < POS_TOL);
+    assert_anatomical(HAND_RIGHT, &r);
+    assert_true(r.elbow[1] <= r.shoulder[1] + 0.01f);
+    assert_true(fminf(glm_vec3_angle(palm, (vec3){0, 1, 0}), glm_vec3_angle(fingers, (vec3){0, 0, 1})) <
+                glm_rad(30.0f));
+    body.nearest = 0;
+    solve_with(HAND_RIGHT, target, rot, point, &body, &plain);
+    assert_true(plain.elbow[1] > plain.shoulder[1] + 0.01f);
+    body.nearest = 1;
+
+    orientation(HAND_RIGHT, (vec3){0, -1, 0}, (vec3){0, 0, 1}, rot);
+    target[0] = -0.12f;
+    solve_with(HAND_RIGHT, target, rot, point, &body, &r);
+    body.nearest = 0;
+    solve_with(HAND_RIGHT, target, rot, point, &body, &plain);
+    print_message("palm down, fingers away: orientation off by %.1f deg, as without the search\n", r.rot_err);
+    assert_int_equal(r.rc, 0);
+    assert_true(r.rot_err < 30.0f);
+    assert_memory_equal(r.angles, plain.angles, sizeof(float) * 3 * (size_t)skel->n);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reach_grid), cmocka_unit_test(test_reachable_orientation),
         cmocka_unit_test(test_unreachable), cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_contacts),   cmocka_unit_test(test_head_level),
-        cmocka_unit_test(test_keeps_out_of_body),
+        cmocka_unit_test(test_keeps_out_of_body), cmocka_unit_test(test_nearest_orientation),
         cmocka_unit_test(test_einval),
     };
 
