@@ -1,6 +1,7 @@
 #include "engine/sequence.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -123,19 +124,23 @@ static int add_transition(struct sentence *st, const struct collide_body *cb, co
 }
 
 /* How part i is played inside the sentence: how long (frames at
- * MOTION_FPS) it may hold a pose, and how much faster its movements go
+ * MOTION_FPS) it may hold a pose, how much faster its movements may go
  * than in citation form (signs are stored as a dictionary shows them
- * alone). A letter inside a fingerspelled word is quicker than a sign, its
- * word's first and last letters held a little longer. */
-static void pace_of(const struct seq_part *parts, int nparts, int i, int *hold, float *tempo)
+ * alone), and how long it lasts at least. A letter inside a fingerspelled
+ * word is quicker than a sign, its word's first and last letters held a
+ * little longer. */
+static void pace_of(const struct seq_part *parts, int nparts, int i, int *hold, float *tempo,
+                    int *least)
 {
     const struct seq_part *p = &parts[i];
     int first, last;
 
     *hold = SEQUENCE_SIGN_HOLD;
     *tempo = SEQUENCE_SIGN_TEMPO;
+    *least = SEQUENCE_SIGN_LEAST;
     if (strcmp(p->kind, "letter") != 0)
         return;
+    *least = 0;
     first = i == 0 || strcmp(parts[i - 1].kind, "letter") != 0 || parts[i - 1].word != p->word;
     last = i == nparts - 1 || strcmp(parts[i + 1].kind, "letter") != 0 || parts[i + 1].word != p->word;
     *hold = SEQUENCE_LETTER_HOLD + (first || last ? SEQUENCE_EDGE_HOLD : 0);
@@ -151,50 +156,86 @@ static int same_pose(const float *a, const float *b, int n)
     return 1;
 }
 
+/* 1 when frame f of m (f >= 1) differs from the one before. */
+static int moves(const struct motion *m, int f)
+{
+    size_t nchan = 3 * (size_t)m->nbones;
+
+    return !same_pose(&m->frames[(size_t)(f - 1) * nchan], &m->frames[(size_t)f * nchan], (int)nchan);
+}
+
+/* The tempo m's movements can take: at most `tempo`, and no faster than
+ * lets its fastest moving frame turn TRANSITION_STEP (transition.h), but
+ * never slower than as stored. */
+static float tempo_cap(const struct skel *s, const struct motion *m, float tempo)
+{
+    size_t nchan = 3 * (size_t)s->n;
+    float fastest = 0.0f;
+
+    for (int f = 1; f < m->nframes; f++)
+        if (moves(m, f))
+            fastest = fmaxf(fastest, transition_step(s, &m->frames[(size_t)(f - 1) * nchan],
+                                                 &m->frames[(size_t)f * nchan]));
+    if (fastest * tempo > TRANSITION_STEP)
+        tempo = fmaxf(1.0f, TRANSITION_STEP / fastest);
+    return tempo;
+}
+
+/* Appends frame x of m (fractional: between its two frames, angles the
+ * short way round). */
+static int append_at(struct sentence *st, const struct motion *m, float x)
+{
+    float f[SKEL_MAX_BONES * 3], w[MOTION_MAX_MORPHS];
+    int a = (int)floorf(x), b = a + 1 < m->nframes ? a + 1 : a;
+
+    motion_lerp(st->nchan, &m->frames[(size_t)a * (size_t)st->nchan],
+                &m->frames[(size_t)b * (size_t)st->nchan], x - (float)a, 1, f);
+    motion_lerp(st->nmorphs, &m->morphs[(size_t)a * (size_t)st->nmorphs],
+                &m->morphs[(size_t)b * (size_t)st->nmorphs], x - (float)a, 0, w);
+    return append(st, f, w, 1);
+}
+
 /* Appends part p with every run of a held pose cut to `hold` frames and
- * its moving frames thinned to `tempo` times the speed, and its segment,
- * whose keys follow the frames that were kept. */
-static int add_part(struct sentence *st, const struct seq_part *p, int hold, float tempo)
+ * every run of moving frames resampled `tempo` times faster, and its
+ * segment. Each key frame ends a run, so that it is kept as it is and
+ * its key follows it. */
+static int add_part(struct sentence *st, const struct skel *s, const struct seq_part *p, int hold,
+                    float tempo, int least)
 {
     const struct motion *m = p->m;
     struct motion view = *m;
-    int *keep = malloc(sizeof(int) * (size_t)m->nframes);
-    int *keys = malloc(sizeof(int) * (size_t)(m->nkeys ? m->nkeys : 1));
-    int n = 0, run = 0, start = st->nframes, rc = keep && keys ? 0 : -ENOMEM;
-    float due = 0.0f;
+    int *keys = calloc((size_t)(m->nkeys ? m->nkeys : 1), sizeof(int));
+    int start = st->nframes, from = 0, rc = keys ? 0 : -ENOMEM;
 
-    for (int f = 0; rc == 0 && f < m->nframes; f++) {
-        const float *row = &m->frames[(size_t)f * (size_t)st->nchan];
-        int moving = f > 0 && !same_pose(row - st->nchan, row, st->nchan);
+    tempo = tempo_cap(s, m, tempo);
+    if (rc == 0)
+        rc = append_at(st, m, 0.0f);
+    for (int f = 1; rc == 0 && f < m->nframes; f++) {
+        int moving = moves(m, f), key = 0, n;
 
-        run = f > 0 && !moving ? run + 1 : 0;
-        if (moving)
-            due += 1.0f / tempo;
-        if (f == 0 || f == m->nframes - 1 || (moving && due >= 1.0f) || (!moving && run < hold)) {
-            keep[n++] = f;
-            if (moving)
-                due -= 1.0f;
-        }
+        for (int k = 0; k < m->nkeys; k++)
+            key |= m->key_frames[k] == f;
+        if (f < m->nframes - 1 && !key && moves(m, f + 1) == moving)
+            continue;
+        /* The run (from, f]. */
+        n = moving ? (int)fmaxf(1.0f, lroundf((float)(f - from) / tempo)) : f - from < hold ? f - from : hold;
+        for (int j = 1; rc == 0 && j <= n; j++)
+            rc = append_at(st, m, moving ? (float)from + (float)(f - from) * (float)j / (float)n : (float)f);
+        from = f;
+        for (int k = 0; k < m->nkeys; k++)
+            if (m->key_frames[k] == f)
+                keys[k] = st->nframes - 1 - start;
     }
-    for (int k = 0; rc == 0 && k < m->nkeys; k++) {
-        int j = 0;
-
-        while (j < n - 1 && keep[j] < m->key_frames[k])
-            j++;
-        keys[k] = j;
-    }
-    for (int j = 0; rc == 0 && j < n; j++)
-        rc = append(st, &m->frames[(size_t)keep[j] * (size_t)st->nchan],
-                    &m->morphs[(size_t)keep[j] * (size_t)st->nmorphs], 1);
+    while (rc == 0 && st->nframes - start < least)
+        rc = append_at(st, m, (float)(m->nframes - 1));
     if (rc == 0) {
         struct seq_part shown = *p;
 
-        view.nframes = n;
+        view.nframes = st->nframes - start;
         view.key_frames = keys;
         shown.m = &view;
         rc = add_segment(st, &shown, start, 0);
     }
-    free(keep);
     free(keys);
     return rc;
 }
@@ -261,13 +302,19 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
             rc = -EINVAL;
             break;
         }
-        int hold;
+        int hold, least;
         float tempo;
 
-        pace_of(parts, nparts, i, &hold, &tempo);
+        pace_of(parts, nparts, i, &hold, &tempo, &least);
+        if (nparts == 1) {
+            /* A sign or letter alone is the dictionary's: citation form. */
+            hold = INT_MAX;
+            tempo = 1.0f;
+            least = 0;
+        }
         rc = add_transition(&st, cb, s, parts[i].m->frames, parts[i].m->morphs, o);
         if (rc == 0)
-            rc = add_part(&st, &parts[i], hold, tempo);
+            rc = add_part(&st, s, &parts[i], hold, tempo, least);
     }
     if (rc == 0)
         rc = add_transition(&st, cb, s, neutral, NULL, o);

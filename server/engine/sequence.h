@@ -15,17 +15,20 @@
 
 #define SEQUENCE_MAX_PARTS 200
 
-/* The pace inside a sentence. A held pose lasts at most (frames at 30 fps):
- * a sign's key state or end 0.1 s; a letter of a fingerspelled word 0.1 s,
- * its word's first and last 0.07 s more. Movements run faster than in
- * citation form: a sign's by SEQUENCE_SIGN_TEMPO, a letter's (Д, З, Й, К,
- * Ц, Щ ...) by SEQUENCE_LETTER_TEMPO. So a word runs at 3 or more letters a
- * second and a sentence at 1.2 or more signs a second. A sign alone keeps
- * its citation form (synth.c). */
+/* The pace inside a sentence (frames at 30 fps). A sign's held poses (key
+ * state, end) last at most 0.1 s each, the sign at least 0.57 s (its end
+ * held longer); a letter of a fingerspelled word is held 1 frame, its
+ * word's first and last 3 more. Movements run up to SEQUENCE_SIGN_TEMPO or
+ * SEQUENCE_LETTER_TEMPO times faster than in citation form, but never so
+ * fast that a joint turns more than TRANSITION_STEP a frame. A sentence of
+ * one sign or letter is the dictionary's citation form: its motion as
+ * synthesised, each key state held 0.5 s (0.2 s after a movement), the
+ * whole at least 0.8 s (synth.c). README "The pace" gives the figures. */
 #define SEQUENCE_SIGN_HOLD 3
-#define SEQUENCE_LETTER_HOLD 3
-#define SEQUENCE_EDGE_HOLD 2
-#define SEQUENCE_SIGN_TEMPO 1.35f
+#define SEQUENCE_SIGN_LEAST 15
+#define SEQUENCE_SIGN_TEMPO 2.0f
+#define SEQUENCE_LETTER_HOLD 2
+#define SEQUENCE_EDGE_HOLD 3
 #define SEQUENCE_LETTER_TEMPO 2.0f
 
 /* One sign of the sentence. */

@@ -49,6 +49,50 @@ int transition_frames(float koef, float lmax)
     return k < TRANSITION_MIN_FRAMES ? TRANSITION_MIN_FRAMES : k;
 }
 
+/* --- steps ----------------------------------------------------------------- */
+
+/* The angle (degrees) between the rotations of two rigid matrices. */
+static float rotation_between(const mat4 a, const mat4 b)
+{
+    versor qa, qb;
+
+    glm_mat4_quat((vec4 *)a, qa);
+    glm_mat4_quat((vec4 *)b, qb);
+    return glm_deg(2.0f * acosf(fminf(1.0f, fabsf(glm_quat_dot(qa, qb)))));
+}
+
+/* Which bones are fingers: descendants of a hand. Their world rotation
+ * adds up the hand's and every joint's of the finger (a finger from
+ * curled to straight turns its tip 250 deg); each of their joints counts
+ * as a channel instead. */
+static void find_fingers(const struct skel *s, int *finger)
+{
+    int hand[2] = {skel_find(s, "leftHand"), skel_find(s, "rightHand")};
+
+    for (int i = 0; i < s->n; i++) {
+        int up = s->bones[i].parent;
+
+        finger[i] = up >= 0 && (up == hand[0] || up == hand[1] || finger[up]);
+    }
+}
+
+float transition_step(const struct skel *s, const float *a, const float *b)
+{
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    int finger[SKEL_MAX_BONES];
+    float most = 0.0f;
+
+    find_fingers(s, finger);
+    skel_fk(s, a, ga);
+    skel_fk(s, b, gb);
+    for (int c = 0; c < 3 * s->n; c++)
+        most = fmaxf(most, fabsf(glm_deg(remainderf(b[c] - a[c], 2.0f * GLM_PIf))));
+    for (int i = 0; i < s->n; i++)
+        if (!finger[i])
+            most = fmaxf(most, rotation_between(ga[i], gb[i]));
+    return most;
+}
+
 /* --- L_max ---------------------------------------------------------------- */
 
 /* Every bone end of a pose in the frame of the root bone (bone 0: parents

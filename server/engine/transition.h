@@ -23,14 +23,20 @@ enum transition_mode {
  * jump between two signs reads as a glitch, not as a transition. */
 #define TRANSITION_MIN_FRAMES 4
 
-/* Frames per metre the farthest bone end travels, at MOTION_FPS. A hand
- * moves between signs at about 1 m/s at a medium signing tempo (the mean
- * peak wrist speed of transitional movements is ~1-1.5 m/s, the mean speed
- * over the whole path about two thirds of that; we assume 1.0 m/s), so
- * koef = fps / v = 30 / 1.0 = 30 frames per metre: 0.5 m of travel takes
- * 15 frames (0.5 s). Replaced by transition_estimate_koef when recorded
- * transitions exist. */
+/* Frames per metre the farthest bone end travels, at MOTION_FPS: 8, the
+ * farthest bone end at 3.75 m/s on average, a fluent signer's pace between
+ * signs (0.5 m in 4 frames). Replaced by transition_estimate_koef when
+ * recorded transitions exist. */
 #define TRANSITION_KOEF_DEFAULT 8.0f
+
+/* The most any angle channel, or the world rotation of any bone but a
+ * finger's, should turn in one frame at MOTION_FPS (degrees): human-looking
+ * motion turns no joint more than 20 deg a frame at 30 fps (issue 9); the
+ * margin is for rounding. A sentence speeds a sign up no further
+ * (sequence.c). A finger's tip adds up the turns of the hand and of its
+ * three joints (250 deg from curled to straight), so each of its joints
+ * counts as a channel instead. */
+#define TRANSITION_STEP 19.5f
 
 /* At most this many intermediate states in one transition. */
 #define TRANSITION_MAX_VIA 5
@@ -46,6 +52,11 @@ float transition_lmax(const struct skel *s, const float *a, const float *b);
 
 /* k = ceil(koef * lmax), and at least TRANSITION_MIN_FRAMES. */
 int transition_frames(float koef, float lmax);
+
+/* The largest turn between poses a and b (s->n angle triples, radians)
+ * in degrees: of any angle channel (the short way round) or of the world
+ * rotation of any bone but a finger's. */
+float transition_step(const struct skel *s, const float *a, const float *b);
 
 /* The k-1 in-between frames i = 1..k-1 of formula (4) into out
  * ((k-1) * nchan floats, caller-owned): theta_i = a + d * w(i/k), with d

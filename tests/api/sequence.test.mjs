@@ -176,5 +176,12 @@ test('sign segments carry the frames of their phases\' key states', async () => 
     const single = (await getJson(`/api/v1/signs/${segs[0].sign}/motion`)).body.segments[0];
     assert.equal(single.keys.length, segs[0].keys.length);
     assert.equal(single.keys[0], 0);
+    // At speed 1 each key frame shows the phase's key state as the sign's
+    // own motion holds it at its key, however the sentence shortened the rest.
+    for (const seg of speed === 1 ? segs : []) {
+      const own = (await getJson(`/api/v1/signs/${seg.sign}/motion`)).body;
+      const ownKeys = own.segments[0].keys;
+      seg.keys.forEach((k, i) => assert.deepEqual(m.frames[k], own.frames[ownKeys[i]], `${seg.gloss}: phase ${i} at its key frame`));
+    }
   }
 });

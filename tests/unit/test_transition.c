@@ -110,6 +110,25 @@ static void test_frames(void **state)
  * frames (k = 42), and 0 -> 60 deg (chord 2 sin 30 = 1 m) in 31 (k = 30):
  * koef = (42 + 30) / (sqrt 2 + 1) = 29.8234. A 60 fps clip counts its
  * frames at 30: 61 frames -> k = 30 over 1 m. None: -ENOENT. */
+/* The arm turning 90 deg about z: its channel and its world rotation turn
+ * 90 deg; the hips turning 30 deg about y with the arm turning back 30 deg
+ * about y: the channels turn 30 deg, the arm's world rotation not at all. */
+static void test_steps(void **state)
+{
+    struct skel s;
+    float a[6] = {0}, b[6] = {0};
+
+    (void)state;
+    small_skel(&s);
+    b[5] = glm_rad(90.0f);
+    assert_float_equal(transition_step(&s, a, b), 90.0f, 1e-3f);
+    b[5] = 0.0f;
+    b[1] = glm_rad(30.0f);
+    b[4] = glm_rad(-30.0f);
+    assert_float_equal(transition_step(&s, a, b), 30.0f, 1e-3f);
+    assert_float_equal(transition_step(&s, a, a), 0.0f, 1e-3f);
+}
+
 static void test_estimate_koef(void **state)
 {
     static float f1[43 * 6], f2[31 * 6], f3[61 * 6];
@@ -137,7 +156,7 @@ int main(void)
         cmocka_unit_test(test_linear_frames),   cmocka_unit_test(test_short_way),
         cmocka_unit_test(test_smooth_frames),   cmocka_unit_test(test_smooth_rests_at_ends),
         cmocka_unit_test(test_lmax_root_frame), cmocka_unit_test(test_frames),
-        cmocka_unit_test(test_estimate_koef),
+        cmocka_unit_test(test_estimate_koef),   cmocka_unit_test(test_steps),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
