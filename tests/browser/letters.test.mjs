@@ -27,17 +27,26 @@ before(async () => {
 
 after(() => close({ browser, srv }));
 
+/** The canvas as it stands, as a PNG data URL. */
+const shot = async () => `data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`;
+
 /**
  * Plays sign `id` (from the neutral posture and back), stops at `fraction`
- * of the sign itself and returns a PNG data URL of the canvas.
+ * of the sign itself and returns a PNG data URL of the canvas in each of
+ * `views` (the one the page shows when none is named).
  */
-async function still(id, fraction) {
+async function stills(id, fraction, views = [null]) {
   await page.evaluate((i) => window.zhest.play(i), id);
   await page.evaluate((x) => {
     const sign = window.zhest.stage.clip.segments.find((s) => s.kind === 'sign' || s.kind === 'letter');
     window.zhest.seek(Math.floor(sign.start + (sign.end - sign.start + 1) * x));
   }, fraction);
-  return `data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`;
+  const out = [];
+  for (const v of views) {
+    if (v) await page.evaluate((name) => window.zhest.view(name), v);
+    out.push(await shot());
+  }
+  return out;
 }
 
 /**
@@ -54,7 +63,7 @@ async function keyStills(id) {
   const out = [];
   for (const k of keys) {
     await page.evaluate((f) => window.zhest.seek(f), k);
-    out.push(`data:image/png;base64,${(await page.locator('#view').screenshot()).toString('base64')}`);
+    out.push(await shot());
   }
   return out;
 }
@@ -77,20 +86,23 @@ test('a held frame of each of the 33 letters, and 12 signs mid-sign', { timeout:
   const { signs } = await page.evaluate(async () => (await fetch('/api/v1/signs?limit=200')).json());
   const letters = signs.filter((s) => s.kind === 'letter');
   assert.equal(letters.length, 33);
-  const tiles = [];
-  // The letter's key state is held from about a third of the clip on.
-  for (const l of letters) tiles.push({ gloss: l.gloss, src: await still(l.id, 0.45) });
-  await sheet('letters.png', tiles, 7);
+  // Each letter played once and drawn in the three views of its sheets.
+  const views = ['hands', 'upper', 'side'];
+  const sheets = { hands: [], upper: [], side: [] };
+  for (const l of letters) {
+    // The letter's key state is held from about a third of the clip on.
+    const srcs = await stills(l.id, 0.45, views);
+    views.forEach((v, k) => sheets[v].push({ gloss: l.gloss, src: srcs[k] }));
+  }
+  await sheet('letters.png', sheets.hands, 7);
   const sample = SAMPLE_SIGNS.map((g) => signs.find((s) => s.gloss === g)).filter(Boolean);
   await page.evaluate(() => window.zhest.view('upper'));
   const signTiles = [];
-  for (const s of sample) signTiles.push({ gloss: s.gloss, src: await still(s.id, 0.5) });
+  for (const s of sample) signTiles.push({ gloss: s.gloss, src: (await stills(s.id, 0.5))[0] });
   await sheet('signs.png', signTiles, 4);
   assert.ok(signTiles.length >= 10);
   for (const [view, name] of [['upper', 'letters-front.png'], ['side', 'letters-side.png']]) {
-    await page.evaluate((v) => window.zhest.view(v), view);
-    const t = [];
-    for (const l of letters) t.push({ gloss: l.gloss, src: await still(l.id, 0.45) });
+    const t = sheets[view];
     await sheet(name, t, 7);
     assert.equal(t.length, 33);
   }
@@ -108,14 +120,16 @@ test('every seed sign at its phases\' key frames, and the pointing signs front a
   }
   await sheet('sign-keys.png', tiles, 10);
   assert.ok(tiles.length >= lexical.length);
-  const pointing = [];
-  for (const view of ['upper', 'side']) {
-    await page.evaluate((v) => window.zhest.view(v), view);
-    for (const g of POINTING) {
-      const s = signs.find((x) => x.gloss === g);
-      if (s) pointing.push({ gloss: `${g} (${view === 'upper' ? 'front' : 'side'})`, src: await still(s.id, 0.3) });
-    }
+  const front = [];
+  const side = [];
+  for (const g of POINTING) {
+    const s = signs.find((x) => x.gloss === g);
+    if (!s) continue;
+    const [a, b] = await stills(s.id, 0.3, ['upper', 'side']);
+    front.push({ gloss: `${g} (front)`, src: a });
+    side.push({ gloss: `${g} (side)`, src: b });
   }
+  const pointing = [...front, ...side];
   await sheet('pointing.png', pointing, POINTING.length);
   assert.ok(pointing.length >= 14);
   assert.deepEqual(problems, []);
