@@ -3,25 +3,17 @@
 // T(offset or position channels) · rotations in the listed order, degrees)
 // lands every bone where the page's FK (web/js/skeleton.js) puts it for the
 // Motion JSON; animation.glb passes the Khronos validator.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
 
-import { startServer } from './lib.mjs';
+import { fileServer } from './lib.mjs';
 import { createSkeleton, forwardKinematics } from '../../web/js/skeleton.js';
 
 const require = createRequire(import.meta.url);
 const validator = require('gltf-validator');
 
-let srv;
-
-before(async () => {
-  srv = await startServer();
-});
-
-after(async () => {
-  await srv?.stop();
-});
+const srv = fileServer();
 
 /** {joints: [{name, parent, offset, channels, end}], frameTime, frames: [[...]]} */
 function parseBvh(text) {

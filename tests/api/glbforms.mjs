@@ -4,6 +4,7 @@
 // the plain one (?compress=none), the full-precision reference. Used by
 // tests/api/gltf.test.mjs and tests/bench/browser.mjs.
 import { loadGlb, parseGlb, readAccessor } from '../../web/js/glb.js';
+import { writeGlb } from '../web/glb-fixture.mjs';
 
 const MESHOPT = 'EXT_meshopt_compression';
 
@@ -112,19 +113,7 @@ export async function decodedGlb(packedBytes) {
   json.buffers = [{ byteLength: length }];
   json.extensionsUsed = json.extensionsUsed.filter((e) => e !== MESHOPT);
   json.extensionsRequired = json.extensionsRequired.filter((e) => e !== MESHOPT);
-  const text = new TextEncoder().encode(JSON.stringify(json));
-  const jlen = pad4(text.length);
-  const out = new Uint8Array(12 + 8 + jlen + 8 + length);
-  const dv = new DataView(out.buffer);
-  dv.setUint32(0, 0x46546c67, true);
-  dv.setUint32(4, 2, true);
-  dv.setUint32(8, out.length, true);
-  dv.setUint32(12, jlen, true);
-  dv.setUint32(16, 0x4e4f534a, true);
-  out.fill(0x20, 20, 20 + jlen);
-  out.set(text, 20);
-  dv.setUint32(20 + jlen, length, true);
-  dv.setUint32(24 + jlen, 0x004e4942, true);
-  for (const [at, bytes] of parts) out.set(bytes, 28 + jlen + at);
-  return out;
+  const bin = new Uint8Array(length);
+  for (const [at, bytes] of parts) bin.set(bytes, at);
+  return writeGlb(json, bin);
 }

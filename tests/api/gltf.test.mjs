@@ -3,26 +3,18 @@
 // regression shows in the log even while it stays legal. Both forms: the
 // compressed default (EXT_meshopt_compression + KHR_mesh_quantization),
 // also decoded so that the validator sees its data, and ?compress=none.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
 import { gunzipSync } from 'node:zlib';
 
 import { compareForms, decodedGlb } from './glbforms.mjs';
-import { get, startServer } from './lib.mjs';
+import { fileServer, get } from './lib.mjs';
 
 const require = createRequire(import.meta.url);
 const validator = require('gltf-validator');
 
-let srv;
-
-before(async () => {
-  srv = await startServer();
-});
-
-after(async () => {
-  await srv?.stop();
-});
+const srv = fileServer();
 
 async function fetchModel(query = '') {
   const res = await fetch(`${srv.url}/api/v1/avatars/default/model.glb${query}`);

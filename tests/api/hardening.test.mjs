@@ -10,7 +10,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
-import { get, rawRequest, repoRoot, request, startServer, zhestd } from './lib.mjs';
+import { copySeed, get, rawRequest, repoRoot, request, startServer, zhestd } from './lib.mjs';
 
 const schema = process.env.ZHEST_SCHEMA || path.join(repoRoot, 'schema');
 let server;
@@ -119,6 +119,7 @@ describe('one daemon per port', () => {
   test('a second zhestd on a bound port exits 1 with a clear message', async () => {
     const dir = await mkdtemp(path.join(os.tmpdir(), 'zhest-port-'));
     try {
+      await copySeed(path.join(dir, 'z.db')); // to the port without seeding first
       const r = spawnSync(zhestd, ['--port', String(server.port), '--db', path.join(dir, 'z.db'),
         '--web', path.join(repoRoot, 'web'), '--schema', schema], { encoding: 'utf8', timeout: 60000 });
       assert.equal(r.status, 1, r.stderr);

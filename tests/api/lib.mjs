@@ -8,21 +8,29 @@ import http from 'node:http';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
+import { after, before } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
 export const repoRoot = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 // ZHESTD points the tests at another build (a sanitizer one, say).
 export const zhestd = process.env.ZHESTD || path.join(repoRoot, 'build', 'zhestd');
 
-// The first start synthesises the whole lexicon (slow on a busy machine);
-// a sanitizer build seeds several times slower still: ZHEST_START_MS.
-const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 90000;
+// The first start synthesises the whole lexicon (slow on a busy machine,
+// and make test runs test files side by side); a sanitizer build seeds
+// several times slower still: ZHEST_START_MS.
+const START_TIMEOUT_MS = Number(process.env.ZHEST_START_MS) || 180000;
 const STOP_TIMEOUT_MS = 10000;
 // A database that this build has already created and seeded (make test
 // makes it once, tests/api/seed-db.mjs), copied for each daemon so that each
 // test file does not synthesise the whole lexicon again. Unset, every daemon
 // seeds its own.
 const SEED_DB = process.env.ZHEST_SEED_DB;
+
+// Copies ZHEST_SEED_DB to `db` where it is set, so that a daemon on `db`
+// starts without synthesising the lexicon; else leaves `db` to be created.
+export async function copySeed(db) {
+  if (SEED_DB) await copyFile(SEED_DB, db);
+}
 
 // Starts zhestd (opts.zhestd, or the build under test) on a free port with
 // a fresh database in a temporary folder. opts.args are appended, so they
@@ -34,7 +42,7 @@ const SEED_DB = process.env.ZHEST_SEED_DB;
 export async function startServer(opts = {}) {
   const tmp = await mkdtemp(path.join(os.tmpdir(), 'zhest-api-'));
   const db = opts.db ?? path.join(tmp, 'zhest.db');
-  if (SEED_DB && !opts.fresh && !existsSync(db)) await copyFile(SEED_DB, db);
+  if (!opts.fresh && !existsSync(db)) await copySeed(db);
   const args = [
     '--port', '0', '--bind', '127.0.0.1',
     '--db', db,
@@ -74,6 +82,16 @@ export async function startServer(opts = {}) {
   }
 
   return { url: `http://127.0.0.1:${port}`, port, tmp, stop, stderr: () => log };
+}
+
+// For a test file: startServer(opts) before its first test, stop() after
+// its last. The object returned gets the server's fields (url, port, tmp,
+// stop, stderr) once it has started.
+export function fileServer(opts = {}) {
+  const srv = {};
+  before(async () => { Object.assign(srv, await startServer(opts)); });
+  after(async () => { await srv.stop?.(); });
+  return srv;
 }
 
 // Resolves to the port once the daemon says it is listening; rejects with

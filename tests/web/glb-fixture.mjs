@@ -2,7 +2,8 @@
 // arm ("root" at the origin, "arm" starting at x = 1) and three vertices,
 // written with the awkward-but-legal layouts a GLB may use (interleaved
 // attributes with a byteStride, normalized unsigned-byte weights, 16-bit
-// indices, joints listed in a different order from the skeleton).
+// indices, joints listed in a different order from the skeleton); and the
+// GLB container writer that tests/api/glbforms.mjs uses too.
 export const SKELETON = {
   bones: [
     { name: 'root', parent: -1, offset: [0, 0, 0], tail: [1, 0, 0], order: 'ZXY' },
@@ -70,11 +71,14 @@ export function makeGlb() {
       extras: { targetNames: ['jawOpen'] },
     }],
   };
-  return pack(json, bin);
+  return writeGlb(json, new Uint8Array(bin)).buffer;
 }
 
-/** The GLB container of glTF `json` and its binary chunk `bin` (an ArrayBuffer). */
-function pack(json, bin) {
+/**
+ * A GLB file (Uint8Array): the header, `json` (an object) as the JSON chunk
+ * padded with spaces to 4 bytes, and the bytes `bin` as the BIN chunk.
+ */
+export function writeGlb(json, bin) {
   const text = new TextEncoder().encode(JSON.stringify(json));
   const jsonLength = (text.length + 3) & ~3;
   const out = new Uint8Array(12 + 8 + jsonLength + 8 + bin.byteLength);
@@ -88,8 +92,8 @@ function pack(json, bin) {
   out.set(text, 20);
   dv.setUint32(20 + jsonLength, bin.byteLength, true);
   dv.setUint32(24 + jsonLength, 0x004e4942, true);
-  out.set(new Uint8Array(bin), 28 + jsonLength);
-  return out.buffer;
+  out.set(bin, 28 + jsonLength);
+  return out;
 }
 
 /**
@@ -168,5 +172,5 @@ export function makeSceneGlb(png, edit = () => {}) {
   const bin = new Uint8Array((length + 3) & ~3);
   for (const [at, bytes] of chunks) bin.set(bytes, at);
   edit(json);
-  return pack(json, bin.buffer);
+  return writeGlb(json, bin).buffer;
 }
