@@ -10,13 +10,7 @@
 
 static struct inventory inv;
 
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    fuzz_inventory("fuzz_desc", &inv);
-    return 0;
-}
+FUZZ_INITIALIZE_INVENTORY("fuzz_desc", inv)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

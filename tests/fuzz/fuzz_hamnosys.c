@@ -17,13 +17,7 @@
 static struct inventory inv;
 static struct hns_ast ast; /* large: off the stack */
 
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    fuzz_inventory("fuzz_hamnosys", &inv);
-    return 0;
-}
+FUZZ_INITIALIZE_INVENTORY("fuzz_hamnosys", inv)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

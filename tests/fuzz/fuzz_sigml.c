@@ -11,13 +11,7 @@
 
 static struct inventory inv;
 
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    fuzz_inventory("fuzz_sigml", &inv);
-    return 0;
-}
+FUZZ_INITIALIZE_INVENTORY("fuzz_sigml", inv)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -9,4 +9,15 @@
  * exits with a message naming the harness `who`. */
 void fuzz_inventory(const char *who, struct inventory *inv);
 
+/* The harness's LLVMFuzzerInitialize when that is all its set-up:
+ * fuzz_inventory(who, &inv). */
+#define FUZZ_INITIALIZE_INVENTORY(who, inv)               \
+    int LLVMFuzzerInitialize(int *argc, char ***argv)     \
+    {                                                     \
+        (void)argc;                                       \
+        (void)argv;                                       \
+        fuzz_inventory(who, &(inv));                      \
+        return 0;                                         \
+    }
+
 #endif
