@@ -10,6 +10,10 @@ PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lmeshoptimizer -lpthread -lm
 SAN      = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
+# How many builds, test files, fuzz harnesses and unit suites make test
+# runs at once: one per CPU.
+JOBS    ?= $(shell nproc 2>/dev/null || echo 1)
+
 PORT    ?= 8080
 BIND    ?= 127.0.0.1
 DB      ?= var/zhest.db
@@ -129,26 +133,26 @@ build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) REA
 	node tests/fuzz/seeds.mjs build/fuzz-corpus
 	@touch $@
 
-# Each harness for $(1) seconds, inputs up to 64 KiB (256 KiB for an
-# avatar file: the seed figures are ~90 KB) (the corpus it grows stays in
-# build/fuzz-corpus/NAME.work, its log in NAME.log); a crash or a leak
-# stops the run with the log's end.
-define run_fuzz
-	@for f in $(FUZZ); do n=$${f#build/fuzz_}; mkdir -p build/fuzz-corpus/$$n.work; \
-	  echo "== $$f ($(1) s)"; \
-	  ZHEST_SCHEMA=schema ./$$f -max_total_time=$(1) -max_len=$$(if [ $$n = gltfin ]; then echo 262144; else echo 65536; fi) -print_final_stats=1 \
-	    -artifact_prefix=build/fuzz-corpus/$$n- build/fuzz-corpus/$$n.work build/fuzz-corpus/$$n \
-	    >build/fuzz-corpus/$$n.log 2>&1; rc=$$?; \
-	  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done [0-9]+ runs" build/fuzz-corpus/$$n.log; \
-	  if [ $$rc -ne 0 ]; then tail -40 build/fuzz-corpus/$$n.log; exit 1; fi; \
-	done
-endef
+# Each harness for FUZZ_RUN_SECONDS, JOBS harnesses at once, inputs up to
+# 64 KiB (256 KiB for an avatar file: the seed figures are ~90 KB) (the
+# corpus it grows stays in build/fuzz-corpus/NAME.work, its log in
+# NAME.log); a crash or a leak fails the run with the log's end.
+FUZZ_RUNS = $(FUZZ:build/fuzz_%=fuzz-run-%)
+.PHONY: $(FUZZ_RUNS)
+$(FUZZ_RUNS): fuzz-run-%: build/fuzz_% build/fuzz-corpus/.made
+	@mkdir -p build/fuzz-corpus/$*.work
+	@ZHEST_SCHEMA=schema ./$< -max_total_time=$(FUZZ_RUN_SECONDS) -max_len=$(if $(filter gltfin,$*),262144,65536) \
+	  -print_final_stats=1 -artifact_prefix=build/fuzz-corpus/$*- build/fuzz-corpus/$*.work build/fuzz-corpus/$* \
+	  >build/fuzz-corpus/$*.log 2>&1; rc=$$?; \
+	echo "== $< ($(FUZZ_RUN_SECONDS) s)"; \
+	grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done [0-9]+ runs" build/fuzz-corpus/$*.log; \
+	if [ $$rc -ne 0 ]; then tail -40 build/fuzz-corpus/$*.log; exit 1; fi
 
 fuzz: $(FUZZ) build/fuzz-corpus/.made
-	$(call run_fuzz,$(FUZZ_SECONDS))
+	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_RUNS) FUZZ_RUN_SECONDS=$(FUZZ_SECONDS)
 
 fuzz-smoke: $(FUZZ) build/fuzz-corpus/.made
-	$(call run_fuzz,$(FUZZ_SMOKE_SECONDS))
+	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_RUNS) FUZZ_RUN_SECONDS=$(FUZZ_SMOKE_SECONDS)
 
 build/bench_%: tests/bench/bench_%.c $(OBJS)
 	$(CC) $(CFLAGS) $(PKG_CFLAGS) $^ -o $@ $(PKG_LIBS)
@@ -159,14 +163,19 @@ var:
 run: deps-build build/zhestd $(WEB_VENDOR) | var
 	./build/zhestd --bind $(BIND) --port $(PORT) --db $(DB)
 
-# Node tests first (API over a real daemon, the glTF validator, the browser),
-# the cmocka unit tests last so that the run ends with their summary.
-test: deps node-deps build/zhestd node-test fuzz-smoke unit
+# Every build first, JOBS at a time; then the node tests (API over a real
+# daemon, the glTF validator, the browser), the fuzz smoke and the cmocka
+# unit tests last so that the run ends with their summary.
+test: deps node-deps
+	$(MAKE) --no-print-directory -j$(JOBS) build/zhestd build/seed.db $(WEB_VENDOR) $(FUZZ) \
+	  build/fuzz-corpus/.made $(UNIT)
+	$(MAKE) --no-print-directory node-test fuzz-smoke unit
 
 # API tests against a real daemon, the web modules against the shared test
-# vectors, and the page in headless Chromium.
+# vectors, and the page in headless Chromium: JOBS files at once (each
+# starts its own daemon on a free port, with its own database and folder).
 node-test: build/zhestd node-deps build/seed.db $(WEB_VENDOR)
-	ZHEST_SEED_DB=build/seed.db node --test --test-concurrency=1 tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
+	ZHEST_SEED_DB=build/seed.db node --test --test-concurrency=$(JOBS) tests/api/*.test.mjs tests/web/*.test.mjs tests/meaning/*.test.mjs tests/browser/*.test.mjs
 
 # A database this build created and seeded, copied by the node tests for
 # each daemon they start (tests/api/lib.mjs), so the lexicon is synthesised
@@ -174,10 +183,16 @@ node-test: build/zhestd node-deps build/seed.db $(WEB_VENDOR)
 build/seed.db: build/zhestd $(wildcard schema/*.sql schema/seed/*)
 	node tests/api/seed-db.mjs $@
 
-# Every suite runs, even after one fails; the run fails if any did.
+# Every suite runs, JOBS at once, each printed whole when it ends (its log
+# in build/NAME.log), even after one fails; the run fails if any did.
+UNIT_RUNS = $(UNIT:build/%=unit-run-%)
+.PHONY: $(UNIT_RUNS)
+$(UNIT_RUNS): unit-run-%: build/%
+	@ASAN_OPTIONS=detect_leaks=1 ./$< >$<.log 2>&1 || echo " $<" >>build/unit-failed; echo "== $<"; cat $<.log
+
 unit: $(UNIT)
-	@failed=""; for t in $(UNIT); do echo "== $$t"; ASAN_OPTIONS=detect_leaks=1 ./$$t || failed="$$failed $$t"; done; \
-	if [ -n "$$failed" ]; then echo "failed:$$failed"; exit 1; fi
+	@rm -f build/unit-failed; $(MAKE) --no-print-directory -j$(JOBS) $(UNIT_RUNS) || exit 1; \
+	if [ -e build/unit-failed ]; then echo "failed:$$(tr -d '\n' <build/unit-failed)"; exit 1; fi
 
 # Figures only, no assertions: C kernels and synthesis, HTTP with wrk (and
 # nginx for comparison), and the page in headless Chromium.
