@@ -61,6 +61,35 @@ test('plays at its frame rate, dropping frames when late, and stops on the last 
   assert.deepEqual(playing, [true, false]);
 });
 
+test('a clip loaded to play at once shows frame 1 at the first tick, never a still of frame 0 first', () => {
+  const { player, frames, playing, advance } = fakePlayer();
+  player.load(10, 30, true);
+  assert.deepEqual(frames, []); // nothing drawn before the first tick
+  assert.equal(player.playing, true);
+  assert.deepEqual(playing, [true]);
+  advance(0);
+  assert.deepEqual(frames, [1]);
+  advance(34); // then on the clip's clock: frame 2 at 33.3 ms more
+  assert.deepEqual(frames, [1, 2]);
+  advance(1000);
+  assert.equal(player.frame, 9);
+  assert.equal(player.playing, false);
+  // At half speed the first tick is still frame 1, the next one 66.7 ms on.
+  const half = fakePlayer();
+  half.player.rate = 0.5;
+  half.player.load(10, 30, true);
+  half.advance(0);
+  half.advance(40);
+  assert.deepEqual(half.frames, [1]);
+  half.advance(30);
+  assert.deepEqual(half.frames, [1, 2]);
+  // A clip of one frame has nothing to play: it is shown, stopped.
+  const one = fakePlayer();
+  one.player.load(1, 30, true);
+  assert.deepEqual(one.frames, [0]);
+  assert.equal(one.player.playing, false);
+});
+
 test('pause holds the frame; play resumes from it, and from the start once ended', () => {
   const { player, advance } = fakePlayer();
   player.load(10, 30);

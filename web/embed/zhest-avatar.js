@@ -133,8 +133,9 @@ button { font: inherit; padding: 0.3rem 0.8rem; border: 1px solid #1f5fbf; borde
       this.applyOptions();
       this.stage.setAvatar(await avatar);
       const clip = await motion;
-      if (clip) this.loadMotion(clip);
-      if (this.hasAttribute('autoplay')) this.stage.player.play();
+      const autoplay = this.hasAttribute('autoplay');
+      if (clip) this.loadMotion(clip, autoplay);
+      else if (autoplay) this.stage.player.play();
     }
 
     attributeChangedCallback(name) {
@@ -180,9 +181,9 @@ button { font: inherit; padding: 0.3rem 0.8rem; border: 1px solid #1f5fbf; borde
       this.loadMotion(await this.fetchMotion(what, this.stage.avatar.id));
     }
 
-    /** Loads a fetched motion into the stage, stopped at its first frame. */
-    loadMotion(motion) {
-      const clip = this.stage.load(motion);
+    /** Loads a fetched motion into the stage, stopped at its first frame (or playing, with `play`). */
+    loadMotion(motion, play = false) {
+      const clip = this.stage.load(motion, play);
       this.tracker.reset(clip.segments);
       this.caption('');
       this.message('');

@@ -37,12 +37,27 @@ export class Player {
     this.rebase();
   }
 
-  /** A new clip: stopped at frame 0. */
-  load(count, fps) {
+  /**
+   * A new clip: stopped at frame 0, shown at once; or, with `play`, playing
+   * from it, the first tick showing frame 1: a still of frame 0 drawn on its
+   * own first would hold the first moving frame back by a whole draw (on
+   * software GL, a few hundred milliseconds). A clip of one frame is shown,
+   * stopped.
+   */
+  load(count, fps, play = false) {
     this.pause();
     this.count = count;
     this.fps = fps;
-    this.seek(0);
+    if (!play || count < 2) {
+      this.seek(0); // one frame: nothing to play
+      return;
+    }
+    this.frame = 0;
+    this.playing = true;
+    this.rebase();
+    this.startedAt -= 1000 / (this.fps * this.speed); // frame 1 is due now
+    this.onPlaying(true);
+    this.schedule(() => this.tick());
   }
 
   /** Plays from the current frame, or from the start when at the end. */

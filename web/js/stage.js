@@ -133,11 +133,16 @@ export class Stage {
     this.requestDraw();
   }
 
-  /** Binds Motion JSON to the avatar and loads it into the player, stopped at frame 0. */
-  load(motion) {
+  /**
+   * Binds Motion JSON to the avatar and loads it into the player, stopped at
+   * frame 0, or with `play` playing (Player.load): then the next draw is the
+   * first tick's, and a draw already queued is dropped.
+   */
+  load(motion, play = false) {
     const { skeleton, mesh } = this.avatar;
     this.clip = bindMotion(motion, skeleton, mesh.morphs.map((m) => m.name));
-    this.player.load(this.clip.frameCount, this.clip.fps);
+    if (play) this.drawQueued = false;
+    this.player.load(this.clip.frameCount, this.clip.fps, play);
     return this.clip;
   }
 
