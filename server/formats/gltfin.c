@@ -2,6 +2,7 @@
 
 #include "formats/figure.h"
 #include "formats/gltfimg.h"
+#include "formats/moptdec.h"
 
 #include <errno.h>
 #include <math.h>
@@ -34,6 +35,10 @@ struct doc {
     int *bone_of_node; /* nnodes: our bone, -1 for none */
     int *image_of;     /* the file's images: ours, -1 for not read yet */
     size_t image_bytes;
+    uint8_t **decoded;    /* per bufferView: its EXT_meshopt_compression bytes decoded, or NULL */
+    size_t *decoded_len;
+    size_t ndecoded;      /* the length of both */
+    size_t decoded_bytes; /* all of them */
     struct gltf_fault *fault;
 };
 
@@ -114,13 +119,13 @@ static int parse_glb(struct doc *d, const uint8_t *data, size_t len)
     return 0;
 }
 
-/* Refuses a file whose geometry is compressed (Draco, meshopt): its
- * bufferViews hold no plain vertices. Other required extensions change
- * how a figure looks, not where its skin is, and are passed over. */
+/* Refuses a file whose geometry is compressed in a way not read (Draco,
+ * KHR_meshopt_compression's later codec); EXT_meshopt_compression views
+ * are decoded (view_bytes). Other required extensions change how a figure
+ * looks, not where its skin is, and are passed over. */
 static int check_required(struct doc *d)
 {
-    static const char *const compressed[] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
-                                             "KHR_meshopt_compression"};
+    static const char *const compressed[] = {"KHR_draco_mesh_compression", "KHR_meshopt_compression"};
     size_t i;
     json_t *e;
 
@@ -130,8 +135,8 @@ static int check_required(struct doc *d)
                 char field[48];
 
                 snprintf(field, sizeof(field), "extensionsRequired[%zu]", i);
-                return fail(d, -EINVAL, field, "%s: compressed geometry is not read; send the plain GLB "
-                            "(zhestd's own: model.glb?compress=none)", compressed[k]);
+                return fail(d, -EINVAL, field, "%s: this compression is not read; send the plain GLB or "
+                            "EXT_meshopt_compression", compressed[k]);
             }
         }
     }
@@ -200,15 +205,53 @@ static float read_comp(const uint8_t *p, int ct, int normalized)
     }
 }
 
+/* The decoded bytes of bufferView `view`, compressed as `ext` says:
+ * decoded once, kept until the file is read, within GLTFIN_MAX_DECODED in
+ * all. */
+static int decoded_view(struct doc *d, size_t view, const json_t *ext, const uint8_t **out, size_t *len)
+{
+    const char *why = "";
+    char field[96];
+    int rc;
+
+    snprintf(field, sizeof(field), "bufferViews[%zu].extensions.EXT_meshopt_compression", view);
+    if (!d->decoded) {
+        d->ndecoded = json_array_size(json_object_get(d->root, "bufferViews"));
+        d->decoded = calloc(d->ndecoded ? d->ndecoded : 1, sizeof(*d->decoded));
+        d->decoded_len = calloc(d->ndecoded ? d->ndecoded : 1, sizeof(*d->decoded_len));
+        if (!d->decoded || !d->decoded_len)
+            return -ENOMEM;
+    }
+    if (!d->decoded[view]) {
+        rc = moptdec_view(ext, d->bin, d->binlen, &d->decoded[view], &d->decoded_len[view], &why);
+        if (rc == -EINVAL || rc == -EFBIG)
+            return fail(d, rc, field, "%s", why);
+        if (rc < 0)
+            return rc;
+        d->decoded_bytes += d->decoded_len[view];
+        if (d->decoded_bytes > GLTFIN_MAX_DECODED)
+            return fail(d, -EFBIG, field, "the compressed views decode to more than %u MiB", GLTFIN_MAX_DECODED >> 20);
+    }
+    *out = d->decoded[view];
+    *len = d->decoded_len[view];
+    return 0;
+}
+
 /* The bytes of bufferView `view` with its stride (0: packed). */
 static int view_bytes(struct doc *d, size_t view, const char *field, const uint8_t **out, size_t *len,
                       size_t *stride)
 {
     const json_t *v = json_array_get(json_object_get(d->root, "bufferViews"), view);
+    const json_t *ext = json_object_get(json_object_get(v, "extensions"), "EXT_meshopt_compression");
     size_t buffer, off, n;
 
     if (!json_is_object(v))
         return fail(d, -EINVAL, field, "names bufferView %zu, which the file does not have", view);
+    if (ext) {
+        if (get_size(v, "byteStride", 0, 252, stride) < 0)
+            return fail(d, -EINVAL, field, "bufferView %zu has a bad byteStride", view);
+        return decoded_view(d, view, ext, out, len);
+    }
     if (get_size(v, "buffer", 0, 0, &buffer) < 0 || !d->bin)
         return fail(d, -EINVAL, field, "bufferView %zu is not in the GLB's own BIN chunk", view);
     if (get_size(v, "byteOffset", 0, d->binlen, &off) < 0 || get_size(v, "byteLength", 0, d->binlen, &n) < 0 ||
@@ -1072,6 +1115,10 @@ out:
     free(d.world);
     free(d.bone_of_node);
     free(d.image_of);
+    for (size_t i = 0; i < d.ndecoded && d.decoded; i++)
+        free(d.decoded[i]);
+    free(d.decoded);
+    free(d.decoded_len);
     free(fg);
     return rc;
 }

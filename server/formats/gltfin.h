@@ -21,6 +21,10 @@
  * and the other maps are not kept). Face morphs become ARKit morphs
  * (vrmin_morphs). Capsules are fitted to the skin (avatar_fit_capsules).
  *
+ * Views compressed with EXT_meshopt_compression (zhestd's own model.glb,
+ * gltfpack's files) are decoded (formats/moptdec.h); Draco and
+ * KHR_meshopt_compression are refused.
+ *
  * Everything read is bounds-checked: offsets and lengths against the
  * chunk, counts against the limits below, indices against their arrays,
  * numbers for being finite. */
@@ -38,6 +42,7 @@
 #define GLTFIN_MAX_NODES 4096
 #define GLTFIN_MAX_VERTS (1u << 18)
 #define GLTFIN_MAX_TRIS (1u << 19)
+#define GLTFIN_MAX_DECODED (256u << 20) /* EXT_meshopt_compression views, decoded, in all */
 
 /* Reads GLB `data` (len bytes) into *out: skeleton, mesh, morphs and
  * capsules; id and name are left empty, revision 0. On success *out owns

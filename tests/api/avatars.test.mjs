@@ -14,7 +14,7 @@ import path from 'node:path';
 import { rawRequest, request, startServer, zhestd, repoRoot } from './lib.mjs';
 import { createRequire } from 'node:module';
 
-import { makeVrm0, naturalBones, pack, TEXTURED } from './vrm0.mjs';
+import { compressGlb, makeVrm0, naturalBones, pack, TEXTURED } from './vrm0.mjs';
 import { parseGlb } from '../meaning/glb.mjs';
 import { encodePng } from '../browser/png.mjs';
 
@@ -125,6 +125,24 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
   assert.ok(seq.frames.length > motion.frames.length);
 });
 
+test('the figure compressed by the meshoptimizer package\'s encoder (EXT_meshopt_compression) imports as the plain one', async () => {
+  const file = await compressGlb(makeVrm0({ texture: true }));
+  assert.ok(file.length < makeVrm0({ texture: true }).length);
+  const r = await post(file, 'Packed box');
+  assert.equal(r.status, 201, r.body.toString());
+  const got = restStarts((await getJson(`/api/v1/avatars/${r.json().id}`)).skeleton.bones);
+  for (const [name, start] of Object.entries(naturalBones())) {
+    assert.ok(got[name] && near(got[name], start, 2e-3), `${name} at ${got[name]}, wanted ${start}`);
+  }
+  const { json, view } = chunks((await request(`${srv.url}/api/v1/avatars/${r.json().id}/model.glb?compress=none`)).body);
+  assert.deepEqual(json.images.map((img, k) => view(img.bufferView).equals(TEXTURED[k].png())), [true, true]);
+  // Compressed bytes that do not decode are refused with the view named.
+  const broken = editGlb(file, (j) => { j.bufferViews[0].extensions.EXT_meshopt_compression.byteLength = 8; });
+  const bad = await post(broken, 'Broken');
+  assert.equal(bad.status, 400, bad.body.toString());
+  assert.equal(bad.json().error.field, 'bufferViews[0].extensions.EXT_meshopt_compression');
+});
+
 test('a glTF humanoid without VRM, its nodes named as Mixamo\'s, becomes the same avatar', async () => {
   const r = await post(makeVrm0({ mixamo: true }), 'Mixamo box');
   assert.equal(r.status, 201, r.body.toString());
@@ -138,22 +156,35 @@ test('a glTF humanoid without VRM, its nodes named as Mixamo\'s, becomes the sam
   assert.match(bad.json().error.message, /leftIndexProximal/);
 });
 
-test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back its skeleton and morphs', async () => {
-  // The plain form (?compress=none): the importer reads no compressed geometry.
-  const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb?compress=none`)).body;
-  const r = await post(file, 'Round trip');
-  assert.equal(r.status, 201, r.body.toString());
+test('the default avatar\'s own model.glb (VRM 1.0) imported again gives back its skeleton and morphs, in both forms', async () => {
   const def = await getJson('/api/v1/avatars/default');
-  const back = await getJson(`/api/v1/avatars/${r.json().id}`);
-  assert.equal(back.skeleton.bones.length, def.skeleton.bones.length);
-  def.skeleton.bones.forEach((b, i) => {
-    const c = back.skeleton.bones[i];
-    assert.equal(c.name, b.name);
-    assert.equal(c.parent, b.parent);
-    assert.ok(near(c.offset, b.offset, 1e-5), `${b.name}: ${c.offset} vs ${b.offset}`);
-  });
-  assert.deepEqual(back.morphs, def.morphs);
-  assert.deepEqual(back.mesh, def.mesh);
+  // The plain form (?compress=none), and the compressed one zhestd serves
+  // by default (EXT_meshopt_compression, KHR_mesh_quantization), decoded on import.
+  for (const [query, name, eps] of [['?compress=none', 'Round trip', 1e-5], ['', 'Compressed round trip', 1e-5]]) {
+    const file = (await request(`${srv.url}/api/v1/avatars/default/model.glb${query}`)).body;
+    const r = await post(file, name);
+    assert.equal(r.status, 201, r.body.toString());
+    const back = await getJson(`/api/v1/avatars/${r.json().id}`);
+    assert.equal(back.skeleton.bones.length, def.skeleton.bones.length);
+    def.skeleton.bones.forEach((b, i) => {
+      const c = back.skeleton.bones[i];
+      assert.equal(c.name, b.name);
+      assert.equal(c.parent, b.parent);
+      assert.ok(near(c.offset, b.offset, eps), `${name}: ${b.name}: ${c.offset} vs ${b.offset}`);
+    });
+    assert.deepEqual(back.morphs, def.morphs);
+    assert.deepEqual(back.mesh, def.mesh);
+  }
+  // The compressed form's skin is the plain one's within its quantisation
+  // (about 0.1 mm): each vertex of the re-imported avatar's plain GLB.
+  const plain = parseGlb((await request(`${srv.url}/api/v1/avatars/round-trip/model.glb?compress=none`)).body);
+  const packed = parseGlb((await request(`${srv.url}/api/v1/avatars/compressed-round-trip/model.glb?compress=none`)).body);
+  let worst = 0;
+  for (let k = 0; k < plain.positions.length; k += 3) {
+    worst = Math.max(worst, Math.hypot(...[0, 1, 2].map((c) => plain.positions[k + c] - packed.positions[k + c])));
+  }
+  console.log(`# compressed model.glb imported: ${plain.count} vertices, worst position ${(worst * 1000).toFixed(3)} mm from the plain one's`);
+  assert.ok(worst < 2e-4, `${worst} m`);
 });
 
 test('base-colour textures are kept: the images\' bytes as sent, drawn on their triangles at TEXCOORD_0, in both forms of model.glb', async () => {
@@ -181,6 +212,11 @@ test('base-colour textures are kept: the images\' bytes as sent, drawn on their 
     const report = await validator.validateBytes(new Uint8Array(bytes), { maxIssues: 50 });
     assert.equal(report.issues.numErrors, 0, JSON.stringify(report.issues.messages.filter((m) => m.severity === 0)));
   }
+  // The compressed form imported again keeps the images too.
+  const again = await post(packed, 'Shirt again');
+  assert.equal(again.status, 201, again.body.toString());
+  const back = chunks((await request(`${srv.url}/api/v1/avatars/${again.json().id}/model.glb`)).body);
+  assert.deepEqual(back.json.images.map((img, k) => back.view(img.bufferView).equals(TEXTURED[k].png())), [true, true]);
   // The plain form's numbers: the belt's vertices carry its pink
   // baseColorFactor, and every textured vertex the corner of the image the
   // fixture gave it.
@@ -234,7 +270,7 @@ test('bad files are refused with the field named, and nothing is written', async
     [editGlb(good, (j) => { j.bufferViews[0].byteLength = 0x7fffffff; }), 400, 'accessors[0]'],
     [editGlb(good, (j) => { j.accessors[0].count = 1e12; }), 413, 'accessors[0].count'],
     [editGlb(good, (j) => { j.nodes[1].children.push(0); }), 400, 'nodes'],
-    [editGlb(good, (j) => { j.extensionsRequired = ['KHR_texture_transform', 'EXT_meshopt_compression']; }), 400, 'extensionsRequired[1]'],
+    [editGlb(good, (j) => { j.extensionsRequired = ['KHR_texture_transform', 'KHR_draco_mesh_compression']; }), 400, 'extensionsRequired[1]'],
     [editGlb(good, (j) => { j.extensions.VRM.humanoid.humanBones[3].node = 99999; }), 400, 'extensions.VRM.humanoid.humanBones[3].node'],
     [good.subarray(0, 200), 400, 'body'],
   ];

@@ -327,3 +327,43 @@ export function makeVrm0(opts = {}) {
   }
   return pack(json, Buffer.concat(chunks));
 }
+
+// A GLB with its vertex and index views compressed by the meshoptimizer
+// package's encoder (EXT_meshopt_compression, as gltfpack writes it): each
+// view bound to a target becomes compressed bytes in buffer 0 and a view
+// of the fallback buffer 1, which holds nothing; the rest is copied.
+export async function compressGlb(buf) {
+  const { MeshoptEncoder } = await import('meshoptimizer');
+  await MeshoptEncoder.ready;
+  const jlen = buf.readUInt32LE(12);
+  const json = JSON.parse(buf.subarray(20, 20 + jlen).toString('utf8'));
+  const bin = buf.subarray(28 + jlen, 28 + jlen + buf.readUInt32LE(20 + jlen));
+  const SIZE = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
+  const WIDTH = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT4: 16 };
+  const parts = [];
+  let length = 0;
+  let fallback = 0;
+  const append = (bytes) => {
+    const at = length;
+    parts.push(Buffer.from(bytes), Buffer.alloc((4 - (bytes.length % 4)) % 4));
+    length += bytes.length + ((4 - (bytes.length % 4)) % 4);
+    return at;
+  };
+  json.bufferViews = json.bufferViews.map((bv, i) => {
+    const bytes = bin.subarray(bv.byteOffset ?? 0, (bv.byteOffset ?? 0) + bv.byteLength);
+    const acc = json.accessors.find((a) => a.bufferView === i);
+    if (!bv.target || !acc) return { ...bv, byteOffset: append(bytes) };
+    const size = SIZE[acc.componentType] * WIDTH[acc.type];
+    const mode = bv.target === 34963 ? 'TRIANGLES' : 'ATTRIBUTES';
+    const packed = MeshoptEncoder.encodeGltfBuffer(new Uint8Array(bytes), acc.count, size, mode);
+    const ext = { buffer: 0, byteOffset: append(packed), byteLength: packed.length, byteStride: size, count: acc.count, mode };
+    const view = { buffer: 1, byteOffset: fallback, byteLength: bv.byteLength, ...(mode === 'ATTRIBUTES' ? { byteStride: size } : {}),
+      target: bv.target, extensions: { EXT_meshopt_compression: ext } };
+    fallback += bv.byteLength + ((4 - (bv.byteLength % 4)) % 4);
+    return view;
+  });
+  json.buffers = [{ byteLength: length }, { byteLength: fallback, extensions: { EXT_meshopt_compression: { fallback: true } } }];
+  json.extensionsUsed = [...(json.extensionsUsed ?? []), 'EXT_meshopt_compression'];
+  json.extensionsRequired = [...(json.extensionsRequired ?? []), 'EXT_meshopt_compression'];
+  return pack(json, Buffer.concat(parts));
+}

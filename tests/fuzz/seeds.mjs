@@ -10,18 +10,19 @@
 // (fuzz_sequence's requests: a first byte for GET or POST and the route,
 // then a query string or a body, made of the seed signs and texts) and
 // <dir>/gltfin (VRM 0.x figures made from the format's layout, as the API
-// tests make them: with the VRM extension, and named as Mixamo's).
+// tests make them: with the VRM extension, named as Mixamo's, with textures,
+// and with textures compressed by EXT_meshopt_compression).
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { makeVrm0 } from '../api/vrm0.mjs';
+import { compressGlb, makeVrm0 } from '../api/vrm0.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const out = process.argv[2];
 if (!out) throw new Error('usage: node tests/fuzz/seeds.mjs DIR');
 
-const corpora = { desc: [], text: [], query: [], clip: [], hamnosys: [], sigml: [], bvh: [], sequence: [], gltfin: [makeVrm0(), makeVrm0({ mixamo: true })] };
+const corpora = { desc: [], text: [], query: [], clip: [], hamnosys: [], sigml: [], bvh: [], sequence: [], gltfin: [makeVrm0(), makeVrm0({ mixamo: true }), makeVrm0({ texture: true }), await compressGlb(makeVrm0({ texture: true }))] };
 for (const file of ['lexicon.json', 'signs.json']) {
   const { signs } = JSON.parse(readFileSync(path.join(root, 'schema', 'seed', file), 'utf8'));
   for (const s of signs) {

@@ -509,6 +509,86 @@ static void test_texture_refusals(void **state)
     expect_fault(doc, -EINVAL, "images[0]");
 }
 
+/* The compressed form (EXT_meshopt_compression, KHR_mesh_quantization),
+ * as zhestd serves model.glb, is decoded and read as the plain one: the
+ * same skeleton, the mesh within the form's quantisation (positions about
+ * 0.1 mm, 16-bit weights). */
+static void test_meshopt_round_trip(void **state)
+{
+    struct avatar a;
+    struct gltf_fault f;
+    uint8_t *glb;
+    size_t len;
+
+    (void)state;
+    assert_int_equal(glb_write_meshopt(&def, &glb, &len), 0);
+    assert_true(len < file_len / 3);
+    if (gltfin_read(glb, len, &a, &f) != 0)
+        fail_msg("%s: %s", f.field, f.message);
+    free(glb);
+    assert_same_skeleton(&a, 1e-5f);
+    assert_int_equal(a.mesh.nverts, def.mesh.nverts);
+    /* The same triangles in order; the index codec may start one at another corner. */
+    for (uint32_t t = 0; t < def.mesh.ntris; t++) {
+        const uint32_t *x = &a.mesh.idx[3 * t], *y = &def.mesh.idx[3 * t];
+        int r = x[0] == y[0] ? 0 : x[0] == y[1] ? 1 : 2;
+
+        assert_true(x[0] == y[r] && x[1] == y[(r + 1) % 3] && x[2] == y[(r + 2) % 3]);
+    }
+    for (uint32_t i = 0; i < def.mesh.nverts; i++) {
+        assert_vec3_near(&a.mesh.pos[3 * i], &def.mesh.pos[3 * i], 2e-4f);
+        assert_true(fabsf(a.mesh.weights[4 * i] - def.mesh.weights[4 * i]) < 1e-4f);
+        assert_int_equal(a.mesh.joints[4 * i], def.mesh.joints[4 * i]);
+    }
+    assert_int_equal(a.mesh.nmorphs, def.mesh.nmorphs);
+    for (int k = 0; k < def.mesh.nmorphs; k++)
+        assert_string_equal(a.mesh.morph_names[k], def.mesh.morph_names[k]);
+    avatar_free(&a);
+}
+
+/* A compressed view that is malformed or does not decode is refused with
+ * the view named; nothing is left. */
+static void test_meshopt_refusals(void **state)
+{
+    static const struct {
+        const char *key;
+        long long value;
+        int rc;
+    } edits[] = {{"byteStride", 3, -EINVAL}, {"count", 1LL << 40, -EINVAL}, {"count", 1 << 26, -EFBIG},
+                 {"byteLength", 1LL << 31, -EINVAL}, {"byteLength", 7, -EINVAL}, {"buffer", 1, -EINVAL}};
+    uint8_t *glb;
+    size_t len;
+
+    (void)state;
+    assert_int_equal(glb_write_meshopt(&def, &glb, &len), 0);
+    for (size_t e = 0; e < sizeof(edits) / sizeof(edits[0]); e++) {
+        size_t jlen = rd32(glb + 12), at = 20 + jlen;
+        json_t *doc = json_loadb((const char *)glb + 20, jlen, 0, NULL), *ext;
+        struct avatar a;
+        struct gltf_fault f;
+        uint8_t *bad;
+        size_t badlen;
+        char *text;
+        int rc;
+
+        /* View 0 holds the positions, which every reading needs. */
+        ext = json_object_get(json_object_get(json_array_get(json_object_get(doc, "bufferViews"), 0), "extensions"),
+                              "EXT_meshopt_compression");
+        assert_non_null(ext);
+        json_object_set_new(ext, edits[e].key, json_integer(edits[e].value));
+        text = json_dumps(doc, JSON_COMPACT);
+        assert_int_equal(glb_pack(text, glb + at + 8, rd32(glb + at), &bad, &badlen), 0);
+        rc = gltfin_read(bad, badlen, &a, &f);
+        if (rc != edits[e].rc || strcmp(f.field, "bufferViews[0].extensions.EXT_meshopt_compression") != 0)
+            fail_msg("%s = %lld: rc %d, %s: %s", edits[e].key, edits[e].value, rc, f.field, f.message);
+        assert_null(a.mesh.pos);
+        free(bad);
+        free(text);
+        json_decref(doc);
+    }
+    free(glb);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -520,6 +600,8 @@ int main(void)
         cmocka_unit_test(test_mutations),
         cmocka_unit_test(test_textures),
         cmocka_unit_test(test_texture_refusals),
+        cmocka_unit_test(test_meshopt_round_trip),
+        cmocka_unit_test(test_meshopt_refusals),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);
