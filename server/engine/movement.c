@@ -38,6 +38,7 @@
 #define STEP_PAUSE 0.15f     /* the pause on each inner landing, fraction of the traversal */
 #define LENGTH_SAMPLES 64    /* chords summed for a path's length (corners fall on samples) */
 #define DIAG 0.70710678f     /* cos 45 deg */
+#define ELLIPSE_SHORT 0.5f   /* an ellipse's short axis, of its long one (the size) */
 
 typedef float (*profile_fn)(float f);
 typedef void (*shape_fn)(float s, vec3 arg, vec3 out);
@@ -301,6 +302,8 @@ static int movement_kind(const struct desc_movement *m, struct kind *k)
         *k = paths[m->path];
     else
         return -EINVAL;
+    if (m->ellipse != 0 && (!k->closed || m->ellipse < 0 || m->ellipse > MOVE_N))
+        return -EINVAL; /* only a closed path may be drawn as an ellipse */
     return travel_frame(m, k);
 }
 
@@ -435,11 +438,31 @@ static float start_offset(const struct kind *k, const struct desc_movement *m)
     return at;
 }
 
+/* The point of closed kind k at progress s, drawn as m's ellipse: the part
+ * across its long axis (in the plane) from the centre c halved. */
+static void closed_point(const struct kind *k, const struct desc_movement *m, const vec3 c, float s,
+                         vec3 out)
+{
+    vec3 v, a, along;
+
+    kind_point(k, s, out);
+    if (m->ellipse <= 0 || m->ellipse > MOVE_N)
+        return;
+    glm_vec3_copy((float *)directions[m->ellipse - 1].arg, a);
+    glm_vec3_normalize(a);
+    glm_vec3_sub(out, (float *)c, v);
+    glm_vec3_scale(a, glm_vec3_dot(v, a), along);
+    glm_vec3_sub(v, along, v);
+    glm_vec3_scale(v, ELLIPSE_SHORT, v);
+    glm_vec3_add((float *)c, along, out);
+    glm_vec3_add(out, v, out);
+}
+
 /* On error `out` is left as it was. */
 int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
     struct kind k;
-    vec3 p, p0;
+    vec3 p, p0, centre;
     float s0, s;
 
     if (movement_kind(m, &k) || !out || !(hand == 1.0f || hand == -1.0f) ||
@@ -451,8 +474,11 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
     s = traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f)) + s0;
     if (s0 > 0.0f)
         s -= floorf(s); /* laps wrap */
-    kind_point(&k, s, p);
-    kind_point(&k, s0, p0);
+    kind_point(&k, 0.0f, p0);
+    kind_point(&k, 0.5f, p);
+    glm_vec3_center(p0, p, centre);
+    closed_point(&k, m, centre, s, p);
+    closed_point(&k, m, centre, s0, p0);
     glm_vec3_sub(p, p0, p);
     if (glm_vec3_norm(k.travel) > 0.0f) { /* drawn along +X, bending +Y */
         vec3 q;

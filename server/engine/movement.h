@@ -10,7 +10,9 @@
 
 
 /* 0 when the movement is valid: exactly one of direction and path set (the
- * other -1), size 0.005..0.6 m, repeat 1..6, a known speed; else -EINVAL.
+ * other -1), size 0.005..0.6 m, repeat 1..6, a known speed, a travel only
+ * for arcs and waves (not along an arc's bulge), an ellipse only for closed
+ * paths; else -EINVAL.
  * movement_duration and movement_closed answer 0 for a refused movement. */
 int movement_check(const struct desc_movement *m);
 

@@ -247,6 +247,34 @@ static int read_start(struct ctx *c, const json_t *mv, struct desc_movement *m)
                    "(up, up_left, ... for circle_cw; away, away_left, ... horizontally; up, up_away, ... sagittally)");
 }
 
+/* A circle drawn as an ellipse: its long axis, one of four lines of the
+ * circle's plane (named by the direction of one end). */
+static int read_ellipse(struct ctx *c, const json_t *mv, struct desc_movement *m)
+{
+    static const struct {
+        int path[2];
+        const char *axes[4];
+    } planes[] = {
+        {{PATH_CIRCLE_CW, PATH_CIRCLE_CCW}, {"left", "up", "up_left", "up_right"}},
+        {{PATH_CIRCLE_H_CW, PATH_CIRCLE_H_CCW}, {"left", "away", "away_left", "away_right"}},
+        {{PATH_CIRCLE_FORWARD, PATH_CIRCLE_BACKWARD}, {"away", "up", "up_away", "up_self"}},
+    };
+    const char *id = json_string_value(json_object_get(mv, "ellipse"));
+
+    m->ellipse = 0;
+    if (!json_object_get(mv, "ellipse"))
+        return 0;
+    for (size_t i = 0; id && i < sizeof(planes) / sizeof(planes[0]); i++)
+        for (int k = 0; (planes[i].path[0] == m->path || planes[i].path[1] == m->path) && k < 4; k++)
+            if (!strcmp(planes[i].axes[k], id)) {
+                m->ellipse = 1 + phon_find(PHON_MOVE, id);
+                return 0;
+            }
+    return fail_at(c, "ellipse", "a circle's long axis as an ellipse, in its plane: left, up, up_left or "
+                   "up_right for circle_cw/ccw; left, away, away_left or away_right horizontally; away, up, "
+                   "up_away or up_self sagittally");
+}
+
 /* The way an arc (semicircle_up/down/left/right) or a wave travels (its
  * own: to the signer's left; up for the arcs that bulge sideways): any
  * one-handed movement direction but the two along an arc's bulge. */
@@ -284,7 +312,7 @@ static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)
 {
     static const char *const keys[] = {"direction", "path", "size", "repeat", "speed", "wrist",
-                                       "start", "travel", NULL};
+                                       "start", "travel", "ellipse", NULL};
     const json_t *j;
     char saved[DESC_FIELD_MAX];
     double size, repeat;
@@ -320,6 +348,8 @@ static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *
         rc = read_start(c, j, &p->movement);
     if (rc == 0)
         rc = read_travel(c, j, &p->movement);
+    if (rc == 0)
+        rc = read_ellipse(c, j, &p->movement);
     p->movement.size = (float)size;
     p->movement.repeat = (int)repeat;
     p->has_movement = rc == 0 && !has_wrist;

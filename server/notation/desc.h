@@ -27,6 +27,8 @@ struct desc_movement {
     int start;     /* a circle's starting point: 1 + the enum phon_move seen from its centre;
                     * 0 (as zeroed structs have it): the path's own start */
     int travel;    /* the way an arc or a wave travels: 1 + enum phon_move; 0: its own (left) */
+    int ellipse;   /* a circle drawn as an ellipse: 1 + the enum phon_move its long axis goes
+                    * (the size), the short one half as long; 0: a circle */
 };
 
 struct desc_hand {

@@ -744,8 +744,7 @@ static void read_mod(struct reader *r, int c, json_t *mv)
         note(r, c, "intermittent");
     } else if (!strcmp(m, "hamrest"))
         r->ph[r->nph - 1].hold = HOLD_REST;
-    else if (k == HC_MANNER || k == HC_INCDEC || N(r, c)->kind == HN_CONTACT ||
-             k == HC_ELLIPSE || N(r, c)->kind == HN_BETWEEN)
+    else if (k == HC_MANNER || k == HC_INCDEC || N(r, c)->kind == HN_CONTACT || N(r, c)->kind == HN_BETWEEN)
         note(r, c, "left out");
 }
 
@@ -836,16 +835,17 @@ static const struct clock_plane *clock_plane(const char *path)
 }
 
 /* The starting point (a movement direction id) of clock letters c ("ul")
- * in plane pl, into out. */
+ * in plane pl, into out; an ellipse's long axis likewise (h: the clock's
+ * left, v: its up). */
 static void clock_start(const struct clock_plane *pl, const char *c, char *out, size_t len)
 {
     const char *v = NULL, *h = NULL;
 
     for (; *c; c++)
-        if (*c == 'u' || *c == 'd')
-            v = *c == 'u' ? pl->u : pl->d;
-        else if (*c == 'l' || *c == 'r')
-            h = *c == 'l' ? pl->l : pl->r;
+        if (*c == 'u' || *c == 'd' || *c == 'v')
+            v = *c == 'd' ? pl->d : pl->u;
+        else if (*c == 'l' || *c == 'r' || *c == 'h')
+            h = *c == 'r' ? pl->r : pl->l;
     snprintf(out, len, "%s%s%s", v ? v : "", v && h ? "_" : "", h ? h : "");
 }
 
@@ -863,6 +863,10 @@ static void read_circle(struct reader *r, int nd, json_t *mv)
         note(r, nd, "%s", json_string_value(json_object_get(mv, "path")));
     pl = clock_plane(json_string_value(json_object_get(mv, "path")));
     for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next) {
+        if (cls_of(r, c) == HC_ELLIPSE) { /* its long axis, seen as the clock is */
+            clock_start(pl, dir_suffix(name_of(r, c), "hamellipse"), start, sizeof(start));
+            json_object_set_new(mv, "ellipse", json_string(start));
+        }
         if (cls_of(r, c) != HC_CLOCK)
             continue;
         if (clocks++ || !strcmp(name_of(r, c), "hamclockfull")) {
@@ -1555,6 +1559,22 @@ static void write_clock(struct writer *w, const struct clock_plane *pl, const ch
     }
 }
 
+/* A circle's ellipse as the symbol of its long axis. */
+static void write_ellipse(struct writer *w, const struct clock_plane *pl, const char *axis)
+{
+    static const char *const axes[] = {"h", "v", "ul", "ur"};
+    char name[HNS_NAME_MAX], got[32];
+
+    for (int i = 0; pl && axis && i < 4; i++) {
+        clock_start(pl, axes[i], got, sizeof(got));
+        if (!strcmp(got, axis)) {
+            snprintf(name, sizeof(name), "hamellipse%s", axes[i]);
+            put(w, name);
+            return;
+        }
+    }
+}
+
 static void write_movement(struct writer *w, const json_t *mv, const char *field)
 {
     static const char *const paths[][2] = {
@@ -1612,6 +1632,7 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         if (!strcmp(paths[i][0], path))
             put(w, paths[i][1]);
     write_clock(w, clock_plane(path), str(mv, "start", NULL));
+    write_ellipse(w, clock_plane(path), str(mv, "ellipse", NULL));
     for (size_t i = 0; wrist && i < 3; i++)
         if (!strcmp(wrists[i][0], wrist))
             put(w, wrists[i][1]);

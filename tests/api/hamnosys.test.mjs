@@ -21,7 +21,7 @@ const code = {
   hamnose: 0xE045, hamtouch: 0xE0D1, hammoveo: 0xE089, hammoved: 0xE084, hamsmallmod: 0xE0C6,
   hamrepeatfromstart: 0xE0D8, hamcirclei: 0xE093, hamseqbegin: 0xE0E0, hamlrat: 0xE059,
   hamshoulders: 0xE051, hamcircleo: 0xE092, hamclockl: 0xE0B2, hammoveol: 0xE088, hammover: 0xE082, hammoveu: 0xE080,
-  hamarcu: 0xE0BA, hamarcl: 0xE0B9,
+  hamarcu: 0xE0BA, hamarcl: 0xE0B9, hamcircleu: 0xE095, hamellipsev: 0xE0C2,
 };
 const ham = (...names) => String.fromCodePoint(...names.map((n) => code[n]));
 const sign = (gloss, manual, nonmanual = '') =>
@@ -158,6 +158,18 @@ test('a circle starts where its clock position says, an arc travels any level wa
   assert.equal(side.status, 200, JSON.stringify(side.body));
   assert.deepEqual(side.body.description.phases[0].movement, { path: 'semicircle_left', travel: 'away' });
   assert.deepEqual(side.body.approximations, []);
+  // an ellipse: a horizontal circle whose long axis goes away from the body (hamellipsev seen from above)
+  const oval = await call('POST', '/api/v1/synthesize', {
+    body: { hamnosys: ham('hamflathand', 'hamextfingero', 'hampalmd', 'hamchest', 'hamcircleu', 'hamellipsev') },
+  });
+  assert.equal(oval.status, 200, JSON.stringify(oval.body));
+  assert.deepEqual(oval.body.description.phases[0].movement, { path: 'circle_horizontal_ccw', ellipse: 'away' });
+  assert.deepEqual(oval.body.approximations, []);
+  const flat = circle('left');
+  flat.phases[0].movement = { path: 'circle_cw', ellipse: 'away' }; // not in the frontal plane
+  const offPlane = await call('POST', '/api/v1/synthesize', { body: { description: flat } });
+  assert.equal(offPlane.status, 400);
+  assert.equal(offPlane.body.error.field, 'description.phases[0].movement.ellipse');
   const sideways = circle('left');
   sideways.phases[0].movement = { path: 'semicircle_left', travel: 'right' };
   const along = await call('POST', '/api/v1/synthesize', { body: { description: sideways } });

@@ -118,6 +118,9 @@ for c in CLOCKS:
 ok("circle from one clock position to another", *CFG, "hamcirclei", "hamclocku", "hamclockd")
 for e in ["hamellipseh", "hamellipseur", "hamellipsev", "hamellipseul"]:
     ok("ellipse", *CFG, "hamcircleo", e)
+    for c in ["u", "l"]:
+        ok("ellipse in another plane", *CFG, "hamcircle" + c, e)
+ok("ellipse from a clock position", *CFG, "hamcirclei", "hamellipseh", "hamclockl")
 for e in ["hamincreasing", "hamdecreasing"]:
     ok("spiral", *CFG, "hamcircleo", e)
 for a in ["hamarcl", "hamarcu", "hamarcr", "hamarcd"]:
@@ -226,6 +229,7 @@ bad("symmetry after the handshape", 4, "hamsymmlr", *CFG, "hamsymmlr")
 bad("clock position after a straight movement", 5, "hamclocku", *CFG, "hammoveu", "hamclocku")
 bad("arc after a circle", 5, "hamarcu", *CFG, "hamcircleo", "hamarcu")
 bad("ellipse after a straight movement", 5, "hamellipseh", *CFG, "hammoveo", "hamellipseh")
+bad("ellipse without a movement", 4, "hamellipsev", *CFG, "hamellipsev")
 bad("wave after a circle", 5, "hamwavy", *CFG, "hamcircleo", "hamwavy")
 bad("arc without a movement", 4, "hamarcl", *CFG, "hamarcl")
 bad("arc before its movement", 4, "hamarcr", *CFG, "hamarcr", "hammoveu")

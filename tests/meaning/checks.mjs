@@ -216,6 +216,24 @@ const MOVE_DIRS = {
   together_horizontal: [1, 0, 0], apart_horizontal: [-1, 0, 0],
 };
 const BOTH_HANDS = new Set(['together_horizontal', 'apart_horizontal']);
+// A circle drawn as an ellipse spans at least 1.5 times as much along its
+// long axis as across it, in the circle's plane (its normal per path).
+const PLANE_NORMAL = {
+  circle_cw: [0, 0, 1], circle_ccw: [0, 0, 1], circle_horizontal_cw: [0, 1, 0], circle_horizontal_ccw: [0, 1, 0],
+  circle_forward: [1, 0, 0], circle_backward: [1, 0, 0],
+};
+const unit = (v) => v.map((x) => x / (len(v) || 1));
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+function checkEllipse(points, mv, mirrored, where, push) {
+  const normal = PLANE_NORMAL[mv.path];
+  if (!mv.ellipse || !normal || !MOVE_DIRS[mv.ellipse]) return;
+  const long = unit(MOVE_DIRS[mv.ellipse].map((x, k) => (k === 0 && mirrored ? -x : x)));
+  const across = unit(cross(normal, long));
+  const span = (v) => Math.max(...points.map((p) => dot(p, v))) - Math.min(...points.map((p) => dot(p, v)));
+  const [a, b] = [span(long), span(across)];
+  if (a < 1.5 * b) push({ ...where, check: 'movement', measured: `${mv.path} as an ellipse along ${mv.ellipse}: spans ${cm(a)} cm along it, ${cm(b)} cm across`, wanted: 'at least 1.5 times as much along it as across' });
+}
 function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
   if (!mv || mv.wrist || to <= from) return;
   const size = mv.size ?? 0.1;
@@ -228,6 +246,9 @@ function checkMovement(ctx, poses, from, to, mv, two, symmetry, push) {
       const d = sub(wr(f), wr(from));
       if (len(d) > len(far)) far = d;
     }
+    const points = [];
+    for (let f = from; f <= to; f++) points.push(wr(f));
+    checkEllipse(points, mv, side === 'left' && symmetry !== 'parallel', { phase: 'movement', frame: from, hand: role }, push);
     if (mv.path && CLOSED.has(mv.path)) {
       const back = len(sub(wr(to), wr(from)));
       if (back > 0.03 || len(far) < size * 0.5) {

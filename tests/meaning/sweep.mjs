@@ -1,8 +1,8 @@
 // The inventory sweep through /synthesize: every palm x fingers pair at a
 // neutral site (chest centre, no contact; pairs with the palm facing along
 // the fingers are refused by the notation and left out), every level x side
-// x contact with a flat hand, every movement direction and path, and the
-// arcs and waves sent other ways.
+// x contact with a flat hand, every movement direction and path, the arcs
+// and waves sent other ways and the circles drawn as ellipses.
 const FLAT = 'flat';
 const PARALLEL = { up: 'down', down: 'up', left: 'right', right: 'left', self: 'away', away: 'self' };
 
@@ -53,6 +53,14 @@ export function sweepCases(inventory) {
     for (const travel of ['up', 'down', 'away', 'up_left', 'down_away']) {
       if (bulge.split(' ').includes(travel)) continue;
       cases.push({ name: `sweep path ${path} travel ${travel}`, description: one(at, { movement: { path, travel, size: 0.15 } }) });
+    }
+  }
+  // circles drawn as ellipses, along each of the four axes of each plane
+  const axes = { circle_cw: ['left', 'up', 'up_left', 'up_right'], circle_horizontal_cw: ['left', 'away', 'away_left', 'away_right'],
+    circle_forward: ['away', 'up', 'up_away', 'up_self'] };
+  for (const [path, list] of Object.entries(axes)) {
+    for (const ellipse of list) {
+      cases.push({ name: `sweep path ${path} ellipse ${ellipse}`, description: one(at, { movement: { path, ellipse, size: 0.15 } }) });
     }
   }
   return cases;

@@ -326,7 +326,7 @@ static void test_meaning_movement(void **state)
      * and from the side (sagittal: its left is away); its top, for a frontal
      * circle, is the native start */
     {
-        static const char *const clocks[][3] = {
+        static const char *const clocks[][4] = {
             {"hamcircleo hamclockl", "circle_ccw", "left"},
             {"hamcirclei hamclockdr", "circle_cw", "down_right"},
             {"hamcircleu hamclocku", "circle_horizontal_ccw", "away"},
@@ -335,6 +335,11 @@ static void test_meaning_movement(void **state)
             {"hamcircler hamclockdr", "circle_backward", "down_self"},
             {"hamcirclei hamclocku", "circle_cw", NULL},
             {"hamcircleu hamclockd", "circle_horizontal_ccw", NULL},
+            /* an ellipse's long axis, seen as the clock is: its h the clock's left, v its up */
+            {"hamcircleo hamellipseh hamclockl", "circle_ccw", "left", "left"},
+            {"hamcircleu hamellipsev", "circle_horizontal_ccw", NULL, "away"},
+            {"hamcirclel hamellipseur", "circle_forward", NULL, "up_self"},
+            {"hamcirclei hamellipseul", "circle_cw", NULL, "up_left"},
         };
         char names[128], hns[HNSMAP_MAX];
 
@@ -349,7 +354,11 @@ static void test_meaning_movement(void **state)
                 assert_string_equal(mv(d, "start"), clocks[i][2]);
             else
                 assert_null(mv(d, "start"));
-            /* and written back as the same clock position */
+            if (clocks[i][3])
+                assert_string_equal(mv(d, "ellipse"), clocks[i][3]);
+            else
+                assert_null(mv(d, "ellipse"));
+            /* and written back as the same clock position (and ellipse) */
             assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
             assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
             assert_true(json_equal(d, back));

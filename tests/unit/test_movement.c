@@ -23,7 +23,7 @@ static const float hands[2] = {1.0f, -1.0f};
 
 static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
-    return (struct desc_movement){direction, path, size, repeat, speed, 0, 0};
+    return (struct desc_movement){direction, path, size, repeat, speed, 0, 0, 0};
 }
 
 /* Kind i of all of them: the directions, then the paths. */
@@ -327,6 +327,51 @@ static void test_circle_winding(void **state)
 
         at(&cw, 1, 0.1f, q);
         assert_true(glm_vec3_dot(q, right) > 0);
+    }
+}
+
+/* A circle drawn as an ellipse: as wide as its size along the long axis,
+ * half that across it, in the circle's own plane; it still ends where it
+ * started, and from its own start half a lap reaches across the short or
+ * the long axis. A direction cannot be an ellipse. */
+static void test_ellipse(void **state)
+{
+    static const struct {
+        int path, axis;
+        float extent[3]; /* the hand's range along X, Y, Z, in sizes */
+        float half[3];   /* where half a lap takes it from the path's own start */
+    } c[] = {
+        {PATH_CIRCLE_CW, MOVE_LEFT, {1, 0.5f, 0}, {0, -0.5f, 0}},
+        {PATH_CIRCLE_CCW, MOVE_UP, {0.5f, 1, 0}, {0, -1, 0}},
+        {PATH_CIRCLE_H_CW, MOVE_AWAY, {0.5f, 0, 1}, {0, 0, 1}},
+        {PATH_CIRCLE_FORWARD, MOVE_AWAY, {0, 0.5f, 1}, {0, -0.5f, 0}},
+    };
+    vec3 p, lo, hi;
+
+    (void)state;
+    for (size_t k = 0; k < sizeof(c) / sizeof(c[0]); k++) {
+        struct desc_movement m = mv(-1, c[k].path, SIZE, 1, SPEED_NORMAL);
+
+        m.ellipse = 1 + c[k].axis;
+        glm_vec3_fill(lo, 1e9f);
+        glm_vec3_fill(hi, -1e9f);
+        for (int i = 0; i <= 200; i++) {
+            at(&m, 1, i / 200.0f, p);
+            glm_vec3_minv(lo, p, lo);
+            glm_vec3_maxv(hi, p, hi);
+        }
+        for (int a = 0; a < 3; a++)
+            assert_float_equal(hi[a] - lo[a], SIZE * c[k].extent[a], 2e-3f);
+        at(&m, 1, 0.5f, p);
+        assert_near3(p, SIZE * c[k].half[0], SIZE * c[k].half[1], SIZE * c[k].half[2], 1e-4f);
+        at(&m, 1, 1.0f, p);
+        assert_near3(p, 0, 0, 0, 1e-5f);
+    }
+    {
+        struct desc_movement d = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
+
+        d.ellipse = 1 + MOVE_LEFT;
+        assert_int_equal(movement_check(&d), -EINVAL);
     }
 }
 
@@ -929,6 +974,7 @@ int main(void)
         cmocka_unit_test(test_circle_radius),
         cmocka_unit_test(test_circle_winding),
         cmocka_unit_test(test_circle_start),
+        cmocka_unit_test(test_ellipse),
         cmocka_unit_test(test_travel),
         cmocka_unit_test(test_circle_planes),
         cmocka_unit_test(test_semicircles),
