@@ -71,6 +71,8 @@ struct placed {
 #define SINK_ALLOWED 0.002f /* m a contact may press in or stay short of the skin */
 #define ORIENT_OK 8.0f      /* degrees off the asked orientation a hand in the air may be */
 #define MOVE_COST 40.0f     /* degrees of orientation worth a metre's move of its target */
+#define PAIR_OUT 0.06f      /* m further out two hands that touch are moved at most: further
+                             * out both arms stretch, and the way to them swings wide */
 #define SIDE_MARGIN 0.06f   /* m from the midline a hand on one side stays at least */
 #define SIDE_OUTER 0.30f    /* m from the midline a hand on one side stays at most */
 #define CENTRE_BAND 0.08f   /* m from the midline a hand at the centre stays at most */
@@ -855,12 +857,13 @@ static int on_side(float x, int side)
 static int other_displacement(const struct synth *sy, const struct desc_movement *mv, float t,
                               vec3 out);
 
-/* Hand i's orientation error, in degrees, with the hands solved from pose
- * into trial at the phase's key state and, when the phase moves, halfway
- * and at the end of the movement (a target that the movement carries into
- * the body or past the arm's ranges is no better); the mean of the three.
- * INFINITY when a solve fails. */
-static float trial_error(struct synth *sy, int pi, struct placed hp[2], int nhands, int i,
+/* The orientation error of hands i..last (last > i: two hands that touch
+ * each other and move together), in degrees, with the hands solved from
+ * pose into trial at the phase's key state and, when the phase moves,
+ * halfway and at the end of the movement (a target that the movement
+ * carries into the body or past the arm's ranges is no better); the mean
+ * over the three states and the hands. INFINITY when a solve fails. */
+static float trial_error(struct synth *sy, int pi, struct placed hp[2], int nhands, int i, int last,
                          const float *pose, float *trial)
 {
     static const float at[] = {0.0f, 0.5f, 1.0f};
@@ -879,31 +882,46 @@ static float trial_error(struct synth *sy, int pi, struct placed hp[2], int nhan
             memset(sy->err, 0, sizeof(*sy->err));
             return INFINITY;
         }
-        /* a hand whose site is not at the face keeps out of its front */
-        if (!is_face_level(hp[i].h.level) && hides_face(sy, hp[i].side, trial))
-            return INFINITY;
-        sum += orient_error(sy, &hp[i], trial);
+        for (int h = i; h <= last; h++) {
+            /* a hand whose site is not at the face keeps out of its front */
+            if (!is_face_level(hp[h].h.level) && hides_face(sy, hp[h].side, trial))
+                return INFINITY;
+            sum += orient_error(sy, &hp[h], trial);
+        }
     }
-    return sum / (float)n;
+    return sum / (float)(n * (last - i + 1));
 }
 
-/* Tries hand i's target at base + off (on its side of the body only): kept
- * in best_target when its error and the move's cost beat *best. */
-static void try_target(struct synth *sy, int pi, struct placed hp[2], int nhands, int i,
-                       const float *start, float *trial, const vec3 base, const vec3 off,
-                       float *best, vec3 best_target)
+/* Tries the targets of hands i..last at base + off (on their sides of the
+ * body only): kept in best_target when their error and the move's cost
+ * beat *best. */
+static void try_target(struct synth *sy, int pi, struct placed hp[2], int nhands, int i, int last,
+                       const float *start, float *trial, const vec3 base[2], const vec3 off,
+                       float *best, vec3 best_target[2])
 {
     float cost;
 
-    if (!on_side(base[0] + off[0], hp[i].h.side))
-        return;
-    glm_vec3_add((float *)base, (float *)off, hp[i].target);
-    cost = trial_error(sy, pi, hp, nhands, i, start, trial) + MOVE_COST * glm_vec3_norm((float *)off);
-    if (cost < *best) {
-        *best = cost;
-        glm_vec3_copy(hp[i].target, best_target);
+    for (int h = i; h <= last; h++)
+        if (!on_side(base[h][0] + off[0], hp[h].h.side))
+            return;
+    for (int h = i; h <= last; h++)
+        glm_vec3_add((float *)base[h], (float *)off, hp[h].target);
+    cost = trial_error(sy, pi, hp, nhands, i, last, start, trial) + MOVE_COST * glm_vec3_norm((float *)off);
+    for (int h = i; h <= last; h++) {
+        if (cost < *best)
+            glm_vec3_copy(hp[h].target, best_target[h]);
+        glm_vec3_copy(best_target[h], hp[h].target);
     }
-    glm_vec3_copy(best_target, hp[i].target);
+    if (cost < *best)
+        *best = cost;
+}
+
+/* Whether hand p is to be moved from where it is: in the air with its
+ * orientation lost, or hiding the face when its site is not there. */
+static int misplaced(const struct synth *sy, const struct placed *p, const float *pose)
+{
+    return !p->h.contact && (orient_error(sy, p, pose) > ORIENT_OK ||
+                             (!is_face_level(p->h.level) && hides_face(sy, p->side, pose)));
 }
 
 /* A hand in the air is placed by where it is (a level, a side, roughly a
@@ -912,38 +930,47 @@ static void try_target(struct synth *sy, int pi, struct placed hp[2], int nhands
  * pointing to the side, down or back at oneself), the target moves within
  * that region, sideways and nearer or further, to where it can; a move
  * costs as much as a few degrees of orientation. So does a hand that hides
- * the face when its site is not there. The hands are solved again with
- * the best target. */
+ * the face when its site is not there. Two hands that touch each other
+ * are moved as one, by the same offset, so that they still meet. The
+ * hands are solved again with the best targets. */
 static int place_freely(struct synth *sy, int pi, struct placed hp[2], int nhands, float *pose)
 {
     static const float dx[] = {0, -0.06f, 0.06f, -0.12f, 0.12f, -0.18f, 0.18f};
     static const float dz[] = {0, -0.06f, 0.06f, -0.12f, 0.12f};
     static const float dy[] = {-0.02f, 0.02f};
     float trial[SKEL_MAX_BONES * 3], start[SKEL_MAX_BONES * 3];
+    /* two hands that touch each other move together or not at all */
+    int pair = hands_touch(sy, pi, hp, nhands);
 
     memcpy(start, pose, sizeof(float) * (size_t)sy->nchan);
     for (int i = 0; i < nhands; i++) {
-        struct placed *p = &hp[i];
+        int last = pair ? nhands - 1 : i;
         float best;
-        vec3 base, best_target, found;
+        vec3 base[2], best_target[2], found;
 
-        if (p->h.contact || (orient_error(sy, p, pose) <= ORIENT_OK &&
-                             (is_face_level(p->h.level) || !hides_face(sy, p->side, pose))))
+        if (pair && (hp[0].h.contact || hp[1].h.contact))
+            break;
+        if (!misplaced(sy, &hp[i], pose) && (last == i || !misplaced(sy, &hp[last], pose)))
             continue;
-        glm_vec3_copy(p->target, base);
-        glm_vec3_copy(base, best_target);
-        best = trial_error(sy, pi, hp, nhands, i, start, trial);
+        for (int h = i; h <= last; h++) {
+            glm_vec3_copy(hp[h].target, base[h]);
+            glm_vec3_copy(base[h], best_target[h]);
+        }
+        best = trial_error(sy, pi, hp, nhands, i, last, start, trial);
         /* across and along first, then up and down around the best */
         for (size_t a = 0; a < sizeof(dx) / sizeof(dx[0]); a++)
             for (size_t b = 0; b < sizeof(dz) / sizeof(dz[0]); b++)
-                if (a | b)
-                    try_target(sy, pi, hp, nhands, i, start, trial, base, (vec3){dx[a], 0, dz[b]},
-                               &best, best_target);
-        glm_vec3_sub(best_target, base, found);
+                if ((a | b) && (last == i || dz[b] <= PAIR_OUT))
+                    try_target(sy, pi, hp, nhands, i, last, start, trial, (const vec3 *)base,
+                               (vec3){dx[a], 0, dz[b]}, &best, best_target);
+        glm_vec3_sub(best_target[i], base[i], found);
         for (size_t c = 0; c < sizeof(dy) / sizeof(dy[0]); c++)
-            try_target(sy, pi, hp, nhands, i, start, trial, base, (vec3){found[0], dy[c], found[2]},
-                       &best, best_target);
-        glm_vec3_copy(best_target, p->target);
+            try_target(sy, pi, hp, nhands, i, last, start, trial, (const vec3 *)base,
+                       (vec3){found[0], dy[c], found[2]}, &best, best_target);
+        for (int h = i; h <= last; h++)
+            glm_vec3_copy(best_target[h], hp[h].target);
+        if (pair)
+            break;
     }
     memcpy(pose, start, sizeof(float) * (size_t)sy->nchan);
     return solve_hands(sy, pi, hp, nhands, (const vec3[2]){{0, 0, 0}, {0, 0, 0}}, pose);

@@ -459,6 +459,76 @@ static void test_every_relation_and_symmetry(void **state)
     }
 }
 
+/* The left hand's posed skin, for to_left_hand. */
+static vec3 left_skin[16384];
+static int nleft;
+
+static float to_left_hand(const vec3 p)
+{
+    float best = INFINITY;
+
+    for (int i = 0; i < nleft; i++)
+        best = fminf(best, glm_vec3_distance((float *)p, left_skin[i]));
+    return best;
+}
+
+/* The smallest distance (metres) between the two hands' skins in pose:
+ * every third vertex of the right hand against every one of the left. */
+static float hands_gap(const float *pose)
+{
+    const struct mesh *me = &avatar.mesh;
+    mat4 g[SKEL_MAX_BONES];
+    vec3 rest[SKEL_MAX_BONES];
+
+    skel_fk(&avatar.skel, pose, g);
+    skel_rest_positions(&avatar.skel, rest);
+    nleft = 0;
+    for (uint32_t w = 0; w < me->nverts && nleft < (int)(sizeof(left_skin) / sizeof(left_skin[0])); w++)
+        if (limb_skin(w, rest) == LIMB_HAND && strncmp(avatar.skel.bones[me->joints[4 * w]].name, "left", 4) == 0)
+            skinned(g, rest, w, left_skin[nleft++]);
+    return skin_to_body(pose, LIMB_HAND, 1, 3, to_left_hand);
+}
+
+/* Two hands whose relation says they touch ("з торканням", "торкаючись")
+ * still touch at the key state when the arms cannot give them the asked
+ * orientation where they were put and their place is sought: БУДЬ ЛАСКА's
+ * flat hands palm to palm with the fingers up, ДИТИНА's backs, БРАТ's index
+ * sides, ПРАЦЮВАТИ's fists, 30 cm in front of the chest. Touching: within
+ * 15 mm, the meaning check's contact gap. */
+static void test_touching_hands_meet(void **state)
+{
+    static const struct {
+        const char *shape, *relation, *fingers;
+    } cases[] = {
+        {"flat", "facing_touching", "up"},     {"flat", "up_backs_touching", "left"},
+        {"index", "down_index_sides", "away"}, {"fist", "up_down_touching", "away"},
+    };
+
+    (void)state;
+    for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
+        json_t *d = one(cases[c].shape, "down", cases[c].fingers, "chest", "centre", 0);
+        json_t *ph = json_array_get(json_object_get(d, "phases"), 0);
+        json_t *dom = json_object_get(ph, "dominant");
+        struct desc_error err;
+        struct motion m;
+        float gap;
+
+        json_object_set_new(d, "hands", json_integer(2));
+        json_object_set_new(ph, "relation", json_string(cases[c].relation));
+        json_object_del(dom, "palm");
+        json_object_set_new(dom, "distance", json_real(0.3));
+        if (make(d, 0, &m, &err) < 0)
+            fail_msg("%s: %s: %s", cases[c].relation, err.field, err.message);
+        gap = hands_gap(m.key_states);
+        assert_true(nleft > 0 && nleft < (int)(sizeof(left_skin) / sizeof(left_skin[0])));
+        if (gap > 0.015f)
+            fail_msg("%s (%s, fingers %s): the hands are %.1f mm apart", cases[c].relation, cases[c].shape,
+                     cases[c].fingers, gap * 1000.0f);
+        motion_free(&m);
+        json_decref(d);
+    }
+}
+
 static void test_face_and_head(void **state)
 {
     static const int sets[] = {PHON_BROWS, PHON_EYES, PHON_MOUTH};
@@ -635,6 +705,7 @@ int main(void)
         cmocka_unit_test(test_lean_reaches_far_contact),
         cmocka_unit_test(test_every_movement),
         cmocka_unit_test(test_every_relation_and_symmetry),
+        cmocka_unit_test(test_touching_hands_meet),
         cmocka_unit_test(test_face_and_head),
         cmocka_unit_test(test_letters_differ),
         cmocka_unit_test(test_left_handed_mirrors),
