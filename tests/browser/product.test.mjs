@@ -57,14 +57,14 @@ test('search as you type lists matches with kind and badges; a match plays and f
 test('the alphabet has the 33 letters in order, and a letter plays from the keyboard', async () => {
   const letters = await page.locator('#alphabet button').allTextContents();
   assert.equal(letters.join(''), 'АБВГҐДЕЄЖЗИІЇЙКЛМНОПРСТУФХЦЧШЩЬЮЯ');
-  // At a quarter speed, so that the letter is still playing when a loaded
-  // machine's slow software GL draws its next frame.
-  await page.selectOption('#speed', '0.25');
+  // At normal speed: a letter alone plays in citation form, 0.8 s, as long
+  // as the 6 frames it once had lasted at a quarter speed, long enough for
+  // a loaded machine's slow software GL to draw a frame inside it.
+  await page.selectOption('#speed', '1');
   await page.locator('#alphabet button', { hasText: 'Ж' }).focus();
   await page.keyboard.press('Enter');
   await page.waitForFunction(() => window.zhest.state().playing && window.zhest.state().segment?.gloss === 'Ж');
   assert.equal(await page.getAttribute('#alphabet button[aria-current="true"]', 'aria-label'), 'Літера Ж');
-  await page.selectOption('#speed', '1');
 });
 
 test('the sentence box plays text with a caption that follows the signs and the current word', async () => {
