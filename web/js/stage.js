@@ -44,7 +44,10 @@ export async function fetchAvatar(api, listed) {
   const info = await described;
   const skeleton = createSkeleton(info.skeleton);
   const mesh = readSkinnedMesh(await loadGlb(await glb), skeleton);
-  const images = await Promise.all(mesh.images.map((im) => createImageBitmap(new Blob([im.bytes], { type: im.mimeType }))));
+  // An image the browser cannot decode leaves its triangles in their vertex colours (null).
+  const images = await Promise.all(
+    mesh.images.map((im) => createImageBitmap(new Blob([im.bytes], { type: im.mimeType })).catch(() => null)),
+  );
   return { info, skeleton, mesh, images, rest: await posture };
 }
 
