@@ -1,10 +1,11 @@
 /**
  * Draws the avatar with WebGL2. Colours, texture coordinates and indices
- * go to the GPU once (setMesh). Skinning 'cpu' (the default, paper §7):
- * the CPU-skinned positions and normals are rewritten each frame with
- * bufferSubData (updateSkin). Skinning 'gpu': the morphed bind-pose
- * positions go up when the morph weights change (updateMorph) and the joint
- * matrices each frame (updateJoints); the vertex shader blends them.
+ * go to the GPU once per avatar (setMesh, which frees the previous one's).
+ * Skinning 'cpu' (the default, paper §7): the CPU-skinned positions and
+ * normals are rewritten each frame with bufferSubData (updateSkin).
+ * Skinning 'gpu': the morphed bind-pose positions go up when the morph
+ * weights change (updateMorph) and the joint matrices each frame
+ * (updateJoints); the vertex shader blends them.
  * Lighting: a sky/ground hemisphere plus a soft (wrapped) key light and a
  * dim fill, computed in linear RGB and encoded to sRGB at the end. A floor
  * disc with a soft contact shadow fades into the background.
@@ -152,39 +153,61 @@ export class Renderer {
   }
 
   /**
-   * Uploads what never changes, once. `images` are ImageBitmaps of the
+   * Uploads what never changes, once per avatar, after freeing the previous
+   * avatar's buffers, VAO and textures. `images` are ImageBitmaps of the
    * base-colour textures mesh.groups name (each group of indices is drawn
    * with its own, or with plain vertex colours for image -1).
    */
   setMesh(mesh, images = []) {
     const { gl } = this;
+    this.freeMesh();
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
+    const buffers = [];
+    const attribute = (location, size, data, usage) => {
+      buffers.push(attributeBuffer(gl, location, size, data, usage));
+      return buffers.at(-1);
+    };
     const plain = this.texture(null);
     const textures = images.map((image) => this.texture(image));
     this.mesh = {
       vao,
+      buffers,
+      textures: [plain, ...textures],
       groups: (mesh.groups || [{ start: 0, count: mesh.indices.length, image: -1 }]).map((g) => ({
         offset: 4 * g.start,
         count: g.count,
         texture: g.image >= 0 ? textures[g.image] : plain,
       })),
-      positions: attributeBuffer(gl, LOC.position, 3, mesh.positions, gl.DYNAMIC_DRAW),
-      normals: attributeBuffer(gl, LOC.normal, 3, mesh.normals, this.gpu ? gl.STATIC_DRAW : gl.DYNAMIC_DRAW),
+      positions: attribute(LOC.position, 3, mesh.positions, gl.DYNAMIC_DRAW),
+      normals: attribute(LOC.normal, 3, mesh.normals, this.gpu ? gl.STATIC_DRAW : gl.DYNAMIC_DRAW),
     };
-    attributeBuffer(gl, LOC.color, 3, mesh.colors, gl.STATIC_DRAW);
-    attributeBuffer(gl, LOC.uv, 2, mesh.uvs, gl.STATIC_DRAW);
+    attribute(LOC.color, 3, mesh.colors, gl.STATIC_DRAW);
+    attribute(LOC.uv, 2, mesh.uvs, gl.STATIC_DRAW);
     if (this.gpu) {
-      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      buffers.push(gl.createBuffer());
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffers.at(-1));
       gl.bufferData(gl.ARRAY_BUFFER, mesh.joints, gl.STATIC_DRAW);
       gl.enableVertexAttribArray(LOC.joints);
       gl.vertexAttribIPointer(LOC.joints, 4, gl.UNSIGNED_BYTE, 0, 0);
-      attributeBuffer(gl, LOC.weights, 4, mesh.weights, gl.STATIC_DRAW);
+      attribute(LOC.weights, 4, mesh.weights, gl.STATIC_DRAW);
       this.mesh.joints = this.jointTexture(mesh.inverseBind.length);
+      this.mesh.textures.push(this.mesh.joints.tex);
     }
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, gl.createBuffer());
+    buffers.push(gl.createBuffer());
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.at(-1));
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, mesh.indices, gl.STATIC_DRAW);
     gl.bindVertexArray(null);
+  }
+
+  /** Deletes the GPU objects setMesh made for the current mesh, if any; nothing is drawn until the next. */
+  freeMesh() {
+    if (!this.mesh) return;
+    const { gl } = this;
+    gl.deleteVertexArray(this.mesh.vao);
+    for (const buffer of this.mesh.buffers) gl.deleteBuffer(buffer);
+    for (const texture of this.mesh.textures) gl.deleteTexture(texture);
+    this.mesh = null;
   }
 
   /** An sRGB texture from `image`, or 1x1 white so vertex colours show as they are. */
