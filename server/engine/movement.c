@@ -39,6 +39,8 @@
 #define LENGTH_SAMPLES 64    /* chords summed for a path's length (corners fall on samples) */
 #define DIAG 0.70710678f     /* cos 45 deg */
 #define ELLIPSE_SHORT 0.5f   /* an ellipse's short axis, of its long one (the size) */
+#define AMP_LOW 0.5f         /* an increasing movement's scale at its start, of the size */
+#define AMP_HIGH 1.5f        /* ... and at its end (a decreasing one the other way) */
 
 typedef float (*profile_fn)(float f);
 typedef void (*shape_fn)(float s, vec3 arg, vec3 out);
@@ -304,6 +306,8 @@ static int movement_kind(const struct desc_movement *m, struct kind *k)
         return -EINVAL;
     if (m->ellipse != 0 && (!k->closed || m->ellipse < 0 || m->ellipse > MOVE_N))
         return -EINVAL; /* only a closed path may be drawn as an ellipse */
+    if (m->repetition < 0 || m->repetition >= DESC_REPEAT_N || m->amplitude < 0 || m->amplitude >= DESC_AMP_N)
+        return -EINVAL;
     return travel_frame(m, k);
 }
 
@@ -330,10 +334,14 @@ static float unit_length(const struct kind *k)
     return len;
 }
 
-/* Open kinds go and come back (2n - 1 legs); closed ones make their n laps
- * in a single leg, so a circle keeps circling instead of stopping each lap. */
+/* Repeated from the start, open kinds go and come back (2n - 1 legs) and
+ * closed ones make their n laps in a single leg, so a circle keeps circling
+ * instead of stopping each lap. Continuing or reversing, every repetition
+ * is a leg of its own (closed kinds continue as laps). */
 static int legs(const struct kind *k, const struct desc_movement *m)
 {
+    if (m->repetition == DESC_REPEAT_REVERSE || (m->repetition == DESC_REPEAT_CONTINUE && !k->closed))
+        return m->repeat;
     return k->closed ? 1 : 2 * m->repeat - 1;
 }
 
@@ -377,20 +385,35 @@ static float leg_progress(const struct kind *k, int pieces, float hold, float f)
     return ((float)piece + minjerk(within)) / (float)pieces;
 }
 
-/* Progress along one traversal at time t of the whole movement: returns run
- * it backwards; laps wrap. */
-static float traversal_progress(const struct kind *k, const struct desc_movement *m, float t)
+/* Progress along one traversal at time t of the whole movement, and which
+ * leg it is in (*leg): returns and reversed repetitions run it backwards;
+ * laps wrap; continuing legs all run forwards. */
+static float traversal_progress(const struct kind *k, const struct desc_movement *m, float t, int *leg)
 {
     int n = legs(k, m);
     float w = t * (float)n;
-    int leg = (int)w < n - 1 ? (int)w : n - 1;
-    float s = leg_progress(k, speeds[m->speed].pieces, leg_hold(k, m), w - (float)leg);
+    float s;
 
-    if (k->closed) {
+    *leg = (int)w < n - 1 ? (int)w : n - 1;
+    s = leg_progress(k, speeds[m->speed].pieces, leg_hold(k, m), w - (float)*leg);
+    if (m->repetition == DESC_REPEAT_CONTINUE)
+        return k->closed ? s * (float)m->repeat - floorf(s * (float)m->repeat) : s;
+    if (k->closed && m->repetition == DESC_REPEAT_FROM_START) {
         s *= (float)m->repeat;
         return s - floorf(s);
     }
-    return leg % 2 ? 1.0f - s : s;
+    return *leg % 2 ? 1.0f - s : s;
+}
+
+/* The scale of the movement at time t: steady 1, or growing from half the
+ * size to one and a half times it (shrinking the other way). */
+static float amplitude_at(const struct desc_movement *m, float t)
+{
+    if (m->amplitude == DESC_AMP_INCREASING)
+        return AMP_LOW + (AMP_HIGH - AMP_LOW) * t;
+    if (m->amplitude == DESC_AMP_DECREASING)
+        return AMP_HIGH - (AMP_HIGH - AMP_LOW) * t;
+    return 1.0f;
 }
 
 int movement_check(const struct desc_movement *m)
@@ -462,8 +485,9 @@ static void closed_point(const struct kind *k, const struct desc_movement *m, co
 int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
 {
     struct kind k;
-    vec3 p, p0, centre;
+    vec3 p, p0, centre, chord;
     float s0, s;
+    int leg;
 
     if (movement_kind(m, &k) || !out || !(hand == 1.0f || hand == -1.0f) ||
         !(t >= -T_SLACK && t <= 1.0f + T_SLACK))
@@ -471,7 +495,7 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
     /* a circle from another starting point: the same circle, displaced so
      * that the hand leaves from its key state */
     s0 = start_offset(&k, m);
-    s = traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f)) + s0;
+    s = traversal_progress(&k, m, glm_clamp(t, 0.0f, 1.0f), &leg) + s0;
     if (s0 > 0.0f)
         s -= floorf(s); /* laps wrap */
     kind_point(&k, 0.0f, p0);
@@ -480,6 +504,11 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
     closed_point(&k, m, centre, s, p);
     closed_point(&k, m, centre, s0, p0);
     glm_vec3_sub(p, p0, p);
+    if (m->repetition == DESC_REPEAT_CONTINUE && !k.closed) { /* from where the last one ended */
+        kind_point(&k, 1.0f, chord);
+        glm_vec3_sub(chord, p0, chord);
+        glm_vec3_muladds(chord, (float)leg, p);
+    }
     if (glm_vec3_norm(k.travel) > 0.0f) { /* drawn along +X, bending +Y */
         vec3 q;
 
@@ -487,7 +516,7 @@ int movement_at(const struct desc_movement *m, float hand, float t, vec3 out)
         glm_vec3_muladds(k.bend, p[1], q);
         glm_vec3_copy(q, p);
     }
-    glm_vec3_scale(p, m->size, p);
+    glm_vec3_scale(p, m->size * amplitude_at(m, glm_clamp(t, 0.0f, 1.0f)), p);
     vec3 mirror = {hand, k.y_hand ? hand : 1.0f, 1.0f};
     glm_vec3_mul(p, mirror, out);
     return 0;

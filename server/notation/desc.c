@@ -247,6 +247,23 @@ static int read_start(struct ctx *c, const json_t *mv, struct desc_movement *m)
                    "(up, up_left, ... for circle_cw; away, away_left, ... horizontally; up, up_away, ... sagittally)");
 }
 
+/* One of the n names of a movement's field key (absent: 0) into *out. */
+static int read_choice(struct ctx *c, const json_t *mv, const char *key, const char *const *names, int n,
+                       const char *what, int *out)
+{
+    const char *id = json_string_value(json_object_get(mv, key));
+
+    *out = 0;
+    if (!json_object_get(mv, key))
+        return 0;
+    for (int i = 0; id && i < n; i++)
+        if (!strcmp(names[i], id)) {
+            *out = i;
+            return 0;
+        }
+    return fail_at(c, key, what);
+}
+
 /* A circle drawn as an ellipse: its long axis, one of four lines of the
  * circle's plane (named by the direction of one end). */
 static int read_ellipse(struct ctx *c, const json_t *mv, struct desc_movement *m)
@@ -312,7 +329,9 @@ static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)
 {
     static const char *const keys[] = {"direction", "path", "size", "repeat", "speed", "wrist",
-                                       "start", "travel", "ellipse", NULL};
+                                       "start", "travel", "ellipse", "repetition", "amplitude", NULL};
+    static const char *const repetitions[DESC_REPEAT_N] = {"from_start", "continue", "reverse"};
+    static const char *const amplitudes[DESC_AMP_N] = {"steady", "increasing", "decreasing"};
     const json_t *j;
     char saved[DESC_FIELD_MAX];
     double size, repeat;
@@ -350,6 +369,13 @@ static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *
         rc = read_travel(c, j, &p->movement);
     if (rc == 0)
         rc = read_ellipse(c, j, &p->movement);
+    if (rc == 0)
+        rc = read_choice(c, j, "repetition", repetitions, DESC_REPEAT_N,
+                         "how repetitions follow each other: from_start, continue or reverse",
+                         &p->movement.repetition);
+    if (rc == 0)
+        rc = read_choice(c, j, "amplitude", amplitudes, DESC_AMP_N, "steady, increasing or decreasing",
+                         &p->movement.amplitude);
     p->movement.size = (float)size;
     p->movement.repeat = (int)repeat;
     p->has_movement = rc == 0 && !has_wrist;

@@ -29,7 +29,14 @@ struct desc_movement {
     int travel;    /* the way an arc or a wave travels: 1 + enum phon_move; 0: its own (left) */
     int ellipse;   /* a circle drawn as an ellipse: 1 + the enum phon_move its long axis goes
                     * (the size), the short one half as long; 0: a circle */
+    int repetition; /* how repetitions follow each other: enum desc_repetition */
+    int amplitude;  /* enum desc_amplitude: steady, or growing or shrinking over the movement */
 };
+
+/* Repetitions from the start (the hand goes back to it between them), each
+ * from where the last ended, or each the last one backwards. */
+enum desc_repetition { DESC_REPEAT_FROM_START, DESC_REPEAT_CONTINUE, DESC_REPEAT_REVERSE, DESC_REPEAT_N };
+enum desc_amplitude { DESC_AMP_STEADY, DESC_AMP_INCREASING, DESC_AMP_DECREASING, DESC_AMP_N };
 
 struct desc_hand {
     struct handshape shape;

@@ -720,8 +720,10 @@ static void read_repeat(struct reader *r, int c, json_t *mv)
             note(r, c, "left out: one hand");
         return;
     }
-    if (strcmp(m, "hamrepeatfromstart") && strcmp(m, "hamrepeatfromstartseveral"))
-        note(r, c, "repeated %d times from the start", n);
+    if (!strncmp(m, "hamrepeatcontinue", strlen("hamrepeatcontinue")))
+        json_object_set_new(mv, "repetition", json_string("continue"));
+    else if (!strcmp(m, "hamrepeatreverse"))
+        json_object_set_new(mv, "repetition", json_string("reverse"));
     json_object_set_new(mv, "repeat", json_integer(n));
 }
 
@@ -744,7 +746,9 @@ static void read_mod(struct reader *r, int c, json_t *mv)
         note(r, c, "intermittent");
     } else if (!strcmp(m, "hamrest"))
         r->ph[r->nph - 1].hold = HOLD_REST;
-    else if (k == HC_MANNER || k == HC_INCDEC || N(r, c)->kind == HN_CONTACT || N(r, c)->kind == HN_BETWEEN)
+    else if (k == HC_INCDEC) /* after a circle: a spiral */
+        json_object_set_new(mv, "amplitude", json_string(m + 3));
+    else if (k == HC_MANNER || N(r, c)->kind == HN_CONTACT || N(r, c)->kind == HN_BETWEEN)
         note(r, c, "left out");
 }
 
@@ -1575,6 +1579,39 @@ static void write_ellipse(struct writer *w, const struct clock_plane *pl, const 
     }
 }
 
+/* A circle that grows or shrinks (a spiral); HamNoSys has it for circles only. */
+static void write_amplitude(struct writer *w, const json_t *mv, const char *path, const char *field)
+{
+    const char *amp = str(mv, "amplitude", "steady");
+
+    if (!strcmp(amp, "steady"))
+        return;
+    if (clock_plane(path))
+        put(w, !strcmp(amp, "increasing") ? "hamincreasing" : "hamdecreasing");
+    else
+        wnote(w, field, "amplitude %s: left out (HamNoSys grows or shrinks circles only)", amp);
+}
+
+/* Repetitions: twice, or several times (3), from the start, continuing or
+ * reversed (twice only). */
+static void write_repeat(struct writer *w, json_int_t repeat, const char *how, const char *field)
+{
+    int several = repeat >= 3;
+
+    if (repeat < 2)
+        return;
+    if (!strcmp(how, "reverse")) {
+        put(w, "hamrepeatreverse");
+        if (several)
+            wnote(w, field, "reversed %d times: twice", (int)repeat);
+        return;
+    }
+    put(w, !strcmp(how, "continue") ? (several ? "hamrepeatcontinueseveral" : "hamrepeatcontinue")
+                                    : (several ? "hamrepeatfromstartseveral" : "hamrepeatfromstart"));
+    if (repeat > 3)
+        wnote(w, field, "repeated several times (3)");
+}
+
 static void write_movement(struct writer *w, const json_t *mv, const char *field)
 {
     static const char *const paths[][2] = {
@@ -1653,12 +1690,8 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         put(w, "hamslow");
     else if (!strcmp(speed, "intermittent"))
         put(w, "hamhalt");
-    if (repeat == 2)
-        put(w, "hamrepeatfromstart");
-    else if (repeat >= 3)
-        put(w, "hamrepeatfromstartseveral");
-    if (repeat > 3)
-        wnote(w, field, "repeated several times (3)");
+    write_amplitude(w, mv, path, field);
+    write_repeat(w, repeat, str(mv, "repetition", "from_start"), field);
 }
 
 static void write_hand_config(struct writer *w, const json_t *hand, const char *palm, const char *field)

@@ -142,6 +142,11 @@ for m in MANNERS:
     ok("manner", *CFG, "hammoved", m)
 for r in REPEATS:
     ok("repetition", *CFG, "hammoveo", r)
+for r in ["hamrepeatcontinue", "hamrepeatreverse", "hamrepeatcontinueseveral"]:
+    ok("repetition of a circle", *CFG, "hamcirclei", r)
+    ok("repetition of an arc", *CFG, "hammover", "hamarcu", r)
+for e in ["hamincreasing", "hamdecreasing"]:
+    ok("spiral in another plane", *CFG, "hamcircleu", e, "hamrepeatfromstart")
 ok("repetition of a circle, small and fast", *CFG, "hamcircleo", "hamsmallmod", "hamfast",
    "hamrepeatfromstartseveral")
 for w in WRISTS:
@@ -230,6 +235,7 @@ bad("clock position after a straight movement", 5, "hamclocku", *CFG, "hammoveu"
 bad("arc after a circle", 5, "hamarcu", *CFG, "hamcircleo", "hamarcu")
 bad("ellipse after a straight movement", 5, "hamellipseh", *CFG, "hammoveo", "hamellipseh")
 bad("ellipse without a movement", 4, "hamellipsev", *CFG, "hamellipsev")
+bad("increasing after a straight movement", 5, "hamincreasing", *CFG, "hammoveu", "hamincreasing")
 bad("wave after a circle", 5, "hamwavy", *CFG, "hamcircleo", "hamwavy")
 bad("arc without a movement", 4, "hamarcl", *CFG, "hamarcl")
 bad("arc before its movement", 4, "hamarcr", *CFG, "hamarcr", "hammoveu")

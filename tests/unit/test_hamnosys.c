@@ -413,6 +413,47 @@ static void test_meaning_movement(void **state)
         json_array_clear(notes);
         json_decref(d);
     }
+    /* repetitions continuing or reversed, and circles that grow or shrink */
+    {
+        static const struct {
+            const char *names, *repetition, *amplitude;
+            int repeat;
+        } manners[] = {
+            {"hammoveo hamrepeatcontinue", "continue", NULL, 2},
+            {"hammoveo hamrepeatcontinueseveral", "continue", NULL, 3},
+            {"hammover hamarcu hamrepeatreverse", "reverse", NULL, 2},
+            {"hamcirclei hamrepeatreverse", "reverse", NULL, 2},
+            {"hamcircleo hamincreasing", NULL, "increasing", 0},
+            {"hamcircleu hamdecreasing hamrepeatfromstart", NULL, "decreasing", 2},
+        };
+        char names[128], hns[HNSMAP_MAX];
+
+        for (size_t i = 0; i < sizeof(manners) / sizeof(manners[0]); i++) {
+            json_t *back, *wn = json_array();
+            struct hns_error e;
+
+            snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", manners[i].names);
+            d = read_names(names, notes);
+            if (manners[i].repetition)
+                assert_string_equal(mv(d, "repetition"), manners[i].repetition);
+            else
+                assert_null(mv(d, "repetition"));
+            if (manners[i].amplitude)
+                assert_string_equal(mv(d, "amplitude"), manners[i].amplitude);
+            else
+                assert_null(mv(d, "amplitude"));
+            assert_int_equal(json_integer_value(json_object_get(json_object_get(json_array_get(
+                                 json_object_get(d, "phases"), 0), "movement"), "repeat")), manners[i].repeat);
+            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
+            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
+            assert_true(json_equal(d, back));
+            assert_int_equal(json_array_size(wn), 0);
+            json_decref(back);
+            json_decref(wn);
+            json_decref(d);
+        }
+        assert_int_equal(json_array_size(notes), 0);
+    }
     /* a change of handshape is a second key state */
     d = read_names("hamflathand hamextfingero hampalmd hamchest hammoved hamreplace hamfist", notes);
     assert_int_equal(json_array_size(json_object_get(d, "phases")), 2);

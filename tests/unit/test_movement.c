@@ -23,7 +23,8 @@ static const float hands[2] = {1.0f, -1.0f};
 
 static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
-    return (struct desc_movement){direction, path, size, repeat, speed, 0, 0, 0};
+    return (struct desc_movement){direction, path, size, repeat, speed, 0, 0, 0, DESC_REPEAT_FROM_START,
+                                  DESC_AMP_STEADY};
 }
 
 /* Kind i of all of them: the directions, then the paths. */
@@ -328,6 +329,97 @@ static void test_circle_winding(void **state)
         at(&cw, 1, 0.1f, q);
         assert_true(glm_vec3_dot(q, right) > 0);
     }
+}
+
+/* Repetitions twice to the signer's left: from the start the hand goes,
+ * comes back and goes again (ending a size away); continuing, the second
+ * starts where the first ended (two sizes away, one half way); reversed,
+ * the second comes back along the first (ending where it began). A circle
+ * reversed makes its second lap the other way round; an arc reversed
+ * passes its top again on the way back. */
+static void test_repetition_manner(void **state)
+{
+    struct desc_movement m = mv(MOVE_LEFT, -1, SIZE, 2, SPEED_NORMAL);
+    vec3 p;
+
+    (void)state;
+    at(&m, 1, 1.0f, p);
+    assert_near3(p, SIZE, 0, 0, 1e-5f);
+    m.repetition = DESC_REPEAT_CONTINUE;
+    at(&m, 1, 0.5f, p);
+    assert_near3(p, SIZE, 0, 0, 1e-5f);
+    at(&m, 1, 1.0f, p);
+    assert_near3(p, 2 * SIZE, 0, 0, 1e-5f);
+    m.repetition = DESC_REPEAT_REVERSE;
+    at(&m, 1, 0.5f, p);
+    assert_near3(p, SIZE, 0, 0, 1e-5f);
+    at(&m, 1, 1.0f, p);
+    assert_near3(p, 0, 0, 0, 1e-5f);
+    {
+        struct desc_movement a = mv(-1, PATH_SEMICIRCLE_UP, SIZE, 2, SPEED_NORMAL);
+
+        a.repetition = DESC_REPEAT_REVERSE;
+        at(&a, 1, 0.25f, p);
+        assert_near3(p, SIZE / 2, SIZE / 2, 0, 1e-4f);
+        at(&a, 1, 0.75f, p);
+        assert_near3(p, SIZE / 2, SIZE / 2, 0, 1e-4f);
+        at(&a, 1, 1.0f, p);
+        assert_near3(p, 0, 0, 0, 1e-5f);
+    }
+    {
+        /* circle_cw sets off towards +X; early in the second lap it is on the
+         * +X side again, reversed on the -X side */
+        struct desc_movement c = mv(-1, PATH_CIRCLE_CW, SIZE, 2, SPEED_NORMAL), r;
+        vec3 q;
+
+        r = c;
+        r.repetition = DESC_REPEAT_REVERSE;
+        at(&c, 1, 0.6f, p);
+        at(&r, 1, 0.6f, q);
+        assert_true(p[0] > 0.1f * SIZE);
+        assert_true(q[0] < -0.1f * SIZE);
+        at(&r, 1, 0.5f, q);
+        assert_near3(q, 0, 0, 0, 1e-5f);
+        at(&r, 1, 1.0f, q);
+        assert_near3(q, 0, 0, 0, 1e-5f);
+    }
+}
+
+/* The lowest point of a circle's lap i of two, in sizes (its depth). */
+static float lap_depth(const struct desc_movement *m, int i)
+{
+    float low = 0.0f;
+    vec3 p;
+
+    for (int k = 0; k <= 100; k++) {
+        at(m, 1, 0.5f * ((float)i + k / 100.0f), p);
+        low = fminf(low, p[1]);
+    }
+    return -low / m->size;
+}
+
+/* Increasing, a circle's second lap reaches lower than its first (a
+ * spiral: from half the size to one and a half times it), decreasing the
+ * other way; a straight movement ends 1.5 sizes away, steady 1. */
+static void test_amplitude(void **state)
+{
+    struct desc_movement c = mv(-1, PATH_CIRCLE_CW, SIZE, 2, SPEED_NORMAL), s = mv(MOVE_UP, -1, SIZE, 1, SPEED_NORMAL);
+    vec3 p;
+
+    (void)state;
+    assert_float_equal(lap_depth(&c, 0), 1.0f, 1e-3f);
+    assert_float_equal(lap_depth(&c, 1), 1.0f, 1e-3f);
+    c.amplitude = DESC_AMP_INCREASING;
+    assert_true(lap_depth(&c, 1) > 1.2f * lap_depth(&c, 0));
+    at(&c, 1, 1.0f, p);
+    assert_near3(p, 0, 0, 0, 1e-5f);
+    c.amplitude = DESC_AMP_DECREASING;
+    assert_true(lap_depth(&c, 0) > 1.2f * lap_depth(&c, 1));
+    s.amplitude = DESC_AMP_INCREASING;
+    at(&s, 1, 1.0f, p);
+    assert_near3(p, 0, 1.5f * SIZE, 0, 1e-5f);
+    s.amplitude = 7;
+    assert_int_equal(movement_check(&s), -EINVAL);
 }
 
 /* A circle drawn as an ellipse: as wide as its size along the long axis,
@@ -975,6 +1067,8 @@ int main(void)
         cmocka_unit_test(test_circle_winding),
         cmocka_unit_test(test_circle_start),
         cmocka_unit_test(test_ellipse),
+        cmocka_unit_test(test_repetition_manner),
+        cmocka_unit_test(test_amplitude),
         cmocka_unit_test(test_travel),
         cmocka_unit_test(test_circle_planes),
         cmocka_unit_test(test_semicircles),
