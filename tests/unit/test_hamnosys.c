@@ -298,6 +298,21 @@ static void test_meaning_hand(void **state)
     json_decref(notes);
 }
 
+/* d written in HamNoSys reads back as itself, with no note either way. */
+static void assert_round_trip(const json_t *d)
+{
+    char hns[HNSMAP_MAX];
+    json_t *back, *wn = json_array();
+    struct hns_error e;
+
+    assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
+    assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
+    assert_true(json_equal(d, back));
+    assert_int_equal(json_array_size(wn), 0);
+    json_decref(back);
+    json_decref(wn);
+}
+
 static void test_meaning_movement(void **state)
 {
     json_t *notes = json_array(), *d;
@@ -341,12 +356,9 @@ static void test_meaning_movement(void **state)
             {"hamcirclel hamellipseur", "circle_forward", NULL, "up_self"},
             {"hamcirclei hamellipseul", "circle_cw", NULL, "up_left"},
         };
-        char names[128], hns[HNSMAP_MAX];
+        char names[128];
 
         for (size_t i = 0; i < sizeof(clocks) / sizeof(clocks[0]); i++) {
-            json_t *back, *wn = json_array();
-            struct hns_error e;
-
             snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", clocks[i][0]);
             d = read_names(names, notes);
             assert_string_equal(mv(d, "path"), clocks[i][1]);
@@ -359,12 +371,7 @@ static void test_meaning_movement(void **state)
             else
                 assert_null(mv(d, "ellipse"));
             /* and written back as the same clock position (and ellipse) */
-            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
-            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
-            assert_true(json_equal(d, back));
-            assert_int_equal(json_array_size(wn), 0);
-            json_decref(back);
-            json_decref(wn);
+            assert_round_trip(d);
             json_decref(d);
         }
     }
@@ -382,12 +389,9 @@ static void test_meaning_movement(void **state)
             {"hammoveu hamwavy", "wave_shallow", "up"},
             {"hammovedo hamwavy", "wave_shallow", "down_away"},
         };
-        char names[128], hns[HNSMAP_MAX];
+        char names[128];
 
         for (size_t i = 0; i < sizeof(ways) / sizeof(ways[0]); i++) {
-            json_t *back, *wn = json_array();
-            struct hns_error e;
-
             snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", ways[i][0]);
             d = read_names(names, notes);
             assert_string_equal(mv(d, "path"), ways[i][1]);
@@ -395,12 +399,7 @@ static void test_meaning_movement(void **state)
                 assert_string_equal(mv(d, "travel"), ways[i][2]);
             else
                 assert_null(mv(d, "travel"));
-            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
-            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
-            assert_true(json_equal(d, back));
-            assert_int_equal(json_array_size(wn), 0);
-            json_decref(back);
-            json_decref(wn);
+            assert_round_trip(d);
             json_decref(d);
         }
         assert_int_equal(json_array_size(notes), 0);
@@ -426,12 +425,9 @@ static void test_meaning_movement(void **state)
             {"hamcircleo hamincreasing", NULL, "increasing", 0},
             {"hamcircleu hamdecreasing hamrepeatfromstart", NULL, "decreasing", 2},
         };
-        char names[128], hns[HNSMAP_MAX];
+        char names[128];
 
         for (size_t i = 0; i < sizeof(manners) / sizeof(manners[0]); i++) {
-            json_t *back, *wn = json_array();
-            struct hns_error e;
-
             snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", manners[i].names);
             d = read_names(names, notes);
             if (manners[i].repetition)
@@ -444,12 +440,7 @@ static void test_meaning_movement(void **state)
                 assert_null(mv(d, "amplitude"));
             assert_int_equal(json_integer_value(json_object_get(json_object_get(json_array_get(
                                  json_object_get(d, "phases"), 0), "movement"), "repeat")), manners[i].repeat);
-            assert_int_equal(hnsmap_write(d, &inv, hns, sizeof(hns), NULL, wn), 0);
-            assert_int_equal(hnsmap_read_string(hns, strlen(hns), NULL, &inv, &back, wn, &e), 0);
-            assert_true(json_equal(d, back));
-            assert_int_equal(json_array_size(wn), 0);
-            json_decref(back);
-            json_decref(wn);
+            assert_round_trip(d);
             json_decref(d);
         }
         assert_int_equal(json_array_size(notes), 0);
