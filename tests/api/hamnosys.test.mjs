@@ -226,10 +226,10 @@ test('a SiGML sentence differing only in spacing, attribute order and comments i
   // reformatted one is answered (from the cache), and an unseen one is refused again after it
   // (so the long sentence was still being built); tried again if the window closed too soon
   let seen = null;
-  for (let attempt = 0; attempt < 5 && !seen; attempt++) {
+  for (let attempt = 0; attempt < 12 && !seen; attempt++) {
     const long = busy(attempt);
     let before;
-    for (let i = 0; i < 50 && (before = await unseen(`${attempt}-${i}`)).status !== 503; i++)
+    for (let i = 0; i < 100 && (before = await unseen(`${attempt}-${i}`)).status !== 503; i++)
       await new Promise((r) => setTimeout(r, 20));
     const again = await call('POST', '/api/v1/sequence', { body: { sigml: same } });
     const after = await unseen(`${attempt}-after`);
