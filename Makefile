@@ -139,6 +139,14 @@ build/fuzz-corpus/.made: tests/fuzz/seeds.mjs $(wildcard schema/seed/*.json) REA
 # NAME.log); a crash or a leak fails the run with the log's end.
 FUZZ_RUNS = $(FUZZ:build/fuzz_%=fuzz-run-%)
 .PHONY: $(FUZZ_RUNS)
+
+# The sequence harness opens a seeded database: a copy of the one the node
+# tests use, since seeding it under the fuzzer's sanitizers takes 90 s.
+fuzz-run-sequence: build/fuzz-corpus/sequence.db
+build/fuzz-corpus/sequence.db: build/seed.db
+	@mkdir -p $(@D)
+	rm -f $@-wal $@-shm
+	cp $< $@
 $(FUZZ_RUNS): fuzz-run-%: build/fuzz_% build/fuzz-corpus/.made
 	@mkdir -p build/fuzz-corpus/$*.work
 	@ZHEST_SCHEMA=schema ./$< -max_total_time=$(FUZZ_RUN_SECONDS) -max_len=$(if $(filter gltfin,$*),262144,65536) \

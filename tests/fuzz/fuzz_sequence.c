@@ -9,8 +9,8 @@
  * over there, so synthesis itself is not run. An answer must be a valid
  * status with a body, and every error the JSON shape (else abort).
  *
- * The database is $ZHEST_FUZZ_DB (build/fuzz-corpus/sequence.db), seeded
- * on the first run and reused after. */
+ * The database is $ZHEST_FUZZ_DB (build/fuzz-corpus/sequence.db: make
+ * copies build/seed.db there; a missing one is seeded on the first run). */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
