@@ -143,7 +143,8 @@ test('a word that cannot be shown is said on the stage, and the avatar goes back
   const page = await open(VIEWPORTS.phone);
   await page.fill('#text', 'Привіт hello');
   await page.press('#text', 'Enter');
-  await page.waitForFunction(() => window.zhest.state().message !== '');
+  // past the loading message ("Завантаження: Привіт hello…"), which names the word too
+  await page.waitForFunction(() => window.zhest.state().message.includes('«hello»'));
   assert.equal((await state(page)).message, 'Слово «hello» не вдається показати: немає ні жесту, ні літери «h».');
   assert.ok((await avatarWidth(page)) < 0.9);
   const msg = await box(page, '#status');
