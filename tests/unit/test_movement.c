@@ -52,6 +52,25 @@ static void assert_near3(const vec3 got, float x, float y, float z, float tol)
         fail_msg("got (%g, %g, %g), want (%g, %g, %g) +- %g", got[0], got[1], got[2], x, y, z, tol);
 }
 
+/* A wave of `path` travelling `travel` ends at `end`; along the way it stays
+ * off axis `flat` and swings along axis `swing` by more than `least` sizes. */
+static void wave_swing(int path, int travel, const vec3 end, int flat, int swing, float least)
+{
+    struct desc_movement w = mv(-1, path, SIZE, 1, SPEED_NORMAL);
+    float most = 0.0f;
+    vec3 p;
+
+    w.travel = 1 + travel;
+    at(&w, 1, 1.0f, p);
+    assert_near3(p, end[0], end[1], end[2], 1e-4f);
+    for (int i = 0; i <= 40; i++) {
+        at(&w, 1, i / 40.0f, p);
+        assert_float_equal(p[flat], 0, 1e-5f);
+        most = fmaxf(most, fabsf(p[swing]));
+    }
+    assert_true(most > least * SIZE);
+}
+
 /* Step i -> i + 1 along component c, or its length for c = -1. */
 static float step(vec3 *p, int i, int c)
 {
@@ -542,35 +561,10 @@ static void test_travel(void **state)
             at(&m, hands[h], 0.5f, p);
             assert_near3(p, hands[h] * SIZE * c[k].mid[0], SIZE * c[k].mid[1], SIZE * c[k].mid[2], 1e-4f);
         }
-    {
-        struct desc_movement w = mv(-1, PATH_WAVE_SHALLOW, SIZE, 1, SPEED_NORMAL);
-        float high = 0.0f;
-
-        w.travel = 1 + MOVE_SELF;
-        at(&w, 1, 1.0f, p);
-        assert_near3(p, 0, 0, -SIZE, 1e-4f);
-        for (int i = 0; i <= 40; i++) {
-            at(&w, 1, i / 40.0f, p);
-            assert_float_equal(p[0], 0, 1e-5f);
-            high = fmaxf(high, fabsf(p[1]));
-        }
-        assert_true(high > 0.1f * SIZE);
-    }
-    {
-        /* a wave travelling up swings sideways, in the frontal plane */
-        struct desc_movement w = mv(-1, PATH_WAVE_DEEP, SIZE, 1, SPEED_NORMAL);
-        float wide = 0.0f;
-
-        w.travel = 1 + MOVE_UP;
-        at(&w, 1, 1.0f, p);
-        assert_near3(p, 0, SIZE, 0, 1e-4f);
-        for (int i = 0; i <= 40; i++) {
-            at(&w, 1, i / 40.0f, p);
-            assert_float_equal(p[2], 0, 1e-5f);
-            wide = fmaxf(wide, fabsf(p[0]));
-        }
-        assert_true(wide > 0.3f * SIZE);
-    }
+    /* a wave travelling to self swings up and down; travelling up, sideways
+     * in the frontal plane */
+    wave_swing(PATH_WAVE_SHALLOW, MOVE_SELF, (vec3){0, 0, -SIZE}, 0, 1, 0.1f);
+    wave_swing(PATH_WAVE_DEEP, MOVE_UP, (vec3){0, SIZE, 0}, 2, 0, 0.3f);
     {
         /* an arc cannot travel along its bulge; nothing but arcs and waves travels */
         struct desc_movement a = mv(-1, PATH_SEMICIRCLE_UP, SIZE, 1, SPEED_NORMAL);
