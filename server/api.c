@@ -1306,16 +1306,23 @@ static int make_motion(struct api *api, struct store *st, const struct store_sig
 /* A sign's motion frozen into one blob: a struct motion whose frames,
  * morphs, morph names and key frames (not the key states) lie in the blob
  * after it, so that sentences borrow it while they hold a reference, with
- * no copy. */
-static int motion_freeze(const struct motion *m, struct blob **out)
+ * no copy; beside it its fastest step on the avatar's skeleton s
+ * (sequence_fastest), which every sentence with it would measure again. */
+struct frozen {
+    struct motion m; /* first: the blob's bytes are the motion's */
+    float fastest;
+};
+
+static int motion_freeze(const struct motion *m, const struct skel *s, struct blob **out)
 {
-    size_t head = (sizeof(struct motion) + 15) & ~(size_t)15;
+    size_t head = (sizeof(struct frozen) + 15) & ~(size_t)15;
     size_t fb = sizeof(float) * (size_t)m->nframes * (size_t)m->nbones * 3;
     size_t mb = sizeof(float) * (size_t)m->nframes * (size_t)m->nmorphs;
     size_t kb = sizeof(int) * (size_t)m->nkeys;
     size_t nb = sizeof(*m->morph_names) * (size_t)m->nmorphs;
     unsigned char *p = malloc(head + fb + mb + kb + nb);
-    struct motion *v = (struct motion *)p;
+    struct frozen *f = (struct frozen *)p;
+    struct motion *v = &f->m;
 
     if (!p)
         return -ENOMEM;
@@ -1332,6 +1339,7 @@ static int motion_freeze(const struct motion *m, struct blob **out)
         memcpy(v->key_frames, m->key_frames, kb);
     if (nb)
         memcpy(v->morph_names, m->morph_names, nb);
+    f->fastest = m->nbones == s->n ? sequence_fastest(s, m) : 0.0f;
     return blob_new("application/octet-stream", p, head + fb + mb + kb + nb, 0, out);
 }
 
@@ -1340,7 +1348,15 @@ static const struct motion *motion_thawed(const struct blob *b)
 {
     size_t len;
 
-    return blob_bytes(b, 0, &len);
+    return &((const struct frozen *)blob_bytes(b, 0, &len))->m;
+}
+
+/* The fastest step kept with the motion of a blob from motion_freeze. */
+static float motion_fastest(const struct blob *b)
+{
+    size_t len;
+
+    return ((const struct frozen *)blob_bytes(b, 0, &len))->fastest;
 }
 
 /* The motion of sign s (its names are enough: lexicon_sign) on avatar aa,
@@ -1373,7 +1389,7 @@ static int kept_motion(struct api *api, struct store *st, const struct store_sig
     }
     if (rc < 0)
         return rc;
-    rc = motion_freeze(&m, out);
+    rc = motion_freeze(&m, &aa->avatar.skel, out);
     motion_free(&m);
     if (rc == 0 && keyed)
         cache_put(aa->kept, &key, *out);
@@ -1661,7 +1677,7 @@ static int made_motion(struct route_args *r, struct seq_req *q, int i, struct bl
         return rc;
     }
     if (rc == 0) {
-        rc = motion_freeze(&m, out);
+        rc = motion_freeze(&m, &q->aa->avatar.skel, out);
         motion_free(&m);
     }
     return rc < 0 ? -EIO : 0; /* not the request's fault: 503 */
@@ -1734,8 +1750,10 @@ static int seq_within_budget(struct route_args *r, struct seq_req *q)
     char msg[160];
     double n;
 
-    for (int i = 0; i < q->sen.nsigns; i++)
+    for (int i = 0; i < q->sen.nsigns; i++) {
         q->parts[i].m = motion_thawed(q->motions[q->motion_of[i]]);
+        q->parts[i].fastest = motion_fastest(q->motions[q->motion_of[i]]);
+    }
     n = sequence_frames_min(q->parts, q->sen.nsigns, &q->opts);
     if (n <= SEQ_MAX_FRAMES)
         return 0;

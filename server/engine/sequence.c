@@ -164,10 +164,7 @@ static int moves(const struct motion *m, int f)
     return !same_pose(&m->frames[(size_t)(f - 1) * nchan], &m->frames[(size_t)f * nchan], (int)nchan);
 }
 
-/* The tempo m's movements can take: at most `tempo`, and no faster than
- * lets its fastest moving frame turn TRANSITION_STEP (transition.h), but
- * never slower than as stored. */
-static float tempo_cap(const struct skel *s, const struct motion *m, float tempo)
+float sequence_fastest(const struct skel *s, const struct motion *m)
 {
     size_t nchan = 3 * (size_t)s->n;
     float fastest = 0.0f;
@@ -176,6 +173,16 @@ static float tempo_cap(const struct skel *s, const struct motion *m, float tempo
         if (moves(m, f))
             fastest = fmaxf(fastest, transition_step(s, &m->frames[(size_t)(f - 1) * nchan],
                                                  &m->frames[(size_t)f * nchan]));
+    return fastest;
+}
+
+/* The tempo p's movements can take: at most `tempo`, and no faster than
+ * lets its fastest moving frame turn TRANSITION_STEP (transition.h), but
+ * never slower than as stored. */
+static float tempo_cap(const struct skel *s, const struct seq_part *p, float tempo)
+{
+    float fastest = p->fastest > 0.0f ? p->fastest : sequence_fastest(s, p->m);
+
     if (fastest * tempo > TRANSITION_STEP)
         tempo = fmaxf(1.0f, TRANSITION_STEP / fastest);
     return tempo;
@@ -207,7 +214,7 @@ static int add_part(struct sentence *st, const struct skel *s, const struct seq_
     int *keys = calloc((size_t)(m->nkeys ? m->nkeys : 1), sizeof(int));
     int start = st->nframes, from = 0, rc = keys ? 0 : -ENOMEM;
 
-    tempo = tempo_cap(s, m, tempo);
+    tempo = tempo_cap(s, p, tempo);
     if (rc == 0)
         rc = append_at(st, m, 0.0f);
     for (int f = 1; rc == 0 && f < m->nframes; f++) {

@@ -34,6 +34,7 @@
 /* One sign of the sentence. */
 struct seq_part {
     const struct motion *m; /* on the sentence's avatar */
+    float fastest;          /* sequence_fastest(skeleton, m) when the caller kept it; 0: found here */
     int64_t sign;
     const char *gloss;
     const char *kind;       /* "sign", or "letter" when fingerspelled */
@@ -67,6 +68,12 @@ struct seq_opts {
     float speed;     /* 0.25..4 */
     int left_handed; /* mirror the whole sentence */
 };
+
+/* The most any joint turns (degrees, as transition_step measures it)
+ * between two consecutive frames of m on skeleton s: what caps m's tempo
+ * inside a sentence. It depends on m and s alone and costs two forward
+ * kinematics a frame, so a caller that keeps m keeps it beside it. */
+float sequence_fastest(const struct skel *s, const struct motion *m);
 
 /* Builds the sentence. `posture` is the neutral posture's motion (its
  * first frame is used) with its id and gloss. On success *out owns its

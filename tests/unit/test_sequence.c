@@ -158,10 +158,37 @@ static void test_a_pair_is_planned_once(void **state)
     avatar_free(&avatar);
 }
 
+/* A forearm bent 0, 10 and 35 degrees in three frames: its fastest step
+ * is the second, 25 degrees (the forearm and the hand below it turn by
+ * that much; nothing else moves). A pose held still has none. */
+static void test_fastest_step(void **state)
+{
+    struct motion m, still;
+    int fore;
+
+    (void)state;
+    assert_int_equal(avatar_generate(&avatar), 0);
+    pose(&m, NULL, 0.0f);
+    pose(&still, "rightLowerArm", 30.0f);
+    fore = skel_find(&avatar.skel, "rightLowerArm");
+    free(m.frames);
+    m.nframes = 3;
+    m.frames = calloc((size_t)avatar.skel.n * 9, sizeof(float));
+    assert_non_null(m.frames);
+    m.frames[3 * avatar.skel.n + 3 * fore + 1] = glm_rad(10.0f);
+    m.frames[6 * avatar.skel.n + 3 * fore + 1] = glm_rad(35.0f);
+    assert_float_equal(sequence_fastest(&avatar.skel, &m), 25.0f, 1e-3f);
+    assert_float_equal(sequence_fastest(&avatar.skel, &still), 0.0f, 0.0f);
+    motion_free(&m);
+    motion_free(&still);
+    avatar_free(&avatar);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_pair_is_planned_once),
+        cmocka_unit_test(test_fastest_step),
     };
 
     return cmocka_run_group_tests_name("sequence", tests, NULL, NULL);
