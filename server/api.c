@@ -144,7 +144,7 @@ static int glb_blob(const struct avatar *av,
 
     if (rc < 0)
         return rc;
-    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_BEST, out);
+    rc = blob_new("model/gltf-binary", glb, len, BLOB_GZIP_LASTING, out);
     if (rc < 0)
         free(glb);
     return rc;
@@ -160,7 +160,7 @@ static int avatar_blobs(struct api_avatar *aa)
     json_decref(j);
     if (!text)
         return -ENOMEM;
-    rc = blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_BEST, &aa->json);
+    rc = blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_LASTING, &aa->json);
     if (rc < 0) {
         free(text);
         return rc;
@@ -181,7 +181,7 @@ static int load_inventory(struct api *a, struct store *st, char *err, size_t err
     json_decref(doc);
     if (rc < 0)
         return rc;
-    rc = text ? blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_BEST, &a->inventory)
+    rc = text ? blob_new(JSON_TYPE, text, strlen(text), BLOB_GZIP_LASTING, &a->inventory)
               : -ENOMEM;
     if (rc < 0)
         free(text);

@@ -454,7 +454,8 @@ static enum MHD_Result send_reply(struct http_request *req, struct http_reply *r
     }
     if (reply_blob(req, rep, &b) < 0)
         return send_oom(req);
-    gz = blob_gzip_size(b) && accepts_gzip(http_header(req, MHD_HTTP_HEADER_ACCEPT_ENCODING));
+    /* Asked first: the gzip form is made on its first use (blob.h). */
+    gz = accepts_gzip(http_header(req, MHD_HTTP_HEADER_ACCEPT_ENCODING)) && blob_gzip_size(b);
     const char *inm = http_header(req, MHD_HTTP_HEADER_IF_NONE_MATCH);
     not_modified = safe && rep->status == MHD_HTTP_OK &&
                    (etag_listed(inm, blob_etag(b, 0)) || etag_listed(inm, blob_etag(b, 1)));
@@ -701,7 +702,7 @@ static int static_blob(struct http_server *s, char *rel, struct blob **out)
     if (rc < 0)
         goto out;
     const char *type = type_of(rel);
-    rc = blob_new(type, data, (size_t)st.st_size, compressible(type) ? BLOB_GZIP_BEST : 0, out);
+    rc = blob_new(type, data, (size_t)st.st_size, compressible(type) ? BLOB_GZIP_LASTING : 0, out);
     if (rc == 0)
         cache_put(&s->cache, rel, &id, *out);
 out:
