@@ -19,7 +19,7 @@ struct sentence {
 
 static int grow(struct sentence *st, int more)
 {
-    int cap = st->cap ? st->cap : 256;
+    int cap = st->cap ? st->cap : more > 256 ? more : 256;
     float *f, *w;
 
     if (st->nframes + more <= st->cap)
@@ -255,6 +255,15 @@ static int resample(struct sentence *st, float factor, struct motion *out)
     json_t *seg;
     size_t i;
 
+    if (factor == 1.0f) {
+        /* 30 fps at speed 1, the most asked: every frame as it is, so the
+         * sentence's own arrays are the answer's (no copy). */
+        out->frames = st->frames;
+        out->morphs = st->morphs;
+        out->nframes = st->nframes;
+        st->frames = st->morphs = NULL;
+        return 0;
+    }
     out->frames = malloc(sizeof(float) * (size_t)n * (size_t)st->nchan);
     out->morphs = malloc(sizeof(float) * (size_t)n * (size_t)(st->nmorphs ? st->nmorphs : 1));
     if (!out->frames || !out->morphs)
@@ -286,6 +295,18 @@ static int resample(struct sentence *st, float factor, struct motion *out)
     return 0;
 }
 
+/* Room for the frames the sentence will most likely take, so that it is
+ * not moved as it grows: a part takes at most its own frames (holds cut,
+ * movements quicker) or SEQUENCE_SIGN_LEAST, a transition a few. */
+static int frames_likely(const struct seq_part *parts, int nparts)
+{
+    int n = 2 + 8 * (nparts + 1);
+
+    for (int i = 0; i < nparts; i++)
+        n += parts[i].m->nframes > SEQUENCE_SIGN_LEAST ? parts[i].m->nframes : SEQUENCE_SIGN_LEAST;
+    return n;
+}
+
 int sequence_build(const struct collide_body *cb, const struct skel *s,
                    const struct seq_part *posture, const struct seq_part *parts, int nparts,
                    const struct seq_opts *o, struct motion *out, json_t **segments)
@@ -301,7 +322,9 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
     st.segments = json_array();
     if (!st.segments)
         return -ENOMEM;
-    rc = append(&st, neutral, NULL, 1);
+    rc = grow(&st, frames_likely(parts, nparts));
+    if (rc == 0)
+        rc = append(&st, neutral, NULL, 1);
     if (rc == 0)
         rc = add_segment(&st, posture, 0, 0);
     for (int i = 0; rc == 0 && i < nparts; i++) {

@@ -171,6 +171,9 @@ int motionjson_write(const struct motion *m, const struct skel *s, const char *a
 
     if (m->nbones != s->n || m->nframes < 0 || m->nmorphs < 0)
         return -EINVAL;
+    /* Room for what an answer most likely takes (2.7 bytes a number in a
+     * ten-word sentence), so that it is not moved as it grows. */
+    reserve(&o, (size_t)m->nframes * (size_t)(nchan + m->nmorphs) * 4 + 8192);
     puts_(&o, "{\"fps\":");
     put(&o, num, fixed(m->fps, 0, num));
     puts_(&o, ",\"avatar\":");
@@ -214,7 +217,10 @@ int motionjson_write(const struct motion *m, const struct skel *s, const char *a
         free(o.p);
         return -ENOMEM;
     }
-    *out = o.p;
+    /* The answer is kept (the cache counts its length): no slack. */
+    *out = o.len < o.cap ? realloc(o.p, o.len) : o.p;
+    if (!*out)
+        *out = o.p;
     *len = o.len - 1;
     return 0;
 }

@@ -122,11 +122,15 @@ http { access_log ${dir}/access.log; gzip_static on; default_type application/js
   return () => new Promise((r) => { child.on('exit', r); child.kill('SIGQUIT'); });
 }
 
-// A wrk script asking for a new ten-word text every request.
+// A wrk script asking for a new ten-word text every request. Each wrk
+// thread seeds its own generator (setup numbers them): seeded alike, the
+// second thread asked the first one's texts again, answered from the cache.
 async function textScript(dir, words, accept) {
   const file = path.join(dir, `texts-${accept ? 'bin' : 'json'}.lua`);
   await writeFile(file, `local words = {${words.map((w) => `"${encodeURIComponent(w)}"`).join(',')}}
-math.randomseed(${Date.now() % 100000})
+local threads = 0
+function setup(thread) threads = threads + 1; thread:set("id", threads) end
+function init(args) math.randomseed(${Date.now() % 100000} + 7919 * id) end
 request = function()
   local t = {}
   for i = 1, 10 do t[i] = words[math.random(#words)] end
