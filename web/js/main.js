@@ -2,13 +2,15 @@
  * The dictionary page: search, the alphabet, one sign or a sentence played
  * on the avatar with a caption, and the playback controls. The query string
  * carries the state (?sign=ID or ?text=..., &view, &speed, &loop, &mirror,
- * &lang, and &render=gpu, &avatar=id), kept up to date with replaceState.
+ * &lang, and &render=gpu, &avatar=id: the picker's choice), kept up to date
+ * with replaceState.
  * A sign plays from the neutral posture and back to it (a one-sign
  * sequence). Messages and errors show on the stage, in the page's language;
  * when the server cannot be reached the page waits for it and tries again.
  * window.zhest is a small hook for the browser tests.
  */
 import { createApi } from './api.js';
+import { renderAvatars } from './avatarpicker.js';
 import { renderCaption, renderProvenance } from './caption.js';
 import { VIEWS } from './camera.js';
 import { errorLine } from './errors.js';
@@ -29,7 +31,7 @@ const $ = (selector) => document.querySelector(selector);
 const ui = {
   stage: $('#stage'), canvas: $('#view'), caption: $('#caption'), play: $('#play'), back: $('#back'), forward: $('#forward'),
   frame: $('#frame'), frameOut: $('#frame-out'), speed: $('#speed'), loop: $('#loop'), mirror: $('#mirror'),
-  lang: $('#lang'), sentence: $('#sentence'), text: $('#text'), status: $('#status'), retry: $('#retry'), search: $('#q'),
+  avatar: $('#avatar'), lang: $('#lang'), sentence: $('#sentence'), text: $('#text'), status: $('#status'), retry: $('#retry'), search: $('#q'),
   provenance: $('#provenance'), list: $('#sign-list'), total: $('#signs-total'), more: $('#more'), alphabet: $('#alphabet'),
 };
 const state = parseState(location.search, SCHEMA);
@@ -182,6 +184,27 @@ async function loadSigns(append = false) {
   syncControls();
 }
 
+/** The picker's avatars; the link's avatar chosen (the first listed when it names none). */
+async function loadAvatarList() {
+  const avatars = await api.listAvatars();
+  renderAvatars(ui.avatar, avatars, state.avatar || avatars[0]?.id);
+}
+
+/** Shows the avatar the picker chose, and plays what was playing again with that avatar's motion. */
+async function switchAvatar() {
+  state.avatar = ui.avatar.value;
+  saveState();
+  stage.unload(); // the clip was made for the avatar before
+  playing = nothing();
+  showCaption();
+  say(() => t('status.loadingAvatar'));
+  await stage.loadAvatar(api, state.avatar);
+  say('');
+  syncControls();
+  if (state.text) await playText(state.text);
+  else if (state.sign) await playSign({ id: state.sign });
+}
+
 async function loadAlphabet() {
   const all = await api.searchSigns({ limit: 200 });
   remember(all.signs);
@@ -274,6 +297,7 @@ for (const button of document.querySelectorAll('[data-view]')) {
     syncControls();
   });
 }
+ui.avatar.addEventListener('change', guarded(switchAvatar));
 ui.lang.addEventListener('click', () => {
   state.lang = getLang() === 'uk' ? 'en' : 'uk';
   setLang(state.lang);
@@ -305,7 +329,8 @@ say(() => t('status.loadingAvatar'));
 
 /** The avatar, the list and the alphabet, then what the link names. */
 async function boot() {
-  await Promise.all([stage.avatar || stage.loadAvatar(api, state.avatar), loadSigns(), loadAlphabet()]);
+  // The picker is filled even when the link's avatar is refused, so that another may be chosen.
+  await Promise.all([loadAvatarList(), stage.avatar || stage.loadAvatar(api, state.avatar), loadSigns(), loadAlphabet()]);
   ui.canvas.dataset.ready = '1';
   // What of the avatar's model could not be shown (points, lines, images of other kinds).
   const [skipped] = stage.avatar.mesh.skipped || [];
