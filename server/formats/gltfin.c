@@ -5,6 +5,7 @@
 #include "formats/moptdec.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -1038,6 +1039,10 @@ static int read_mesh(struct doc *d, struct figure *fg)
     return rc;
 }
 
+/* The morphs the file's expressions and target names bind. A mesh has as
+ * many targets as its primitive with the most: glTF asks every primitive
+ * for the same number, but some exporters leave them off a primitive that
+ * no target moves, the first one included. */
 static int read_morphs(struct doc *d, struct figure *fg, int version)
 {
     const json_t *meshes = json_object_get(d->root, "meshes");
@@ -1046,9 +1051,18 @@ static int read_morphs(struct doc *d, struct figure *fg, int version)
 
     if (!targets)
         return -ENOMEM;
-    for (size_t i = 0; i < nm; i++)
-        targets[i] = (int)json_array_size(
-            json_object_get(json_array_get(json_object_get(json_array_get(meshes, i), "primitives"), 0), "targets"));
+    for (size_t i = 0; i < nm; i++) {
+        const json_t *prims = json_object_get(json_array_get(meshes, i), "primitives");
+        size_t p;
+        json_t *prim;
+
+        json_array_foreach(prims, p, prim) {
+            size_t n = json_array_size(json_object_get(prim, "targets"));
+
+            if (n > (size_t)targets[i])
+                targets[i] = n > INT_MAX ? INT_MAX : (int)n;
+        }
+    }
     vrmin_morphs(d->root, version, targets, (int)nm, fg->morphs, &fg->nmorphs);
     free(targets);
     return 0;

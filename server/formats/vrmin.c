@@ -204,7 +204,7 @@ static int is_arkit(const char *name)
 }
 
 /* Mesh targets named as ARKit blendshapes (extras.targetNames of the mesh
- * or of its first primitive, as exporters write it). */
+ * or of the first of its primitives that has them, as exporters write it). */
 static void named_targets(const json_t *root, struct morphs *ms)
 {
     const json_t *meshes = json_object_get(root, "meshes");
@@ -215,10 +215,11 @@ static void named_targets(const json_t *root, struct morphs *ms)
         size_t t;
         json_t *v;
 
-        if (!names)
-            names = json_object_get(
-                json_object_get(json_array_get(json_object_get(mesh, "primitives"), 0), "extras"),
-                "targetNames");
+        json_array_foreach(json_object_get(mesh, "primitives"), t, v) {
+            if (names)
+                break;
+            names = json_object_get(json_object_get(v, "extras"), "targetNames");
+        }
         json_array_foreach(names, t, v) {
             const char *name = json_string_value(v);
 

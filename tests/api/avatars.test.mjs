@@ -125,6 +125,37 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
   assert.ok(seq.frames.length > motion.frames.length);
 });
 
+// Each morph of an avatar as the set of the vertices it moves, (position, delta) in mm, sorted.
+async function movedByMorph(id) {
+  const glb = parseGlb((await request(`${srv.url}/api/v1/avatars/${id}/model.glb?compress=none`)).body);
+  const out = {};
+  for (const [name, d] of Object.entries(glb.morphs)) {
+    const moved = [];
+    for (let v = 0; v < glb.count; v++) {
+      if (Math.hypot(d[3 * v], d[3 * v + 1], d[3 * v + 2]) < 1e-6) continue;
+      moved.push([...glb.positions.subarray(3 * v, 3 * v + 3), ...d.subarray(3 * v, 3 * v + 3)].map((x) => Math.round(x * 1e4) / 10).join(' '));
+    }
+    out[name] = moved.sort();
+  }
+  return out;
+}
+
+test('morphs are read from every primitive: the head a second primitive of the body, with or without targets on the first', async () => {
+  const one = await post(makeVrm0(), 'One primitive');
+  assert.equal(one.status, 201, one.body.toString());
+  const want = await movedByMorph(one.json().id);
+  // The reference: one primitive, whose morphs the first test checks vertex by vertex.
+  assert.deepEqual(Object.keys(want).sort(), ['eyeBlinkLeft', 'eyeBlinkRight', 'jawOpen', 'mouthSmileLeft', 'mouthSmileRight']);
+  assert.ok(Object.values(want).every((m) => m.length > 0), JSON.stringify(want));
+  for (const split of ['both', 'later']) {
+    const r = await post(makeVrm0({ split }), `Split ${split}`);
+    assert.equal(r.status, 201, r.body.toString());
+    assert.deepEqual((await getJson(`/api/v1/avatars/${r.json().id}`)).morphs.map((m) => (typeof m === 'string' ? m : m.name)).sort(),
+      Object.keys(want).sort(), split);
+    assert.deepEqual(await movedByMorph(r.json().id), want, split);
+  }
+});
+
 test('the figure compressed by the meshoptimizer package\'s encoder (EXT_meshopt_compression) imports as the plain one', async () => {
   const file = await compressGlb(makeVrm0({ texture: true }));
   assert.ok(file.length < makeVrm0({ texture: true }).length);

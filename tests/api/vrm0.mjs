@@ -8,7 +8,10 @@
 // are normalised bytes, joints 16-bit, and one morph target is a sparse
 // accessor. The body is boxes, one per bone, each skinned to its bone.
 // With opts.texture it has three meshes, two of them with base-colour
-// images (TEXTURED). Its proportions are its own (a figure 1.60 m tall), written below in the
+// images (TEXTURED). With opts.split the head's box is a second primitive
+// of the body's mesh, and the morph targets move its vertices: 'both'
+// gives the first primitive the same targets, all zero (as glTF asks),
+// 'later' gives it none (as some exporters write). Its proportions are its own (a figure 1.60 m tall), written below in the
 // frame a person measures in (facing +Z, left on +X, metres): `natural`.
 
 import { encodePng } from '../browser/png.mjs';
@@ -195,7 +198,8 @@ export function makeVrm0(opts = {}) {
   // The mesh: a box per bone with a box, skinned to it with weight 1. With
   // opts.texture the torso's boxes are two meshes of their own (see
   // TEXTURED), each face mapped onto the whole of its image.
-  const groups = [0, 1, 2].map(() => ({ pos: [], nrm: [], idx: [], uv: [], joints: [], weights: [] }));
+  const groups = [0, 1, 2, 3].map(() => ({ pos: [], nrm: [], idx: [], uv: [], joints: [], weights: [] }));
+  const HEAD = 3; // the head's group, with opts.split
   const jointNodes = list.map((b) => index.get(b.name));
   list.forEach((b, j) => {
     if (!b.box) return;
@@ -203,7 +207,7 @@ export function makeVrm0(opts = {}) {
     const child = list.find((x) => x.parent === b.name && !/UpperLeg|Shoulder|Eye/.test(x.name));
     const end = b.to ?? (child ? child.start : b.start);
     const bx = box(toFile(b.start), toFile(end), b.box);
-    const g = groups[opts.texture ? TEXTURED.findIndex((t) => t.bones.includes(b.name)) + 1 : 0];
+    const g = groups[opts.split && b.name === 'head' ? HEAD : opts.texture ? TEXTURED.findIndex((t) => t.bones.includes(b.name)) + 1 : 0];
     const base = g.pos.length / 3;
     g.pos.push(...bx.pos);
     g.nrm.push(...bx.nrm);
@@ -226,10 +230,10 @@ export function makeVrm0(opts = {}) {
     };
   };
   const indices = (g) => accessor({ bufferView: add(new Uint16Array(g.idx), 34963), componentType: 5123, count: g.idx.length, type: 'SCALAR' });
-  const { pos, joints } = groups[0];
-  const count = pos.length / 3;
   const body = attributes(groups[0]);
   const aIdx = indices(groups[0]);
+  const { pos, joints } = groups[opts.split ? HEAD : 0];
+  const count = pos.length / 3;
 
   // Morph targets on the head's box: 0 opens the mouth (the front face's
   // lower corners down), 1 closes the eyes (the front face's upper corners
@@ -268,6 +272,14 @@ export function makeVrm0(opts = {}) {
   for (const b of list) ibm.push(...scaleTranslate(CM, toFile(b.start).map((x) => -x * CM)));
   const aIbm = accessor({ bufferView: add(new Float32Array(ibm)), componentType: 5126, count: list.length, type: 'MAT4' });
 
+  const morphed = [{ POSITION: aT0 }, { POSITION: aT1 }, { POSITION: aT2 }];
+  const primitives = [{ attributes: body, indices: aIdx, material: 0, targets: morphed }];
+  if (opts.split) {
+    const zero = accessor({ bufferView: add(new Float32Array(groups[0].pos.length)), componentType: 5126,
+      count: groups[0].pos.length / 3, type: 'VEC3', min: [0, 0, 0], max: [0, 0, 0] });
+    primitives[0].targets = opts.split === 'both' ? morphed.map(() => ({ POSITION: zero })) : undefined;
+    primitives.push({ attributes: attributes(groups[HEAD]), indices: indices(groups[HEAD]), material: 0, targets: morphed });
+  }
   nodes.push({ name: 'Body', mesh: 0, skin: 0 });
   const drop = new Set(opts.drop ?? []);
   const json = {
@@ -278,8 +290,7 @@ export function makeVrm0(opts = {}) {
     nodes,
     meshes: [{
       name: 'Body',
-      primitives: [{ attributes: body, indices: aIdx, material: 0,
-        targets: [{ POSITION: aT0 }, { POSITION: aT1 }, { POSITION: aT2 }] }],
+      primitives,
       extras: { targetNames: ['Fcl_MTH_A', 'Fcl_EYE_Close', 'Fcl_MTH_Joy'] },
     }],
     materials: [{ name: 'Skin', pbrMetallicRoughness: { baseColorFactor: [0.9, 0.7, 0.6, 1], metallicFactor: 0 } }],

@@ -78,3 +78,27 @@ test('what cannot be shown is a coded error the page words', async () => {
   assert.deepEqual(webp.groups.map((g) => g.image), [-1, -1]);
   assert.deepEqual(webp.skipped.map((e) => [e.code, e.params.where]), [['model_image', 'meshes[1].primitives[0]'], ['model_mode', 'meshes[1].primitives[1]']]);
 });
+
+test('morphs are read from every primitive: one only on a later primitive, names by target index', async () => {
+  const skeleton = createSkeleton(SKELETON);
+  const glb = makeSceneGlb(PNG, (j) => {
+    // The arm twice, as two primitives of its mesh: the first without targets (as some exporters
+    // write one that no target moves), the second with the sparse jawOpen.
+    const [arm] = j.meshes[0].primitives;
+    j.meshes[0].primitives = [{ ...arm, targets: undefined }, arm];
+    // The hat's triangle: target 0 moves only normals, target 1 moves positions by the hat's
+    // normals (0, 0, 1) in its own frame.
+    j.accessors.push({ ...j.accessors[8] });
+    j.meshes[1].primitives[0].targets = [{ NORMAL: 8 }, { POSITION: j.accessors.length - 1 }];
+    j.meshes[1].extras = { targetNames: ['mouthSmileLeft', 'eyeBlinkLeft'] };
+  });
+  const mesh = readSkinnedMesh(parseGlb(glb), skeleton);
+  assert.equal(mesh.count, 9);
+  assert.deepEqual(mesh.morphs.map((m) => m.name).sort(), ['eyeBlinkLeft', 'jawOpen']);
+  const morph = (name) => [...mesh.morphs.find((m) => m.name === name).offsets];
+  // jawOpen: the second arm's middle vertex (4) up 0.5, nothing on the first arm (0-2) or the hat.
+  close(morph('jawOpen'), [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0], 'jawOpen');
+  // eyeBlinkLeft: the hat's vertices (6-8) along its +Z, which its 90° turn about Z keeps and
+  // its scale of 0.5 halves: (0, 0, 0.5) each; the arms' vertices still.
+  close(morph('eyeBlinkLeft'), [...Array(18).fill(0), 0, 0, 0.5, 0, 0, 0.5, 0, 0, 0.5], 'eyeBlinkLeft');
+});

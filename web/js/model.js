@@ -138,9 +138,10 @@ function readPrimitive(gltf, ctx, nodeIndex, prim, where) {
   const skin = node.skin !== undefined ? json.skins[node.skin] : null;
   const bone = Math.max(ctx.boneOfNode[nodeIndex], 0);
   const normals = at.NORMAL !== undefined ? floats(gltf, at.NORMAL) : null;
+  // Target m is named by the mesh's targetNames[m], whichever of the targets move positions.
   const names = mesh.extras?.targetNames || [];
-  const morphs = (prim.targets || []).filter((t) => t.POSITION !== undefined)
-    .map((t, m) => ({ name: names[m] ?? `target${m}`, offsets: floats(gltf, t.POSITION) }));
+  const morphs = (prim.targets || []).flatMap((t, m) =>
+    (t.POSITION === undefined ? [] : [{ name: names[m] ?? `target${m}`, offsets: floats(gltf, t.POSITION) }]));
   if (!skin) {
     // glTF ignores a skinned node's transform; any other mesh is placed by its nodes'.
     const world = ctx.world[nodeIndex];
