@@ -1,5 +1,7 @@
 #include "formats/gltfimg.h"
 
+#include "formats/pngcheck.h"
+
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -143,10 +145,6 @@ static uint32_t be16(const uint8_t *p)
     return (uint32_t)p[0] << 8 | p[1];
 }
 
-static uint32_t be32(const uint8_t *p)
-{
-    return be16(p) << 16 | be16(p + 2);
-}
 
 /* The width and height a JPEG's frame header (SOFn) gives, walking the
  * marker segments before the scan. Returns 0 or -EINVAL. */
@@ -182,15 +180,11 @@ static int jpeg_size(const uint8_t *b, size_t n, uint32_t *w, uint32_t *h)
     return -EINVAL;
 }
 
-/* The kind and size of an image's bytes. Returns 0 or -EINVAL. */
+/* The kind and size of an image's bytes (from its header). Returns 0 or -EINVAL. */
 static int sniff(const uint8_t *b, size_t n, const char **mime, uint32_t *w, uint32_t *h)
 {
-    static const uint8_t png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-
-    if (n >= 24 && memcmp(b, png, 8) == 0 && memcmp(b + 12, "IHDR", 4) == 0) {
+    if (pngcheck_size(b, n, w, h) == 0) {
         *mime = "image/png";
-        *w = be32(b + 16);
-        *h = be32(b + 20);
         return 0;
     }
     if (n >= 4 && b[0] == 0xFF && b[1] == 0xD8 && jpeg_size(b, n, w, h) == 0) {
@@ -204,7 +198,7 @@ int gltfimg_read(const json_t *root, long image, const uint8_t *bytes, size_t le
                  struct mesh_image *out, struct gltf_fault *fault)
 {
     const json_t *img = json_array_get(json_object_get(root, "images"), (size_t)image);
-    const char *declared = json_string_value(json_object_get(img, "mimeType")), *mime = NULL;
+    const char *declared = json_string_value(json_object_get(img, "mimeType")), *mime = NULL, *why;
     uint8_t *own = NULL;
     uint32_t w = 0, h = 0;
     char field[64];
@@ -233,6 +227,9 @@ int gltfimg_read(const json_t *root, long image, const uint8_t *bytes, size_t le
     } else if (w == 0 || h == 0 || w > GLTFIMG_MAX_SIDE || h > GLTFIMG_MAX_SIDE) {
         rc = refuse(fault, w && h ? -EFBIG : -EINVAL, field, "is %ux%u pixels; 1 to %u a side are drawn",
                     w, h, GLTFIMG_MAX_SIDE);
+    } else if (strcmp(mime, "image/png") == 0 && (rc = pngcheck(bytes, len, &why)) < 0) {
+        if (rc == -EINVAL)
+            rc = refuse(fault, rc, field, "is not a whole PNG: it %s", why);
     } else {
         out->data = own ? own : malloc(len ? len : 1);
         rc = out->data ? 0 : -ENOMEM;

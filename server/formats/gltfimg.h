@@ -1,8 +1,10 @@
 /* gltfimg: the base-colour image of a glTF primitive, as gltfin keeps it:
  * which image its material's baseColorTexture names, and that image's
  * bytes (a bufferView's, or a base64 data URI's) checked to be a PNG or a
- * JPEG of a size a browser can draw. The bytes are kept as they are:
- * nothing is decoded but the header that says the picture's size. */
+ * JPEG of a size a browser can draw. The bytes are kept as they are: a
+ * PNG is checked to be whole (formats/pngcheck: its chunks, CRCs and data
+ * inflated and counted), a JPEG only as far as the header that says its
+ * size. */
 #ifndef ZHEST_GLTFIMG_H
 #define ZHEST_GLTFIMG_H
 

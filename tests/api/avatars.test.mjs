@@ -280,12 +280,23 @@ test('textures that cannot be kept are refused with the field named', async () =
     [(j) => { delete j.textures[0].source; }, 400, 'textures[0].source'],
     [(j) => { j.materials[1].pbrMetallicRoughness.baseColorTexture.texCoord = 1; }, 400, 'materials[1].pbrMetallicRoughness.baseColorTexture.texCoord'],
     [(j) => { delete j.meshes[1].primitives[0].attributes.TEXCOORD_0; }, 400, 'meshes[1].primitives[0].attributes.TEXCOORD_0'],
+    // PNGs whose header is right but whose rest is not there or does not add up: cut in half, cut
+    // before IEND (the image in the GLB and the data URI), a 4x8 header before a 4x4 picture's data
+    // (each chunk with its right CRC), and a data byte changed under its CRC.
+    ...[
+      (png) => png.subarray(0, png.length >> 1),
+      (png) => png.subarray(0, png.length - 12),
+      (png) => Buffer.concat([encodePng(4, 8, () => [1, 2, 3]).subarray(0, 33), png.subarray(33)]),
+      (png) => Buffer.from(png).fill(png[41] ^ 1, 41, 42),
+    ].map((cut) => [(j) => { j.images[1].uri = `data:image/png;base64,${cut(encodePng(4, 4, () => [1, 2, 3])).toString('base64')}`; },
+      400, 'images[1].uri', /not a whole PNG/]),
+    [(j) => { j.bufferViews[j.images[0].bufferView].byteLength -= 12; }, 400, 'images[0]', /not a whole PNG.*IEND/],
   ];
-  for (const [edit, status, field] of cases) {
+  for (const [edit, status, field, message = /.{10}/] of cases) {
     const r = await post(editGlb(good, edit), 'Bad texture');
     assert.equal(r.status, status, `${field}: ${r.body}`);
     assert.equal(r.json().error.field, field, r.body.toString());
-    assert.ok(r.json().error.message.length > 10);
+    assert.match(r.json().error.message, message);
   }
   assert.deepEqual(await ids(), before);
 });
