@@ -4,15 +4,20 @@
 // GLB (a VRM 1.0 humanoid of 55 bones), three.js's AnimationMixer on
 // animation.glb, and @pixiv/three-vrm-animation on animation.vrma applied
 // to that VRM. Bone positions are compared with the page's own forward
-// kinematics (web/js/skeleton.js) of the same angles. three and three-vrm
-// come from tests/node_modules, served to the page under /__interop/.
+// kinematics (web/js/skeleton.js) of the same angles. An imported avatar
+// with textures (tests/api/vrm0.mjs's shirt figure) is exported and loaded
+// the same way, its images arriving as the materials' maps. three and
+// three-vrm come from tests/node_modules, served to the page under
+// /__interop/.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 import { close, open } from './harness.mjs';
+import { makeVrm0, SHIRT_BLUE, SHIRT_YELLOW } from '../api/vrm0.mjs';
 
 const MODULES = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', 'node_modules');
 const IMPORTS = {
@@ -134,17 +139,18 @@ test('three-vrm loads the avatar as a VRM 1.0 humanoid of 55 bones in the pose o
 /**
  * Plays `glbPath` with three.js's AnimationMixer and, every few frames,
  * compares each bone's world position with our FK of the same frame of the
- * Motion JSON at `jsonPath`, and each morph weight with the JSON's.
+ * Motion JSON at `jsonPath`, and each morph weight with the JSON's, on
+ * avatar `avatarId`'s skeleton.
  */
-async function playAnimation(glbPath, jsonPath) {
-  return page.evaluate(async ({ glbPath, jsonPath }) => {
+async function playAnimation(glbPath, jsonPath, avatarId = 'default') {
+  return page.evaluate(async ({ glbPath, jsonPath, avatarId }) => {
     const THREE = await import('three');
     const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
     const sk = await import('/js/skeleton.js');
     const [gltf, motion, avatar] = await Promise.all([
       new GLTFLoader().loadAsync(glbPath),
       fetch(jsonPath).then((r) => r.json()),
-      fetch('/api/v1/avatars/default').then((r) => r.json()),
+      fetch(`/api/v1/avatars/${avatarId}`).then((r) => r.json()),
     ]);
     const skel = sk.createSkeleton(avatar.skeleton);
     const mixer = new THREE.AnimationMixer(gltf.scene);
@@ -177,7 +183,7 @@ async function playAnimation(glbPath, jsonPath) {
       worstBone, worstMorph, moved, heaviest, frames: motion.frames.length,
       duration: gltf.animations[0].duration, tracks: gltf.animations[0].tracks.length, bones: nodes.filter(Boolean).length,
     };
-  }, { glbPath, jsonPath });
+  }, { glbPath, jsonPath, avatarId });
 }
 
 for (const [what, glb, json] of [
@@ -293,5 +299,56 @@ test('three-vrm-animation plays animation.vrma on the VRM in the pose and face o
   assert.ok(r.heaviest > 0.1);
   assert.ok(r.worstBone < 1e-3, `${r.worstBone} m`);
   assert.ok(r.worstMorph <= 5e-4 + 1e-6, `${r.worstMorph}`);
+  assert.deepEqual(problems, []);
+});
+
+test('a textured imported avatar: model.glb (both forms) and animation.glb give three.js its images as material.map, and the animation its pose', async () => {
+  const token = execFileSync(srv.zhestd, ['token', 'create', 'interop', '--db', srv.db, '--schema', srv.schema], { encoding: 'utf8' }).trim();
+  const posted = await fetch(`${srv.url}/api/v1/avatars?name=Shirt%20figure`, {
+    method: 'POST', headers: { authorization: `Bearer ${token}`, 'content-type': 'model/gltf-binary' }, body: makeVrm0({ texture: true }),
+  });
+  assert.equal(posted.status, 201, await posted.clone().text());
+  const { id } = await posted.json();
+  const urls = [`/api/v1/avatars/${id}/model.glb`, `/api/v1/avatars/${id}/model.glb?compress=none`, `/api/v1/signs/48/animation.glb?avatar=${id}`];
+  const found = await page.evaluate(async (urls) => {
+    const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
+    const { MeshoptDecoder } = await import('three/addons/libs/meshopt_decoder.module.js');
+    const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+    // The pixel at (x, y) of a texture's image, as the page's 2D canvas reads it back.
+    const pixel = (image, x, y) => {
+      const c = new OffscreenCanvas(image.width, image.height).getContext('2d');
+      c.drawImage(image, 0, 0);
+      return [...c.getImageData(x, y, 1, 1).data.subarray(0, 3)];
+    };
+    const out = {};
+    for (const url of urls) {
+      const gltf = await loader.loadAsync(url);
+      const maps = [];
+      gltf.scene.traverse((o) => {
+        const map = o.isMesh && o.material.map;
+        if (!map) return;
+        const { width, height } = map.image;
+        maps.push({ width, height, uvs: o.geometry.attributes.uv?.count ?? 0, skinned: o.isSkinnedMesh,
+          left: pixel(map.image, 1, height >> 1), right: pixel(map.image, width - 2, height >> 1) });
+      });
+      out[url] = maps.sort((a, b) => a.width - b.width);
+    }
+    return out;
+  }, urls);
+  // The fixture's images (tests/api/vrm0.mjs TEXTURED): the belt 4x4 grey, the shirt 8x8, its
+  // left half blue and its right half yellow.
+  const near = (got, want) => got.every((c, k) => Math.abs(c - want[k]) <= 2);
+  for (const url of urls) {
+    const maps = found[url];
+    assert.deepEqual(maps.map((m) => [m.width, m.height]), [[4, 4], [8, 8]], url);
+    assert.ok(maps.every((m) => m.uvs > 0 && m.skinned), `${url}: ${JSON.stringify(maps)}`);
+    assert.ok(near(maps[0].left, [200, 200, 200]) && near(maps[0].right, [200, 200, 200]), `${url}: belt ${maps[0].left}`);
+    assert.ok(near(maps[1].left, SHIRT_BLUE) && near(maps[1].right, SHIRT_YELLOW), `${url}: shirt ${maps[1].left} ${maps[1].right}`);
+  }
+  const r = await playAnimation(urls[2], `/api/v1/signs/48/motion?avatar=${id}`, id);
+  console.log(`textured ${id}: ${r.frames} frames, ${r.bones} bones; largest bone difference ${r.worstBone.toExponential(2)} m`);
+  assert.equal(r.bones, 53, 'the figure has no upper chest or jaw');
+  assert.ok(r.moved > 0.1, `the motion moves a bone ${r.moved} m from rest`);
+  assert.ok(r.worstBone < 1e-3, `${r.worstBone} m`);
   assert.deepEqual(problems, []);
 });
