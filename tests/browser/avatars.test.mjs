@@ -8,23 +8,21 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 
-import { launch, saveArtifact, server, watchedPage } from './harness.mjs';
+import { close, open, saveArtifact, watchedPage } from './harness.mjs';
 
-let srv;
-let browser;
 const problems = [];
 // Chromium logs every 4xx fetch; the unknown avatar provokes them.
 const provoked = /console error: Failed to load resource: the server responded with a status of 4\d\d/;
+let srv;
+let browser;
 
 before(async () => {
-  srv = await server();
-  browser = await launch();
+  let page; // each test opens its own
+  ({ srv, browser, page } = await open(problems));
+  await page.close();
 });
 
-after(async () => {
-  await browser?.close();
-  await srv?.stop();
-});
+after(() => close({ browser, srv }));
 
 const api = async (path) => (await fetch(`${srv.url}/api/v1/${path}`)).json();
 
