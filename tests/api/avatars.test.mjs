@@ -125,6 +125,37 @@ test('POST /api/v1/avatars: a VRM 0.x humanoid (facing -Z, in centimetres) becom
   assert.ok(seq.frames.length > motion.frames.length);
 });
 
+// Each morph of an avatar as the set of the vertices it moves, (position, delta) in mm, sorted.
+async function movedByMorph(id) {
+  const glb = parseGlb((await request(`${srv.url}/api/v1/avatars/${id}/model.glb?compress=none`)).body);
+  const out = {};
+  for (const [name, d] of Object.entries(glb.morphs)) {
+    const moved = [];
+    for (let v = 0; v < glb.count; v++) {
+      if (Math.hypot(d[3 * v], d[3 * v + 1], d[3 * v + 2]) < 1e-6) continue;
+      moved.push([...glb.positions.subarray(3 * v, 3 * v + 3), ...d.subarray(3 * v, 3 * v + 3)].map((x) => Math.round(x * 1e4) / 10).join(' '));
+    }
+    out[name] = moved.sort();
+  }
+  return out;
+}
+
+test('morphs are read from every primitive: the head a second primitive of the body, with or without targets on the first', async () => {
+  const one = await post(makeVrm0(), 'One primitive');
+  assert.equal(one.status, 201, one.body.toString());
+  const want = await movedByMorph(one.json().id);
+  // The reference: one primitive, whose morphs the first test checks vertex by vertex.
+  assert.deepEqual(Object.keys(want).sort(), ['eyeBlinkLeft', 'eyeBlinkRight', 'jawOpen', 'mouthSmileLeft', 'mouthSmileRight']);
+  assert.ok(Object.values(want).every((m) => m.length > 0), JSON.stringify(want));
+  for (const split of ['both', 'later']) {
+    const r = await post(makeVrm0({ split }), `Split ${split}`);
+    assert.equal(r.status, 201, r.body.toString());
+    assert.deepEqual((await getJson(`/api/v1/avatars/${r.json().id}`)).morphs.map((m) => (typeof m === 'string' ? m : m.name)).sort(),
+      Object.keys(want).sort(), split);
+    assert.deepEqual(await movedByMorph(r.json().id), want, split);
+  }
+});
+
 test('the figure compressed by the meshoptimizer package\'s encoder (EXT_meshopt_compression) imports as the plain one', async () => {
   const file = await compressGlb(makeVrm0({ texture: true }));
   assert.ok(file.length < makeVrm0({ texture: true }).length);
@@ -249,12 +280,23 @@ test('textures that cannot be kept are refused with the field named', async () =
     [(j) => { delete j.textures[0].source; }, 400, 'textures[0].source'],
     [(j) => { j.materials[1].pbrMetallicRoughness.baseColorTexture.texCoord = 1; }, 400, 'materials[1].pbrMetallicRoughness.baseColorTexture.texCoord'],
     [(j) => { delete j.meshes[1].primitives[0].attributes.TEXCOORD_0; }, 400, 'meshes[1].primitives[0].attributes.TEXCOORD_0'],
+    // PNGs whose header is right but whose rest is not there or does not add up: cut in half, cut
+    // before IEND (the image in the GLB and the data URI), a 4x8 header before a 4x4 picture's data
+    // (each chunk with its right CRC), and a data byte changed under its CRC.
+    ...[
+      (png) => png.subarray(0, png.length >> 1),
+      (png) => png.subarray(0, png.length - 12),
+      (png) => Buffer.concat([encodePng(4, 8, () => [1, 2, 3]).subarray(0, 33), png.subarray(33)]),
+      (png) => Buffer.from(png).fill(png[41] ^ 1, 41, 42),
+    ].map((cut) => [(j) => { j.images[1].uri = `data:image/png;base64,${cut(encodePng(4, 4, () => [1, 2, 3])).toString('base64')}`; },
+      400, 'images[1].uri', /not a whole PNG/]),
+    [(j) => { j.bufferViews[j.images[0].bufferView].byteLength -= 12; }, 400, 'images[0]', /not a whole PNG.*IEND/],
   ];
-  for (const [edit, status, field] of cases) {
+  for (const [edit, status, field, message = /.{10}/] of cases) {
     const r = await post(editGlb(good, edit), 'Bad texture');
     assert.equal(r.status, status, `${field}: ${r.body}`);
     assert.equal(r.json().error.field, field, r.body.toString());
-    assert.ok(r.json().error.message.length > 10);
+    assert.match(r.json().error.message, message);
   }
   assert.deepEqual(await ids(), before);
 });
