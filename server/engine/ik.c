@@ -27,6 +27,11 @@
  * again for the nearest orientation that the ranges allow with the elbow
  * down, found by a pattern search over the swivel, the pronation and the
  * wrist's two angles; that pose is kept when it reads wrong in fewer ways.
+ * A pose that reads right but holds a low hand with the elbow out over the
+ * middle of the shoulder-wrist line (the forearm across the chest and the
+ * hand dangling from it) is searched again the same way with the elbow
+ * drawn down, and the lower elbow kept when the pose misreads in no new
+ * way.
  *
  * The left and right arms run the same code: `sign` is +1 for the left arm
  * (bones along +X) and -1 for the right. */
@@ -71,6 +76,10 @@
 #define IK_NEAR_KEPT glm_rad(27.0f)   /* kept: read as the asked direction, with a margin */
 #define IK_NEAR_READS glm_rad(30.0f)  /* a solved pose's palm or fingers further off read as another direction */
 #define IK_NEAR_BAD 1e3f              /* a pose's score for each thing a reader takes for another sign */
+#define IK_HANG_SHARE 0.65f           /* of the wrist's drop below the shoulder the elbow hangs at least */
+#define IK_HANG_SLACK 0.01f           /* metres the elbow may be over that before it is drawn down */
+#define IK_HANG_WEIGHT 50.0f          /* per squared upper arm over it, in that search */
+#define IK_HANG_GAIN 0.02f            /* metres lower that the elbow must come for the search's pose */
 
 enum { UPPER, FORE, HAND, NARM };
 
@@ -92,6 +101,7 @@ struct goal {
     mat4 rot; /* the hand's world rotation (translation zero) */
     vec3 point; /* in the hand bone's frame */
     const struct ik_body *body; /* NULL: none */
+    float hang; /* the weight of elbow_hang in the nearest-orientation search; 0: none */
 };
 
 /* The world matrix of bone b in pose `angles`, walking up to the root
@@ -373,6 +383,26 @@ static float elbow_lift(const struct arm *arm, const struct reach_geom *g, float
     return over > 0 ? over / arm->upper : 0.0f;
 }
 
+/* How far (metres) an elbow at height `elbow` is over where the arm of a
+ * hand held at height `wrist` (both from the shoulder) hangs it: for a
+ * wrist below the shoulder, IK_HANG_SHARE of the wrist's drop; 0 for a
+ * wrist above the shoulder (elbow_lift's rule holds there). */
+static float hang_over(float elbow, float wrist)
+{
+    return wrist < 0.0f ? fmaxf(elbow - IK_HANG_SHARE * wrist, 0.0f) : 0.0f;
+}
+
+/* hang_over for swivel φ, in upper-arm lengths. */
+static float elbow_hang(const struct arm *arm, const struct reach_geom *g, float phi)
+{
+    const float *up = arm->torso[1];
+    vec3 elbow;
+
+    elbow_from_shoulder(g, phi, elbow);
+    return hang_over(glm_vec3_dot(elbow, (float *)up), g->d * glm_vec3_dot((float *)g->u, (float *)up)) /
+           arm->upper;
+}
+
 /* How deep (metres) swivel φ puts the upper arm below the armpit or the
  * forearm short of the wrist into the body. */
 static float body_depth(const struct arm *arm, const struct ik_body *body, const struct reach_geom *g,
@@ -563,12 +593,13 @@ static float near_place(const struct arm *arm, const struct goal *goal, vec4 v, 
  * reader takes either for another direction, far more), the upper arm out
  * of its range and the elbow raised over the shoulder (a hand in the air
  * below the face never is) far more again, the wrist beyond the arm's
- * reach, and what makes a swivel unnatural. */
+ * reach, the elbow over where a low hand's arm hangs it (goal->hang), and
+ * what makes a swivel unnatural. */
 static float near_cost(const struct arm *arm, const struct goal *goal, vec4 v, const float weight[2],
                        struct goal *trial, float *angles)
 {
     struct reach_geom g;
-    float off[2], cost = 0, out = near_place(arm, goal, v, trial, &g, angles), lift;
+    float off[2], cost = 0, out = near_place(arm, goal, v, trial, &g, angles), lift, hang;
 
     near_off(goal, trial->rot, off);
     for (int k = 0; k < 2; k++) {
@@ -577,8 +608,9 @@ static float near_cost(const struct arm *arm, const struct goal *goal, vec4 v, c
         cost += weight[k] * (off[k] * off[k] + IK_NEAR_FAR_WEIGHT * far * far);
     }
     lift = elbow_lift(arm, &g, v[N_SWIVEL]);
+    hang = elbow_hang(arm, &g, v[N_SWIVEL]);
     return cost + IK_NEAR_RANGE * upper_excess(arm, angles) + IK_NEAR_LIFT * lift * lift +
-           IK_BODY_WEIGHT * out * out + swivel_terms(arm, trial, &g, v[N_SWIVEL]);
+           goal->hang * hang * hang + IK_BODY_WEIGHT * out * out + swivel_terms(arm, trial, &g, v[N_SWIVEL]);
 }
 
 /* A pattern search from v (updated): each variable up and down, the steps
@@ -636,7 +668,8 @@ static bool nearest_orientation(const struct arm *arm, struct goal *goal, float 
     goal_geom(arm, goal, &g);
     phi0 = best_swivel(arm, goal, &g, angles);
     pose_at_swivel(arm, goal, &g, phi0, angles);
-    if (range_excess(arm, angles) < IK_NEAR_BELOW && elbow_lift(arm, &g, phi0) < IK_NEAR_LIFTED)
+    if (range_excess(arm, angles) < IK_NEAR_BELOW && elbow_lift(arm, &g, phi0) < IK_NEAR_LIFTED &&
+        (goal->hang == 0.0f || elbow_hang(arm, &g, phi0) * arm->upper < IK_HANG_SLACK))
         return false;
     /* the clamped poses round the circle: the searches start from the best
      * of them for their weights (a raised hand's best elbow may be far from
@@ -816,25 +849,79 @@ static float solve_goal(const struct arm *arm, const struct goal *goal, const fl
     return glm_vec3_distance(p, (float *)goal->target);
 }
 
-/* How a solved pose reads against the asked orientation, lower better:
- * what a reader takes for another sign costs most (the palm or the fingers
- * beyond IK_NEAR_READS, the elbow raised, the target missed), then the
- * squared angles off. */
-static float pose_score(const struct arm *arm, const struct goal *asked, const float *angles, float miss)
+/* What makes a reader take a solved pose for another sign: the palm or the
+ * fingers beyond IK_NEAR_READS, the elbow raised over the shoulder, the
+ * target missed (bits of `misread`). */
+enum { MISREAD_PALM = 1, MISREAD_FINGERS = 2, MISREAD_RAISED = 4, MISREAD_MISSED = 8 };
+
+/* A solved pose as the retries weigh it. */
+struct reading {
+    int misread; /* MISREAD_* bits */
+    int count;  /* how many of them */
+    float hang; /* metres of hang_over */
+};
+
+static void read_pose(const struct arm *arm, const struct goal *asked, const float *angles, float miss,
+                      struct reading *r)
 {
     const float *up = arm->torso[1];
     mat4 w[NARM];
     vec3 elbow, wrist;
-    float off[2], lift;
+    float off[2], lift, e, h;
 
     arm_fk(arm, angles, w);
     near_off(asked, w[HAND], off);
     glm_vec3_sub(w[FORE][3], (float *)arm->joint, elbow);
     glm_vec3_sub(w[HAND][3], (float *)arm->joint, wrist);
-    lift = glm_vec3_dot(elbow, (float *)up) - fmaxf(glm_vec3_dot(wrist, (float *)up), 0.0f);
-    return IK_NEAR_BAD * (float)((off[0] > IK_NEAR_READS) + (off[1] > IK_NEAR_READS) + (lift > IK_NEAR_RAISED) +
-                          (miss > IK_REACHED)) +
-           off[0] * off[0] + off[1] * off[1];
+    e = glm_vec3_dot(elbow, (float *)up);
+    h = glm_vec3_dot(wrist, (float *)up);
+    lift = e - fmaxf(h, 0.0f);
+    r->misread = (off[0] > IK_NEAR_READS ? MISREAD_PALM : 0) | (off[1] > IK_NEAR_READS ? MISREAD_FINGERS : 0) |
+                 (lift > IK_NEAR_RAISED ? MISREAD_RAISED : 0) | (miss > IK_REACHED ? MISREAD_MISSED : 0);
+    r->count = __builtin_popcount((unsigned)r->misread);
+    r->hang = hang_over(e, h);
+}
+
+/* Tries goal's nearest orientation (with goal->hang) from pose `angles`
+ * into trial; false when the asked one is reachable as it is. */
+static bool try_nearest(const struct arm *arm, const struct goal *goal, float hang, const float *angles,
+                        float *trial, float *m, struct reading *r)
+{
+    struct goal near = *goal;
+    float phi;
+
+    near.hang = hang;
+    memcpy(trial, angles, sizeof(float) * 3 * (size_t)arm->s->n);
+    if (!nearest_orientation(arm, &near, trial, &phi))
+        return false;
+    *m = solve_goal(arm, &near, &phi, trial);
+    read_pose(arm, goal, trial, *m, r);
+    return true;
+}
+
+/* The search of a key state of a hand in the air (angles, *miss): a pose
+ * that a reader takes for another sign is searched again for the nearest
+ * orientation with the elbow down, kept for fewer of what misreads (the
+ * plain solve's pose is the one its neighbours expect). Then a pose that
+ * holds a low hand's elbow out is searched with the elbow drawn down too,
+ * kept when it misreads in no new way with the elbow lower by
+ * IK_HANG_GAIN. */
+static void retry_nearest(const struct arm *arm, const struct goal *goal, float *angles, float *miss)
+{
+    float trial[3 * SKEL_MAX_BONES], m;
+    struct reading now, got;
+
+    read_pose(arm, goal, angles, *miss, &now);
+    if (now.count > 0 && try_nearest(arm, goal, 0.0f, angles, trial, &m, &got) && got.count < now.count) {
+        memcpy(angles, trial, sizeof(float) * 3 * (size_t)arm->s->n);
+        *miss = m;
+        now = got;
+    }
+    if (now.hang > IK_HANG_SLACK && try_nearest(arm, goal, IK_HANG_WEIGHT, angles, trial, &m, &got) &&
+        (got.misread & ~now.misread) == 0 && got.hang < now.hang - IK_HANG_GAIN) {
+        memcpy(angles, trial, sizeof(float) * 3 * (size_t)arm->s->n);
+        *miss = m;
+    }
 }
 
 static bool goal_finite(const vec3 target, const mat4 rot, const vec3 point)
@@ -850,8 +937,7 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
            const struct ik_body *body, float *angles, float *miss)
 {
     struct arm arm;
-    struct goal goal;
-    float score;
+    struct goal goal = {.hang = 0.0f};
     int rc;
 
     if (!s || !angles || !miss || (side != HAND_LEFT && side != HAND_RIGHT) ||
@@ -872,21 +958,8 @@ int ik_arm(const struct skel *s, int side, const vec3 target, const mat4 hand_ro
     /* the frames of a movement (keep_elbow) turn from the orientation their
      * key state reached; a search of theirs could pick another from frame
      * to frame */
-    if (body && body->nearest && !body->keep_elbow && (score = pose_score(&arm, &goal, angles, *miss)) >= IK_NEAR_BAD) {
-        struct goal near = goal;
-        float trial[3 * SKEL_MAX_BONES], phi, m;
-
-        memcpy(trial, angles, sizeof(float) * 3 * (size_t)s->n);
-        if (nearest_orientation(&arm, &near, trial, &phi)) {
-            m = solve_goal(&arm, &near, &phi, trial);
-            /* only for fewer of what a reader takes for another sign: the
-             * plain solve's pose is the one its neighbours expect */
-            if (floorf(pose_score(&arm, &goal, trial, m) / IK_NEAR_BAD) < floorf(score / IK_NEAR_BAD)) {
-                memcpy(angles, trial, sizeof(float) * 3 * (size_t)s->n);
-                *miss = m;
-            }
-        }
-    }
+    if (body && body->nearest && !body->keep_elbow)
+        retry_nearest(&arm, &goal, angles, miss);
     if (*miss < IK_REACHED)
         *miss = 0;
     return *miss == 0 ? 0 : -ERANGE;

@@ -5,7 +5,8 @@
  * one; unreachable targets give -ERANGE; the two arms mirror each other;
  * contacts with body sites land on the skin; given the body's solids, the
  * arm keeps out of them; asked for the nearest orientation, an unreachable
- * one is given up with the elbow kept down. */
+ * one is given up with the elbow kept down, and a hand hanging at the chest
+ * is held with the elbow below the shoulder-wrist line. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -531,6 +532,50 @@ static void test_nearest_orientation(void **state)
     assert_memory_equal(r.angles, plain.angles, sizeof(float) * 3 * (size_t)skel->n);
 }
 
+/* A hand held still in the air at the chest, palm to the body and fingers
+ * hanging down (the letters Л, П, Т): the plain solve holds the elbow out
+ * at shoulder height with the forearm across the chest, which no signer
+ * does; asked for the nearest orientation, the elbow hangs below the middle
+ * of the shoulder-wrist line while the hand still reads as asked (palm and
+ * fingers within 30 degrees), on its target, every angle in range. */
+static void test_hanging_hand(void **state)
+{
+    static struct collide_body cb;
+    struct collide_solids solids;
+    struct ik_body body;
+    mat4 g[SKEL_MAX_BONES], rot;
+    float rest[3 * SKEL_MAX_BONES] = {0};
+    int hand = side_bone(HAND_RIGHT, "Hand");
+    vec3 point, target = {-0.19f, 1.27f, 0.39f}, palm, fingers;
+    struct result r, plain;
+
+    (void)state;
+    assert_int_equal(collide_init(&avatar, &cb), 0);
+    assert_int_equal(skel_fk(skel, rest, g), 0);
+    collide_solids_pose(&cb, g, &solids);
+    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    body.wrist_share = 0.78f;
+    glm_vec3_copy((vec3){-0.05f, 0, 0}, point); /* the hand's centre on its axis */
+    orientation(HAND_RIGHT, (vec3){0, 0, -1}, (vec3){0, -1, 0}, rot);
+    solve_with(HAND_RIGHT, target, rot, point, &body, &plain);
+    body.nearest = 1;
+    solve_with(HAND_RIGHT, target, rot, point, &body, &r);
+    assert_int_equal(skel_fk(skel, r.angles, g), 0);
+    glm_vec3_negate_to(g[hand][1], palm);
+    glm_vec3_negate_to(g[hand][0], fingers);
+    print_message("palm self, fingers down: elbow %.1f cm below the shoulder (plain solve %.1f), "
+                  "palm %.0f deg off, fingers %.0f deg off\n",
+                  100 * (r.shoulder[1] - r.elbow[1]), 100 * (plain.shoulder[1] - plain.elbow[1]),
+                  glm_deg(glm_vec3_angle(palm, (vec3){0, 0, -1})), glm_deg(glm_vec3_angle(fingers, (vec3){0, -1, 0})));
+    assert_true(plain.elbow[1] > 0.5f * (plain.shoulder[1] + plain.wrist[1]));
+    assert_int_equal(r.rc, 0);
+    assert_true(r.pos_err < POS_TOL);
+    assert_anatomical(HAND_RIGHT, &r);
+    assert_elbow_low(&r);
+    assert_true(glm_vec3_angle(palm, (vec3){0, 0, -1}) < glm_rad(30.0f));
+    assert_true(glm_vec3_angle(fingers, (vec3){0, -1, 0}) < glm_rad(30.0f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -538,6 +583,7 @@ int main(void)
         cmocka_unit_test(test_unreachable), cmocka_unit_test(test_mirror),
         cmocka_unit_test(test_contacts),   cmocka_unit_test(test_head_level),
         cmocka_unit_test(test_keeps_out_of_body), cmocka_unit_test(test_nearest_orientation),
+        cmocka_unit_test(test_hanging_hand),
         cmocka_unit_test(test_einval),
     };
 
