@@ -434,9 +434,10 @@ static int targets_of(struct synth *sy, int pi, struct placed hp[2], int nhands,
         glm_vec3_copy(site[i].point, p->target);
         glm_vec3_copy(site[i].point, p->site);
         p->site[1] = site[i].seen_y;
-        /* two hands are left where their relation and each other put
-         * them: moving one moves the other arm it keeps out of */
-        p->settle = nhands == 1;
+        /* of two hands only the first is settled, and not at a site it
+         * shares: the second arm keeps out of the first as it stands, and
+         * two at one site are left where their relation puts them */
+        p->settle = nhands == 1 || (i == 0 && !shared);
         glm_vec3_copy(site[i].normal, p->normal);
         if (!p->h.contact) {
             vec3 out;
