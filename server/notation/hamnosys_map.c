@@ -446,15 +446,20 @@ static int read_ori(struct reader *r, int nd, struct rhand *h)
     if (k->kind == HN_EXTFINGER) {
         const char *d = dir_suffix(name_of(r, nd), "hamextfinger");
 
+        /* a diagonal lies 45 degrees from two axes; HamNoSys names the
+         * leading one first (the native notation has no diagonal fingers:
+         * the arm does not hold them yet, tests/meaning) */
         h->fingers = dir_id(d[0]);
         if (d[1])
-            note(r, nd, "fingers %s", h->fingers);
+            note(r, nd, "fingers %s approximated to the nearest of the 6 axes: %s (its first letter)",
+                 move_diagonal(d) ? move_diagonal(d) : d, h->fingers);
     } else {
         const char *d = dir_suffix(name_of(r, nd), "hampalm");
 
         h->palm = palm_of_glyph(h->fingers ? h->fingers : "away", d[0]);
         if (d[1])
-            note(r, nd, "palm %s", h->palm);
+            note(r, nd, "palm glyph %s (a diagonal) approximated to the nearest of the 6 axes: %s (its first letter)",
+                 d, h->palm);
     }
     for (int c = k->first; c >= 0; c = N(r, c)->next) {
         if (N(r, c)->kind == HN_EXTFINGER)

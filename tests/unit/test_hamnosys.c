@@ -459,8 +459,21 @@ static void test_meaning_movement(void **state)
     assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 0), "symbol")), "hamextfingerur");
     assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 1), "symbol")), "hamnose");
     assert_string_equal(dom(d, 0, "fingers"), "up");
+    /* the reply says the diagonal (up and to the signer's right) became one of the six */
+    assert_non_null(strstr(json_string_value(json_object_get(json_array_get(notes, 0), "became")),
+                           "fingers up_right approximated to the nearest of the 6 axes: up"));
     /* a straight movement up and away (HamNoSys "uo"): the native diagonal */
     assert_string_equal(mv(d, "direction"), "up_away");
+    json_decref(d);
+    json_array_clear(notes);
+    /* a diagonal palm glyph (fingers away, seen from the front: down and to the signer's left) */
+    d = read_names("hamflathand hamextfingero hampalmdl hamchest", notes);
+    assert_int_equal(json_array_size(notes), 1);
+    assert_string_equal(json_string_value(json_object_get(json_array_get(notes, 0), "symbol")), "hampalmdl");
+    assert_non_null(strstr(json_string_value(json_object_get(json_array_get(notes, 0), "became")),
+                           "approximated to the nearest of the 6 axes: down"));
+    assert_string_equal(dom(d, 0, "palm"), "down");
+    assert_string_equal(dom(d, 0, "fingers"), "away");
     json_decref(d);
     json_decref(notes);
 }
