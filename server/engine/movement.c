@@ -41,6 +41,10 @@
 #define ELLIPSE_SHORT 0.5f   /* an ellipse's short axis, of its long one (the size) */
 #define AMP_LOW 0.5f         /* an increasing movement's scale at its start, of the size */
 #define AMP_HIGH 1.5f        /* ... and at its end (a decreasing one the other way) */
+#define ZIGZAG_SWING 0.25f   /* a zigzag's corners off its line each way, of the size */
+#define TENSE_FACTOR 1.6f    /* a tense stroke's time, of a plain one's */
+#define TENSE_HOLD_S 0.2f    /* ... held before and after it */
+#define HALT_HOLD_S 0.25f    /* a halting stroke's stop after it */
 
 typedef float (*profile_fn)(float f);
 typedef void (*shape_fn)(float s, vec3 arg, vec3 out);
@@ -172,6 +176,25 @@ static void wave(float s, vec3 arg, vec3 out)
     out[2] = 0.0f;
 }
 
+/* Travel of 1 along +X in five straight strokes swinging +Y and -Y in
+ * turn (arg[0] the corners' distance off the line), the first and last half
+ * as long; each starts and stops, so the four corners stay sharp. Strokes
+ * take time by their length: the corners fall at s = x. */
+static void zigzag(float s, vec3 arg, vec3 out)
+{
+    static const float x[6] = {0.0f, 0.125f, 0.375f, 0.625f, 0.875f, 1.0f};
+    static const float y[6] = {0.0f, 1.0f, -1.0f, 1.0f, -1.0f, 0.0f};
+    int e = 0;
+    float f;
+
+    while (e < 4 && s > x[e + 1])
+        e++;
+    f = minjerk(glm_clamp((s - x[e]) / (x[e + 1] - x[e]), 0.0f, 1.0f));
+    out[0] = x[e] + (x[e + 1] - x[e]) * f;
+    out[1] = arg[0] * (y[e] + (y[e + 1] - y[e]) * f);
+    out[2] = 0.0f;
+}
+
 /* A quadratic Bezier to arg (the unit chord, sideways and up) through the
  * control point level with the start: it sets off sideways and arrives
  * moving up. */
@@ -251,6 +274,7 @@ static const struct kind paths[PATH_N] = {
     [PATH_CIRCLE_H_CCW] = {circle_horizontal, {-1, 0, 0}, minjerk, 1, 0},
     [PATH_CIRCLE_FORWARD] = {circle_sagittal, {0, 0, 1}, minjerk, 1, 0},
     [PATH_CIRCLE_BACKWARD] = {circle_sagittal, {0, 0, -1}, minjerk, 1, 0},
+    [PATH_ZIGZAG] = {zigzag, {ZIGZAG_SWING, 0, 0}, linear, 0, 0, {1, 0, 0}, {0, 1, 0}},
 };
 
 /* How each speed stretches the movement and into how many pieces it
@@ -263,6 +287,16 @@ static const struct {
     [SPEED_FAST] = {0.6f, 1},
     [SPEED_SLOW] = {1.6f, 1},
     [SPEED_INTERMITTENT] = {1.0f, 3},
+};
+
+/* How each manner stretches the strokes and holds before and after each
+ * (seconds). */
+static const struct {
+    float factor, before, after;
+} manners[DESC_MANNER_N] = {
+    [DESC_MANNER_PLAIN] = {1.0f, 0.0f, 0.0f},
+    [DESC_MANNER_TENSE] = {TENSE_FACTOR, TENSE_HOLD_S, TENSE_HOLD_S},
+    [DESC_MANNER_HALT] = {1.0f, 0.0f, HALT_HOLD_S},
 };
 
 /* Sets an arc's or a wave's travel to the movement's own (m->travel) and
@@ -306,7 +340,8 @@ static int movement_kind(const struct desc_movement *m, struct kind *k)
         return -EINVAL;
     if (m->ellipse != 0 && (!k->closed || m->ellipse < 0 || m->ellipse > MOVE_N))
         return -EINVAL; /* only a closed path may be drawn as an ellipse */
-    if (m->repetition < 0 || m->repetition >= DESC_REPEAT_N || m->amplitude < 0 || m->amplitude >= DESC_AMP_N)
+    if (m->repetition < 0 || m->repetition >= DESC_REPEAT_N || m->amplitude < 0 || m->amplitude >= DESC_AMP_N ||
+        m->manner < 0 || m->manner >= DESC_MANNER_N)
         return -EINVAL;
     return travel_frame(m, k);
 }
@@ -346,41 +381,60 @@ static int legs(const struct kind *k, const struct desc_movement *m)
 }
 
 /* Seconds in motion: the path at HAND_SPEED per repetition, at least
- * MIN_STROKE_S, times the repetitions and the speed's factor. */
+ * MIN_STROKE_S, times the repetitions and the speed's and manner's factors. */
 static float motion_time(const struct kind *k, const struct desc_movement *m)
 {
     float stroke = fmaxf(MIN_STROKE_S, unit_length(k) * m->size / HAND_SPEED);
 
-    return stroke * (float)m->repeat * speeds[m->speed].factor;
+    return stroke * (float)m->repeat * speeds[m->speed].factor * manners[m->manner].factor;
 }
 
-/* Seconds held: HOLD_S between consecutive pieces of every leg. */
+/* Seconds held: HOLD_S between consecutive pieces of every leg, and the
+ * manner's before and after each leg. */
 static float hold_time(const struct kind *k, const struct desc_movement *m)
 {
-    return (float)(legs(k, m) * (speeds[m->speed].pieces - 1)) * HOLD_S;
+    return (float)legs(k, m) * ((float)(speeds[m->speed].pieces - 1) * HOLD_S + manners[m->manner].before +
+                                manners[m->manner].after);
 }
 
-/* One hold as a fraction of a leg: 0 when the speed has none (which
- * spares measuring the path on every sample). */
-static float leg_hold(const struct kind *k, const struct desc_movement *m)
+/* The holds of a leg as fractions of it: before and after the stroke (the
+ * manner's), and one between two pieces, of the stroke's own time. All 0
+ * when there is none (which spares measuring the path on every sample). */
+static void leg_holds(const struct kind *k, const struct desc_movement *m, float *before, float *after,
+                      float *piece)
 {
-    float holds = hold_time(k, m);
+    float holds = hold_time(k, m), leg, stroke;
 
+    *before = *after = *piece = 0.0f;
     if (holds == 0.0f)
-        return 0.0f;
-    return HOLD_S * (float)legs(k, m) / (motion_time(k, m) + holds);
+        return;
+    leg = (motion_time(k, m) + holds) / (float)legs(k, m);
+    stroke = leg - manners[m->manner].before - manners[m->manner].after;
+    *before = manners[m->manner].before / leg;
+    *after = manners[m->manner].after / leg;
+    *piece = HOLD_S / stroke;
 }
 
-/* Progress along one traversal at time f (0..1) of its leg: the kind's own
- * profile, or pieces that each start and stop (whatever that profile) with
- * holds between them. */
-static float leg_progress(const struct kind *k, int pieces, float hold, float f)
+/* A halting stroke's progress: from rest to full speed at its end (the
+ * first half of minimum jerk, stretched), where it stops dead. */
+static float halting(float f)
 {
-    int piece;
-    float within;
+    return 2.0f * minjerk(0.5f * f);
+}
 
+/* Progress along one traversal at time f (0..1) of its leg: still during
+ * the manner's holds, then the kind's own profile (a halting one where it
+ * eases in and out), or pieces that each start and stop (whatever that
+ * profile) with holds between them. */
+static float leg_progress(const struct kind *k, const struct desc_movement *m, float f)
+{
+    int piece, pieces = speeds[m->speed].pieces;
+    float within, before, after, hold;
+
+    leg_holds(k, m, &before, &after, &hold);
+    f = glm_clamp((f - before) / (1.0f - before - after), 0.0f, 1.0f);
     if (pieces == 1)
-        return k->profile(f);
+        return m->manner == DESC_MANNER_HALT && k->profile == minjerk ? halting(f) : k->profile(f);
     split(f, pieces, hold, &piece, &within);
     return ((float)piece + minjerk(within)) / (float)pieces;
 }
@@ -395,7 +449,7 @@ static float traversal_progress(const struct kind *k, const struct desc_movement
     float s;
 
     *leg = (int)w < n - 1 ? (int)w : n - 1;
-    s = leg_progress(k, speeds[m->speed].pieces, leg_hold(k, m), w - (float)*leg);
+    s = leg_progress(k, m, w - (float)*leg);
     if (m->repetition == DESC_REPEAT_CONTINUE)
         return k->closed ? s * (float)m->repeat - floorf(s * (float)m->repeat) : s;
     if (k->closed && m->repetition == DESC_REPEAT_FROM_START) {

@@ -29,6 +29,10 @@
 #define LEAN_STEPS 4          /* shares of the trunk's ranges a contact out of reach tries */
 #define MAX_SECONDS 30.0f
 #define WRIST_CYCLE 0.45f     /* s per cycle of a wrist movement */
+#define PLAY_ROUNDS 2.0f      /* finger play: rounds of the four fingers per repetition */
+#define PLAY_MCP 35.0f        /* ... each bends its knuckle this far (degrees) at most, */
+#define PLAY_PIP 25.0f        /* ... its middle joint this far */
+#define PLAY_EASE 0.15f       /* ... growing from the key state over this share of it, and back */
 
 /* Which point of the hand makes the contact or is placed: the palm's skin,
  * the back, the index or little finger side, the heel of the hand, the
@@ -1383,12 +1387,35 @@ static void nudge(const struct skel *s, float *pose, int side, const char *bone,
     rom_clamp(s, b, &pose[3 * b]);
 }
 
+/* Finger play: each finger bends and stretches once a round, the next a
+ * quarter of a round later (index first), eased in from the key state and
+ * out to it. Flexion is +Z on the right hand, -Z on the left. */
+static void finger_play_at(const struct skel *s, int side, float cycles, float t, float *pose)
+{
+    static const char *const joints[4][2] = {{"IndexProximal", "IndexIntermediate"},
+                                             {"MiddleProximal", "MiddleIntermediate"},
+                                             {"RingProximal", "RingIntermediate"},
+                                             {"LittleProximal", "LittleIntermediate"}};
+    float mirror = side == HAND_LEFT ? -1.0f : 1.0f;
+    float ease = glm_clamp(fminf(t, 1.0f - t) / PLAY_EASE, 0.0f, 1.0f);
+
+    for (int f = 0; f < 4; f++) {
+        float round = fmaxf(cycles * t - 0.25f * (float)f, 0.0f); /* each starts stretched, in turn */
+        float bend = ease * 0.5f * (1.0f - cosf(2.0f * GLM_PIf * round));
+
+        nudge(s, pose, side, joints[f][0], 2, mirror * PLAY_MCP * bend);
+        nudge(s, pose, side, joints[f][1], 2, mirror * PLAY_PIP * bend);
+    }
+}
+
 static void wrist_at(const struct skel *s, int wrist, int side, float cycles, float t, float *pose)
 {
     float w = sinf(2.0f * GLM_PIf * cycles * t);
     float mirror = side == HAND_LEFT ? -1.0f : 1.0f;
 
-    if (wrist == WRIST_TWIST)
+    if (wrist == WRIST_FINGER_PLAY)
+        finger_play_at(s, side, cycles, t, pose);
+    else if (wrist == WRIST_TWIST)
         nudge(s, pose, side, "LowerArm", 0, 35.0f * w);
     else if (wrist == WRIST_NOD)
         nudge(s, pose, side, "Hand", 2, mirror * 25.0f * w);
@@ -1488,7 +1515,7 @@ static void phase_lengths(const struct desc_phase *ph, int *nmove, int *nhold, f
     if (ph->has_movement)
         seconds = movement_duration(&ph->movement);
     else if (ph->wrist >= 0) {
-        *cycles = (float)ph->movement.repeat;
+        *cycles = (float)ph->movement.repeat * (ph->wrist == WRIST_FINGER_PLAY ? PLAY_ROUNDS : 1.0f);
         seconds = WRIST_CYCLE * *cycles * speed_factor(ph->movement.speed);
     } else if (ph->head != HEAD_NONE)
         seconds = 0.8f;

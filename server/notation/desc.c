@@ -304,6 +304,7 @@ static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
         {PATH_SEMICIRCLE_UP, {"up", "down"}},      {PATH_SEMICIRCLE_DOWN, {"up", "down"}},
         {PATH_SEMICIRCLE_LEFT, {"left", "right"}}, {PATH_SEMICIRCLE_RIGHT, {"left", "right"}},
         {PATH_WAVE_SHALLOW, {NULL, NULL}},         {PATH_WAVE_DEEP, {NULL, NULL}},
+        {PATH_ZIGZAG, {NULL, NULL}},
     };
     static const char *const two_handed[] = {"together_horizontal", "apart_horizontal", "together_vertical",
                                              "apart_vertical", "alternate_up_down"};
@@ -322,16 +323,18 @@ static int read_travel(struct ctx *c, const json_t *mv, struct desc_movement *m)
             m->travel = 1 + found;
             return 0;
         }
-    return fail_at(c, "travel", "the way a semicircle_up/down/left/right or a wave travels: a one-handed "
+    return fail_at(c, "travel", "the way a semicircle_up/down/left/right, a wave or a zigzag travels: a one-handed "
                    "movement direction (left, up, away_left, ...), not along the semicircle's bulge");
 }
 
 static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *p)
 {
-    static const char *const keys[] = {"direction", "path", "size", "repeat", "speed", "wrist",
-                                       "start", "travel", "ellipse", "repetition", "amplitude", NULL};
+    static const char *const keys[] = {"direction", "path",       "size",      "repeat", "speed",
+                                       "wrist",     "start",      "travel",    "ellipse", "repetition",
+                                       "amplitude", "manner",     NULL};
     static const char *const repetitions[DESC_REPEAT_N] = {"from_start", "continue", "reverse"};
     static const char *const amplitudes[DESC_AMP_N] = {"steady", "increasing", "decreasing"};
+    static const char *const manners[DESC_MANNER_N] = {"plain", "tense", "halt"};
     const json_t *j;
     char saved[DESC_FIELD_MAX];
     double size, repeat;
@@ -376,6 +379,8 @@ static int read_movement(struct ctx *c, const json_t *phase, struct desc_phase *
     if (rc == 0)
         rc = read_choice(c, j, "amplitude", amplitudes, DESC_AMP_N, "steady, increasing or decreasing",
                          &p->movement.amplitude);
+    if (rc == 0)
+        rc = read_choice(c, j, "manner", manners, DESC_MANNER_N, "plain, tense or halt", &p->movement.manner);
     p->movement.size = (float)size;
     p->movement.repeat = (int)repeat;
     p->has_movement = rc == 0 && !has_wrist;

@@ -31,12 +31,16 @@ struct desc_movement {
                     * (the size), the short one half as long; 0: a circle */
     int repetition; /* how repetitions follow each other: enum desc_repetition */
     int amplitude;  /* enum desc_amplitude: steady, or growing or shrinking over the movement */
+    int manner;     /* enum desc_manner: plain, tense or halting */
 };
 
 /* Repetitions from the start (the hand goes back to it between them), each
  * from where the last ended, or each the last one backwards. */
 enum desc_repetition { DESC_REPEAT_FROM_START, DESC_REPEAT_CONTINUE, DESC_REPEAT_REVERSE, DESC_REPEAT_N };
 enum desc_amplitude { DESC_AMP_STEADY, DESC_AMP_INCREASING, DESC_AMP_DECREASING, DESC_AMP_N };
+/* Tense: slower, held before and after each stroke; halting: at speed up
+ * to its end, then stopped dead and held (HamNoSys hamtense, hamhalt). */
+enum desc_manner { DESC_MANNER_PLAIN, DESC_MANNER_TENSE, DESC_MANNER_HALT, DESC_MANNER_N };
 
 struct desc_hand {
     struct handshape shape;

@@ -746,10 +746,9 @@ static void read_mod(struct reader *r, int c, json_t *mv)
         json_object_set_new(mv, "size", json_real(!strcmp(m, "hamsmallmod") ? SIZE_SMALL : SIZE_LARGE));
     else if (!strcmp(m, "hamfast") || !strcmp(m, "hamslow"))
         json_object_set_new(mv, "speed", json_string(m + 3));
-    else if (!strcmp(m, "hamhalt")) {
-        json_object_set_new(mv, "speed", json_string("intermittent"));
-        note(r, c, "intermittent");
-    } else if (!strcmp(m, "hamrest"))
+    else if (!strcmp(m, "hamtense") || !strcmp(m, "hamhalt"))
+        json_object_set_new(mv, "manner", json_string(m + 3));
+    else if (!strcmp(m, "hamrest"))
         r->ph[r->nph - 1].hold = HOLD_REST;
     else if (k == HC_INCDEC) /* after a circle: a spiral */
         json_object_set_new(mv, "amplitude", json_string(m + 3));
@@ -771,7 +770,7 @@ static const struct arc {
 } arcs[] = {
     {"hamarcu", "semicircle_up", "l", {"u", "d"}},   {"hamarcd", "semicircle_down", "l", {"u", "d"}},
     {"hamarcl", "semicircle_left", "u", {"l", "r"}}, {"hamarcr", "semicircle_right", "u", {"l", "r"}},
-    {"hamwavy", "wave_shallow", "l", {"", ""}},      {"hamzigzag", "wave_deep", "l", {"", ""}},
+    {"hamwavy", "wave_shallow", "l", {"", ""}},      {"hamzigzag", "zigzag", "l", {"", ""}},
 };
 #define NARCS ((int)(sizeof(arcs) / sizeof(arcs[0])))
 
@@ -784,11 +783,8 @@ static void read_straight(struct reader *r, int nd, json_t *mv)
 
     for (int c = N(r, nd)->first; c >= 0; c = N(r, c)->next)
         for (int i = 0; i < NARCS; i++)
-            if (!strcmp(name_of(r, c), arcs[i].mod)) {
+            if (!strcmp(name_of(r, c), arcs[i].mod))
                 a = &arcs[i];
-                if (!strcmp(arcs[i].mod, "hamzigzag"))
-                    note(r, c, "wave_deep");
-            }
     if (a && !strcmp(a->mod, "hamarcd") && !strcmp(d, "ul")) {
         json_object_set_new(mv, "path", json_string("curve"));
         return;
@@ -889,6 +885,22 @@ static void read_circle(struct reader *r, int nd, json_t *mv)
 }
 
 static int read_action(struct reader *r, int nd);
+
+/* Three halting strokes, each from where the last ended, are the native
+ * stop-and-start speed (intermittent: the writer spells it so). */
+static void stop_and_start(json_t *mv)
+{
+    const char *manner = json_string_value(json_object_get(mv, "manner"));
+    const char *how = json_string_value(json_object_get(mv, "repetition"));
+
+    if (!manner || strcmp(manner, "halt") || !how || strcmp(how, "continue") ||
+        json_integer_value(json_object_get(mv, "repeat")) != 3 || json_object_get(mv, "speed"))
+        return;
+    json_object_del(mv, "manner");
+    json_object_del(mv, "repetition");
+    json_object_del(mv, "repeat");
+    json_object_set_new(mv, "speed", json_string("intermittent"));
+}
 
 static int new_phase_if_acted(struct reader *r, int nd)
 {
@@ -1065,7 +1077,7 @@ static int read_motion(struct reader *r, int nd)
             note(r, k->first, "a movement into contact");
         return 0;
     }
-    if (c == HC_FINGERPLAY || c == HC_MOVEOTHER) {
+    if (c == HC_MOVEOTHER) {
         note(r, nd, "left out: no movement");
         return 0;
     }
@@ -1096,11 +1108,14 @@ static int read_motion(struct reader *r, int nd)
         json_object_set_new(mv, "wrist", json_string("nod"));
     else if (!strcmp(m, "hamswinging"))
         json_object_set_new(mv, "wrist", json_string("wag"));
+    else if (c == HC_FINGERPLAY)
+        json_object_set_new(mv, "wrist", json_string("finger_play"));
     else { /* stirring: a small circle */
         json_object_set_new(mv, "path", json_string(!strcmp(m, "hamstircw") ? "circle_cw" : "circle_ccw"));
         note(r, nd, "a circle");
     }
     read_common_mods(r, nd, mv);
+    stop_and_start(mv);
     for (int t = k->first; t >= 0; t = N(r, t)->next)
         if (N(r, t)->kind == HN_LOC) { /* where the movement ends: the next key state */
             if (new_phase(r, t) < 0)
@@ -1640,9 +1655,10 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         {"alternate_up_down", "hamparbegin hammoveu hamplus hammoved hamparend hamalternatingmotion"},
     };
     static const char *const wrists[][2] = {
-        {"twist", "hamtwisting"}, {"nod", "hamnodding"}, {"wag", "hamswinging"}};
+        {"twist", "hamtwisting"}, {"nod", "hamnodding"}, {"wag", "hamswinging"}, {"finger_play", "hamfingerplay"}};
     const char *dir = str(mv, "direction", NULL), *path = str(mv, "path", NULL);
     const char *wrist = str(mv, "wrist", NULL), *speed = str(mv, "speed", "normal");
+    const char *manner = str(mv, "manner", "plain");
     const json_t *size = json_object_get(mv, "size");
     json_int_t repeat = json_integer_value(json_object_get(mv, "repeat"));
     char name[HNS_NAME_MAX];
@@ -1675,7 +1691,7 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
             put(w, paths[i][1]);
     write_clock(w, clock_plane(path), str(mv, "start", NULL));
     write_ellipse(w, clock_plane(path), str(mv, "ellipse", NULL));
-    for (size_t i = 0; wrist && i < 3; i++)
+    for (size_t i = 0; wrist && i < sizeof(wrists) / sizeof(wrists[0]); i++)
         if (!strcmp(wrists[i][0], wrist))
             put(w, wrists[i][1]);
     if (size) {
@@ -1693,10 +1709,17 @@ static void write_movement(struct writer *w, const json_t *mv, const char *field
         put(w, "hamfast");
     else if (!strcmp(speed, "slow"))
         put(w, "hamslow");
-    else if (!strcmp(speed, "intermittent"))
+    if (!strcmp(speed, "intermittent") || !strcmp(manner, "halt"))
         put(w, "hamhalt");
+    else if (!strcmp(manner, "tense"))
+        put(w, "hamtense");
     write_amplitude(w, mv, path, field);
-    write_repeat(w, repeat, str(mv, "repetition", "from_start"), field);
+    if (!strcmp(speed, "intermittent")) { /* stop and start: three halting strokes, each from the last */
+        if (repeat > 1)
+            wnote(w, field, "repeat %d of an intermittent movement: left out", (int)repeat);
+        write_repeat(w, 3, "continue", field);
+    } else
+        write_repeat(w, repeat, str(mv, "repetition", "from_start"), field);
 }
 
 static void write_hand_config(struct writer *w, const json_t *hand, const char *palm, const char *field)

@@ -32,9 +32,9 @@ static const char *const path[] = {"semicircle_down", "semicircle_up", "semicirc
                                    "rhombus",         "wave_shallow",  "wave_deep",
                                    "curve",           "stepped",       "circle_horizontal_cw",
                                    "circle_horizontal_ccw", "circle_forward", "circle_backward",
-                                   "semicircle_left", "semicircle_right"};
+                                   "semicircle_left", "semicircle_right", "zigzag"};
 static const char *const speed[] = {"normal", "fast", "slow", "intermittent"};
-static const char *const wrist[] = {"twist", "nod", "wag"};
+static const char *const wrist[] = {"twist", "nod", "wag", "finger_play"};
 static const char *const symmetry[] = {"mirror", "parallel", "alternate"};
 static const char *const brows[] = {"neutral", "raised", "frown"};
 static const char *const eyes[] = {"open", "wide", "squint", "closed"};

@@ -117,11 +117,13 @@ enum phon_path {
     PATH_CIRCLE_H_CW, PATH_CIRCLE_H_CCW, /* horizontal circles, as seen from above */
     PATH_CIRCLE_FORWARD, PATH_CIRCLE_BACKWARD, /* sagittal circles, by the top's way */
     PATH_SEMICIRCLE_LEFT, PATH_SEMICIRCLE_RIGHT, /* arcs bulging sideways, travelling up */
+    PATH_ZIGZAG,
     PATH_N
 };
 
 enum phon_speed { SPEED_NORMAL, SPEED_FAST, SPEED_SLOW, SPEED_INTERMITTENT, SPEED_N };
-enum phon_wrist { WRIST_TWIST, WRIST_NOD, WRIST_WAG, WRIST_N };
+/* finger play: the fingers flex and stretch in turn (HamNoSys hamfingerplay) */
+enum phon_wrist { WRIST_TWIST, WRIST_NOD, WRIST_WAG, WRIST_FINGER_PLAY, WRIST_N };
 enum phon_symmetry { SYM_MIRROR, SYM_PARALLEL, SYM_ALTERNATE, SYM_N };
 enum phon_brows { BROWS_NEUTRAL, BROWS_RAISED, BROWS_FROWN, BROWS_N };
 enum phon_eyes { EYES_OPEN, EYES_WIDE, EYES_SQUINT, EYES_CLOSED, EYES_N };

@@ -198,15 +198,15 @@ function checkTouch(ctx, pose, ph, out, where) {
 // repetitions count too; a path that closes (circle, rhombus) ends where
 // it started and reaches half its size. Paths that travel go the
 // inventory's way: to the signer's left for the right hand (towards the
-// midline), the arcs that bulge sideways up, curve up-left, stepped
-// down-left, or the movement's "travel". The other hand moves as the
-// mirror image (mirror, alternate; always for together / apart) or the
-// same way (parallel).
+// midline; the waves and the zigzag too), the arcs that bulge sideways up,
+// curve up-left, stepped down-left, or the movement's "travel". The other
+// hand moves as the mirror image (mirror, alternate; always for together /
+// apart) or the same way (parallel).
 const CLOSED = new Set(['circle_cw', 'circle_ccw', 'rhombus']);
 const PATH_TRAVEL = {
   semicircle_down: [1, 0, 0], semicircle_up: [1, 0, 0], semicircle_away: [1, 0, 0], semicircle_self: [1, 0, 0],
   semicircle_left: [0, 1, 0], semicircle_right: [0, 1, 0],
-  wave_shallow: [1, 0, 0], wave_deep: [1, 0, 0], curve: [1, 1, 0], stepped: [1, -1, 0],
+  wave_shallow: [1, 0, 0], wave_deep: [1, 0, 0], zigzag: [1, 0, 0], curve: [1, 1, 0], stepped: [1, -1, 0],
 };
 const MOVE_DIRS = {
   ...DIRS,

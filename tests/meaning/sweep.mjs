@@ -48,7 +48,7 @@ export function sweepCases(inventory) {
   // arcs and waves sent other ways: up, down, away and two diagonals, each
   // across the arc's bulge
   const along = { semicircle_up: 'up down', semicircle_down: 'up down', semicircle_left: 'left right',
-    semicircle_right: 'left right', wave_shallow: '', wave_deep: '' };
+    semicircle_right: 'left right', wave_shallow: '', wave_deep: '', zigzag: '' };
   for (const [path, bulge] of Object.entries(along)) {
     for (const travel of ['up', 'down', 'away', 'up_left', 'down_away']) {
       if (bulge.split(' ').includes(travel)) continue;

@@ -445,6 +445,37 @@ static void test_meaning_movement(void **state)
         }
         assert_int_equal(json_array_size(notes), 0);
     }
+    /* the manners HamNoSys writes after a movement: tense, halting; a
+     * zigzag; finger play (a hand movement in place of a path) */
+    {
+        static const struct {
+            const char *names, *key, *value;
+        } manners[] = {
+            {"hammovel hamtense", "manner", "tense"},
+            {"hammoveu hamhalt", "manner", "halt"},
+            {"hamcircleo hamtense hamrepeatfromstart", "manner", "tense"},
+            {"hammovel hamzigzag", "path", "zigzag"},
+            {"hammoveo hamzigzag", "travel", "away"},
+            {"hamfingerplay", "wrist", "finger_play"},
+            {"hamfingerplay hamrepeatfromstart", "wrist", "finger_play"},
+            /* three halting strokes, each from the last: stop and start */
+            {"hammovel hamhalt hamrepeatcontinueseveral", "speed", "intermittent"},
+        };
+        char names[128];
+
+        for (size_t i = 0; i < sizeof(manners) / sizeof(manners[0]); i++) {
+            snprintf(names, sizeof(names), "hamflathand hamextfingero hampalmd hamchest %s", manners[i].names);
+            d = read_names(names, notes);
+            assert_string_equal(mv(d, manners[i].key), manners[i].value);
+            assert_round_trip(d);
+            json_decref(d);
+        }
+        assert_int_equal(json_array_size(notes), 0);
+        d = read_names("hamflathand hamextfingero hampalmd hamchest hammovel hamhalt hamrepeatcontinueseveral", notes);
+        assert_null(mv(d, "manner"));
+        assert_null(mv(d, "repetition"));
+        json_decref(d);
+    }
     /* a change of handshape is a second key state */
     d = read_names("hamflathand hamextfingero hampalmd hamchest hammoved hamreplace hamfist", notes);
     assert_int_equal(json_array_size(json_object_get(d, "phases")), 2);
@@ -610,6 +641,7 @@ static void assert_same(const struct desc *a, const struct desc *b, const char *
         if ((p->has_movement || p->wrist >= 0) &&
             (p->movement.direction != q->movement.direction || p->movement.path != q->movement.path ||
              p->movement.repeat != q->movement.repeat || p->movement.speed != q->movement.speed ||
+             p->movement.manner != q->movement.manner ||
              size_class(p->movement.size) != size_class(q->movement.size)))
             fail_msg("%s: phase %d: movement", gloss, i);
     }

@@ -24,7 +24,7 @@ static const float hands[2] = {1.0f, -1.0f};
 static struct desc_movement mv(int direction, int path, float size, int repeat, int speed)
 {
     return (struct desc_movement){direction, path, size, repeat, speed, 0, 0, 0, DESC_REPEAT_FROM_START,
-                                  DESC_AMP_STEADY};
+                                  DESC_AMP_STEADY, DESC_MANNER_PLAIN};
 }
 
 /* Kind i of all of them: the directions, then the paths. */

@@ -417,6 +417,208 @@ static void test_every_movement(void **state)
         synth_ok(moving("wrist", phon_id(PHON_WRIST, i), "fast", 2, 1), phon_id(PHON_WRIST, i));
 }
 
+/* --- movement manners, measured on the frames --- */
+
+/* The right hand's movement of description d: n (returned) frames of the
+ * wrist's world position into p, and the speed (m/frame) from each frame
+ * to the next into v (n - 1 of them). */
+static int hand_track(json_t *d, vec3 *p, float *v, int max)
+{
+    int b = skel_find(&avatar.skel, "rightHand"), n;
+    struct desc_error err;
+    struct motion m;
+
+    if (make(d, 0, &m, &err) < 0)
+        fail_msg("%s: %s", err.field, err.message);
+    assert_joints_in_range(&m, "manner");
+    n = m.nframes < max ? m.nframes : max;
+    for (int f = 0; f < n; f++) {
+        mat4 g[SKEL_MAX_BONES];
+
+        skel_fk(&avatar.skel, &m.frames[(size_t)f * 3 * (size_t)m.nbones], g);
+        glm_vec3_copy(g[b][3], p[f]);
+        if (f > 0)
+            v[f - 1] = glm_vec3_distance(p[f], p[f - 1]);
+    }
+    motion_free(&m);
+    json_decref(d);
+    return n;
+}
+
+/* A flat hand at the chest moving `key` = id (size 0.15 m), with field =
+ * value in its movement (field NULL: none). */
+static json_t *manner_sign(const char *key, const char *id, const char *field, const char *value)
+{
+    json_t *d = one("flat", "away", "up", "chest", "right", 0);
+    json_t *ph = json_array_get(json_object_get(d, "phases"), 0);
+    json_t *mv = json_pack("{s:s, s:f}", key, id, "size", 0.15);
+
+    if (field)
+        json_object_set_new(mv, field, json_string(value));
+    json_object_set_new(ph, "movement", mv);
+    return d;
+}
+
+#define TRACK_MAX 600
+
+/* Of speeds v (n), the peak, the first frame moving faster than 5% of it
+ * (*first) and the last (*last). */
+static float moving_span(const float *v, int n, int *first, int *last)
+{
+    float peak = 0.0f;
+
+    for (int i = 0; i < n; i++)
+        peak = fmaxf(peak, v[i]);
+    *first = *last = -1;
+    for (int i = 0; i < n; i++)
+        if (v[i] > 0.05f * peak) {
+            if (*first < 0)
+                *first = i;
+            *last = i;
+        }
+    return peak;
+}
+
+/* The longest run of frames slower than 5% of peak between first and last. */
+static int still_inside(const float *v, float peak, int first, int last)
+{
+    int run = 0, most = 0;
+
+    for (int i = first; i <= last; i++) {
+        run = v[i] < 0.05f * peak ? run + 1 : 0;
+        most = run > most ? run : most;
+    }
+    return most;
+}
+
+/* Tense (NOTATION.md): slower, held before and after each stroke.
+ * Halting: at speed up to its end, then stopped dead. A plain stroke eases
+ * in and out and, repeated, turns back without a stop. */
+static void test_tense_and_halting(void **state)
+{
+    static vec3 p[TRACK_MAX];
+    static float v[3][TRACK_MAX];
+    const char *const manner[3] = {"plain", "tense", "halt"};
+    int n[3], first[3], last[3], still[2];
+    float peak[3], end[3];
+
+    (void)state;
+    for (int i = 0; i < 3; i++) {
+        n[i] = hand_track(manner_sign("direction", "left", "manner", manner[i]), p, v[i], TRACK_MAX) - 1;
+        peak[i] = moving_span(v[i], n[i], &first[i], &last[i]);
+        /* the faster of the last two moving frames, of the peak */
+        end[i] = fmaxf(v[i][last[i]], v[i][last[i] - 1]) / peak[i];
+        print_message("%s: still for %d frames before the stroke, moving %d, peak %.1f mm/frame, "
+                      "its last two frames at most %.0f%% of it\n", manner[i], first[i],
+                      last[i] - first[i] + 1, 1000.0f * peak[i], 100.0f * end[i]);
+    }
+    assert_true(first[1] >= first[0] + 3);                           /* held before */
+    assert_true(last[1] - first[1] > (last[0] - first[0]) * 5 / 4); /* slower */
+    assert_true(peak[1] < 0.85f * peak[0]);
+    assert_true(end[2] > 0.8f);                                      /* stopped at speed */
+    assert_true(end[0] < 0.5f);                                      /* eased out */
+    /* twice from the start: the tense hand stops between going and coming back */
+    for (int i = 0; i < 2; i++) {
+        json_t *d = manner_sign("direction", "left", "manner", manner[i]);
+
+        json_object_set_new(json_object_get(json_array_get(json_object_get(d, "phases"), 0), "movement"),
+                            "repeat", json_integer(2));
+        n[i] = hand_track(d, p, v[i], TRACK_MAX) - 1;
+        peak[i] = moving_span(v[i], n[i], &first[i], &last[i]);
+        still[i] = still_inside(v[i], peak[i], first[i], last[i]);
+        print_message("%s twice: still for %d frames between the strokes\n", manner[i], still[i]);
+    }
+    assert_true(still[0] <= 2);
+    assert_true(still[1] >= 8);
+}
+
+/* A zigzag (the inventory: four sharp corners, up and down in turn, up
+ * first, travelling to the signer's left): the hand's vertical way changes
+ * sign four times while it travels left. */
+static void test_zigzag(void **state)
+{
+    static vec3 p[TRACK_MAX];
+    static float v[TRACK_MAX];
+    int n, first, last, changes = 0, way = 0, first_way = 0;
+
+    (void)state;
+    n = hand_track(manner_sign("path", "zigzag", NULL, NULL), p, v, TRACK_MAX);
+    moving_span(v, n - 1, &first, &last);
+    for (int f = first; f <= last; f++) {
+        float dy = p[f + 1][1] - p[f][1];
+        int w = dy > 2e-4f ? 1 : dy < -2e-4f ? -1 : 0;
+
+        if (w && way && w != way)
+            changes++;
+        if (w && !first_way)
+            first_way = w;
+        if (w)
+            way = w;
+    }
+    print_message("zigzag: %d changes of vertical way, travelled %.1f cm left\n", changes,
+                  100.0f * (p[last + 1][0] - p[first][0]));
+    assert_int_equal(changes, 4);
+    assert_int_equal(first_way, 1);
+    assert_true(p[last + 1][0] - p[first][0] > 0.1f); /* +X: the signer's left */
+}
+
+/* Finger play (the inventory: the four fingers bend and stretch in turn,
+ * index first): each knuckle bends, and not together. */
+static void test_finger_play(void **state)
+{
+    static const char *const bones[4] = {"rightIndexProximal", "rightMiddleProximal", "rightRingProximal",
+                                         "rightLittleProximal"};
+    json_t *d = manner_sign("direction", "left", NULL, NULL);
+    struct desc_error err;
+    struct motion m;
+    float lo[4], hi[4], mean[4] = {0}, cov = 0, var[2] = {0};
+    int half[4];
+
+    (void)state;
+    json_object_set_new(json_array_get(json_object_get(d, "phases"), 0), "movement",
+                        json_pack("{s:s, s:i}", "wrist", "finger_play", "repeat", 2));
+    if (make(d, 0, &m, &err) < 0)
+        fail_msg("%s: %s", err.field, err.message);
+    assert_joints_in_range(&m, "finger play");
+    for (int k = 0; k < 4; k++) {
+        int b = skel_find(&avatar.skel, bones[k]);
+
+        lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+        half[k] = -1;
+        for (int f = 0; f < m.nframes; f++) {
+            float z = m.frames[(size_t)f * 3 * (size_t)m.nbones + 3 * (size_t)b + 2];
+
+            lo[k] = fminf(lo[k], z);
+            hi[k] = fmaxf(hi[k], z);
+            mean[k] += z / (float)m.nframes;
+        }
+        /* the first frame past half way: which finger bends first */
+        for (int f = 0; f < m.nframes && half[k] < 0; f++)
+            if (m.frames[(size_t)f * 3 * (size_t)m.nbones + 3 * (size_t)b + 2] > 0.5f * (lo[k] + hi[k]))
+                half[k] = f;
+        print_message("finger play: %s bends %.0f deg, half way first at frame %d\n", bones[k],
+                      glm_deg(hi[k] - lo[k]), half[k]);
+        assert_true(hi[k] - lo[k] > glm_rad(15.0f));
+    }
+    for (int k = 1; k < 4; k++)
+        assert_true(half[k] > half[k - 1]);
+    /* the index and the little finger out of phase: little correlation */
+    for (int f = 0; f < m.nframes; f++) {
+        int bi = skel_find(&avatar.skel, bones[0]), bl = skel_find(&avatar.skel, bones[3]);
+        float a = m.frames[(size_t)f * 3 * (size_t)m.nbones + 3 * (size_t)bi + 2] - mean[0];
+        float c = m.frames[(size_t)f * 3 * (size_t)m.nbones + 3 * (size_t)bl + 2] - mean[3];
+
+        cov += a * c;
+        var[0] += a * a;
+        var[1] += c * c;
+    }
+    print_message("finger play: index and little finger correlate %.2f\n", cov / sqrtf(var[0] * var[1]));
+    assert_true(cov / sqrtf(var[0] * var[1]) < 0.5f);
+    motion_free(&m);
+    json_decref(d);
+}
+
 /* A two-handed phase moving `direction` with relation `key` = id; the
  * relation stands in for the hand's `replaced` field, and `field` = value
  * gives the other of palm and fingers. */
@@ -704,6 +906,9 @@ int main(void)
         cmocka_unit_test(test_every_location),
         cmocka_unit_test(test_lean_reaches_far_contact),
         cmocka_unit_test(test_every_movement),
+        cmocka_unit_test(test_tense_and_halting),
+        cmocka_unit_test(test_zigzag),
+        cmocka_unit_test(test_finger_play),
         cmocka_unit_test(test_every_relation_and_symmetry),
         cmocka_unit_test(test_touching_hands_meet),
         cmocka_unit_test(test_face_and_head),
