@@ -149,6 +149,31 @@ static void put_row(struct out *o, const float *x, int n, int degrees, double sc
     o->p[o->len++] = ']';
 }
 
+/* The rows of n numbers each of frames `rows` (nframes of them), each
+ * written as put_row does; a row the same bit for bit as the one before
+ * (a held pose: a quarter of a ten-word sentence's frames, most of its
+ * face's) is the same text, copied. */
+static void put_rows(struct out *o, const float *rows, int nframes, int n, int degrees, double scale,
+                     int decimals)
+{
+    size_t row = sizeof(float) * (size_t)n, at = 0, len = 0;
+
+    for (int f = 0; f < nframes; f++) {
+        const float *x = &rows[(size_t)f * (size_t)n];
+
+        if (f)
+            put(o, ",", 1);
+        if (f && n > 0 && memcmp(x, x - n, row) == 0 && reserve(o, len) == 0) {
+            memcpy(o->p + o->len, o->p + at, len);
+            o->len += len;
+            continue;
+        }
+        at = o->len;
+        put_row(o, x, n, degrees, scale, decimals);
+        len = o->len - at;
+    }
+}
+
 /* A small JSON value as jansson writes it compactly, into the buffer. */
 static void put_json(struct out *o, const json_t *j)
 {
@@ -185,12 +210,8 @@ int motionjson_write(const struct motion *m, const struct skel *s, const char *a
         put_string(&o, s->bones[b].name);
     }
     puts_(&o, "],\"frames\":[");
-    for (int f = 0; f < m->nframes; f++) {
-        if (f)
-            put(&o, ",", 1);
-        /* Two decimals of a degree are far below what the eye can see. */
-        put_row(&o, &m->frames[(size_t)f * (size_t)nchan], nchan, 1, 100.0, 2);
-    }
+    /* Two decimals of a degree are far below what the eye can see. */
+    put_rows(&o, m->frames, m->nframes, nchan, 1, 100.0, 2);
     puts_(&o, "],\"morphs\":{\"names\":[");
     for (int i = 0; i < m->nmorphs; i++) {
         if (i)
@@ -198,11 +219,7 @@ int motionjson_write(const struct motion *m, const struct skel *s, const char *a
         put_string(&o, m->morph_names[i]);
     }
     puts_(&o, "],\"frames\":[");
-    for (int f = 0; f < m->nframes; f++) {
-        if (f)
-            put(&o, ",", 1);
-        put_row(&o, &m->morphs[(size_t)f * (size_t)m->nmorphs], m->nmorphs, 0, 1000.0, 3);
-    }
+    put_rows(&o, m->morphs, m->nframes, m->nmorphs, 0, 1000.0, 3);
     puts_(&o, "]},\"segments\":");
     if (segments)
         put_json(&o, segments);

@@ -33,7 +33,8 @@ static int setup(void **state)
 }
 
 /* A motion with angles of every kind: zero, tiny, negative, whole and
- * half hundredths, near +-180 and past a turn; weights from 0 to 1. */
+ * half hundredths, near +-180 and past a turn; weights from 0 to 1; its
+ * last three frames the same. */
 static void make_motion(struct motion *m)
 {
     int nchan = skel.n * 3;
@@ -68,6 +69,12 @@ static void make_motion(struct motion *m)
     m->frames[1 * nchan + 1] = glm_rad(0.006f); /* rounds to 0.01 */
     m->morphs[0] = 1.0f;
     m->morphs[1] = 0.0004f;
+    /* The last three frames a held pose (written once, then copied). */
+    for (int f = FRAMES - 2; f < FRAMES; f++) {
+        memcpy(&m->frames[(size_t)f * (size_t)nchan], &m->frames[(size_t)(FRAMES - 3) * (size_t)nchan],
+               sizeof(float) * (size_t)nchan);
+        memcpy(&m->morphs[f * MORPHS], &m->morphs[(FRAMES - 3) * MORPHS], sizeof(float) * MORPHS);
+    }
 }
 
 static json_t *segments(void)
