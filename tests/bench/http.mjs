@@ -10,12 +10,16 @@
 //   and the daemon's CPU time per request (user + system, from /proc), which
 //   the other work on a shared machine moves less than requests per second;
 // - with ZHESTD_OLD=path/to/an/older/zhestd, the cached sentence and the
-//   uncached JSON and binary ones on that build too, new / old.
+//   uncached JSON and binary ones on that build too, new / old; it reads
+//   the schema and web root of ZHESTD_OLD_ROOT, else of the tree it was
+//   built in (ROOT/build/zhestd, as wire.mjs builds build/bench-old/REF/)
+//   when that has a schema/, else this tree's (an older build may not
+//   start on a newer schema).
 // Both servers log every request to a file. wrk and nginx come from
 // `make deps-bench`; a part is skipped without them.
 import { execFile, execFileSync, spawn } from 'node:child_process';
 import { chmod, mkdtemp, readFile, rm, writeFile } from 'node:fs/promises';
-import { openSync, closeSync } from 'node:fs';
+import { closeSync, existsSync, openSync } from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
@@ -96,17 +100,29 @@ async function waitPort(port) {
 const POOL_ARGS = ['--max-jobs-per-ip', '64', '--queue', '64'];
 const poolArgs = (bin) => (execFileSync(bin, ['--help'], { encoding: 'utf8' }).includes('--max-jobs-per-ip') ? POOL_ARGS : []);
 
-// zhestd `bin` on a fresh database in dir, its log in a file (as nginx's).
-async function startDaemon(bin, dir, extra = []) {
+// The source tree whose schema/ and web/ build `bin` is served with.
+function treeOf(bin) {
+  if (process.env.ZHESTD_OLD_ROOT) return process.env.ZHESTD_OLD_ROOT;
+  const built = path.resolve(path.dirname(bin), '..');
+  return existsSync(path.join(built, 'schema')) ? built : repoRoot;
+}
+
+// zhestd `bin` on a fresh database in dir, its log in a file (as nginx's),
+// with the schema and web root of the tree `root`.
+async function startDaemon(bin, dir, extra = [], root = repoRoot) {
   const port = await freePort();
   const log = openSync(path.join(dir, 'zhestd.log'), 'w');
   const child = spawn(bin, ['--port', String(port), '--bind', '127.0.0.1', '--db', path.join(dir, 'zhest.db'),
-    '--web', path.join(repoRoot, 'web'), '--schema', path.join(repoRoot, 'schema'), '--max-conns-per-ip', '512',
+    '--web', path.join(root, 'web'), '--schema', path.join(root, 'schema'), '--max-conns-per-ip', '512',
     ...extra],
   { stdio: ['ignore', 'ignore', log] });
   closeSync(log);
-  await waitPort(port);
   const exited = new Promise((r) => child.on('exit', r));
+  const early = exited.then(async (code) => {
+    throw new Error(`${bin} exited (${code}) before it listened: ${await readFile(path.join(dir, 'zhestd.log'), 'utf8')}`);
+  });
+  await Promise.race([waitPort(port), early]);
+  early.catch(() => {}); // exiting later is stop()'s
   return { url: `http://127.0.0.1:${port}`, pid: child.pid, stop: () => { child.kill('SIGTERM'); return exited; } };
 }
 
@@ -143,9 +159,9 @@ const gz = ['Accept-Encoding: gzip'];
 const SENTENCE = `/api/v1/sequence?text=${encodeURIComponent('Дякую мама тато друг привіт')}`;
 
 // The figures of one build; `nginx` (a folder) gets the bytes nginx serves.
-async function measure(bin, tmp, { nginx, label }) {
+async function measure(bin, tmp, { nginx, label, root }) {
   const dir = await mkdtemp(path.join(tmp, `${label}-`));
-  const srv = await startDaemon(bin, dir, poolArgs(bin));
+  const srv = await startDaemon(bin, dir, poolArgs(bin), root);
   const out = {};
   try {
     const signs = JSON.parse((await get(`${srv.url}/api/v1/signs?limit=200`)).body).signs;
@@ -227,8 +243,9 @@ try {
     console.log('nginx: not installed; the comparison is skipped (make deps-bench)');
   }
   if (process.env.ZHESTD_OLD) {
-    const old = await measure(process.env.ZHESTD_OLD, tmp, { label: 'old' });
-    console.log(`old build (${process.env.ZHESTD_OLD}): sizes ${old.sizes}`);
+    const oldRoot = treeOf(process.env.ZHESTD_OLD);
+    const old = await measure(process.env.ZHESTD_OLD, tmp, { label: 'old', root: oldRoot });
+    console.log(`old build (${process.env.ZHESTD_OLD}, schema and web of ${oldRoot}): sizes ${old.sizes}`);
     console.log(`old_sentence_cached_gzip ${fmt(old.cached)}; new / old ${ratio(now.cached, old.cached)}`);
     console.log(`old_motion_gzip ${fmt(old.motion)}; new / old ${ratio(now.motion, old.motion)}`);
     console.log(`old_uncached_10_words_json_warm ${fmt(old.uncached)}; new / old ${ratio(now.uncached, old.uncached)}, ` +
