@@ -58,7 +58,7 @@ function motionRequests(page) {
   return seen;
 }
 
-/** Waits until the stage plays past frame 5, then pauses there and returns the frame. */
+/** Waits until the stage (its clip looping) plays past frame 5, then pauses there and returns the frame. */
 async function playsOn(page, stage) {
   await page.waitForFunction((s) => s.player.playing && s.player.frame > 5, stage, { timeout: 60000 });
   return stage.evaluate((s) => {
@@ -79,7 +79,7 @@ test('the page\'s picker lists the avatars; choosing compact loads its model, ke
   assert.ok(crown.default - crown.compact > 0.1, JSON.stringify(crown));
 
   const page = await watchedPage(browser, problems, { width: 1200, height: 820 });
-  await page.goto(`${srv.url}/?sign=${hello.id}&view=front`);
+  await page.goto(`${srv.url}/?sign=${hello.id}&view=front&loop=1`); // looping: a loaded machine may not see a short sign play
   await page.evaluate(() => window.zhest.ready);
   const options = await page.locator('#avatar option').evaluateAll((os) => os.map((o) => [o.value, o.textContent]));
   assert.deepEqual(options, avatars.map((a) => [a.id, a.name]));
@@ -122,7 +122,7 @@ test('the embed takes avatar=compact: its model and the motion asked for it', as
   const [compact, hello] = await Promise.all([api('avatars/compact'), HELLO()]);
   const page = await watchedPage(browser, problems, { width: 400, height: 500 });
   const asked = motionRequests(page);
-  await page.goto(`${srv.url}/embed.html?avatar=compact&signs=${hello.id}&autoplay=1&view=front`);
+  await page.goto(`${srv.url}/embed.html?avatar=compact&signs=${hello.id}&autoplay=1&loop=1&view=front`);
   await page.evaluate(async () => {
     await customElements.whenDefined('zhest-avatar');
     return document.querySelector('zhest-avatar').ready;
