@@ -15,7 +15,7 @@ RUN make web/vendor/meshopt_decoder.mjs
 FROM debian:12
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends libmicrohttpd12 libjansson4 libsqlite3-0 zlib1g libssl3 libexpat1 \
-    libhunspell-1.7-0 hunspell-uk libmeshoptimizer2d \
+    libhunspell-1.7-0 hunspell-uk libmeshoptimizer2d libjpeg62-turbo \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --home-dir /var/lib/zhest --create-home zhest
 COPY --from=build /src/build/zhestd /usr/local/bin/zhestd

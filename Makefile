@@ -1,7 +1,7 @@
 # zhest: every task. `make run` and `make test` work on a fresh Debian 12
 # machine: `deps` installs what is missing first.
 CC      ?= cc
-PKGS     = libmicrohttpd jansson sqlite3 zlib libcrypto cglm hunspell expat
+PKGS     = libmicrohttpd jansson sqlite3 zlib libcrypto cglm hunspell expat libjpeg
 CFLAGS  ?= -O2 -g
 VERSION  = 0.1.0
 CFLAGS  += -std=c11 -D_GNU_SOURCE -Wall -Wextra -Werror -Iserver -DZHEST_VERSION=\"$(VERSION)\"
@@ -22,7 +22,7 @@ DB      ?= var/zhest.db
 # optional load tools of the benchmarks.
 APT_BUILD = build-essential pkg-config libmicrohttpd-dev libjansson-dev libsqlite3-dev \
             zlib1g-dev libssl-dev libcglm-dev libhunspell-dev hunspell-uk libexpat1-dev \
-            libmeshoptimizer-dev
+            libmeshoptimizer-dev libjpeg62-turbo-dev
 APT_TEST  = libcmocka-dev chromium clang libclang-rt-14-dev wrk
 APT_BENCH = wrk nginx-light sqlite3
 # make interop: Blender and the numpy its glTF add-on needs.

@@ -1,5 +1,6 @@
 #include "formats/gltfimg.h"
 
+#include "formats/jpegcheck.h"
 #include "formats/pngcheck.h"
 
 #include <errno.h>
@@ -199,6 +200,7 @@ int gltfimg_read(const json_t *root, long image, const uint8_t *bytes, size_t le
 {
     const json_t *img = json_array_get(json_object_get(root, "images"), (size_t)image);
     const char *declared = json_string_value(json_object_get(img, "mimeType")), *mime = NULL, *why;
+    char jwhy[JPEGCHECK_WHY_MAX];
     uint8_t *own = NULL;
     uint32_t w = 0, h = 0;
     char field[64];
@@ -230,6 +232,9 @@ int gltfimg_read(const json_t *root, long image, const uint8_t *bytes, size_t le
     } else if (strcmp(mime, "image/png") == 0 && (rc = pngcheck(bytes, len, &why)) < 0) {
         if (rc == -EINVAL)
             rc = refuse(fault, rc, field, "is not a whole PNG: it %s", why);
+    } else if (strcmp(mime, "image/jpeg") == 0 && (rc = jpegcheck(bytes, len, jwhy)) < 0) {
+        if (rc == -EINVAL)
+            rc = refuse(fault, rc, field, "is not a whole JPEG: it %s", jwhy);
     } else {
         out->data = own ? own : malloc(len ? len : 1);
         rc = out->data ? 0 : -ENOMEM;

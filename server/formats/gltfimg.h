@@ -3,8 +3,8 @@
  * bytes (a bufferView's, or a base64 data URI's) checked to be a PNG or a
  * JPEG of a size a browser can draw. The bytes are kept as they are: a
  * PNG is checked to be whole (formats/pngcheck: its chunks, CRCs and data
- * inflated and counted), a JPEG only as far as the header that says its
- * size. */
+ * inflated and counted), and so is a JPEG (formats/jpegcheck: decoded
+ * through to its EOI). */
 #ifndef ZHEST_GLTFIMG_H
 #define ZHEST_GLTFIMG_H
 

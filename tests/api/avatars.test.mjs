@@ -17,6 +17,7 @@ import { createRequire } from 'node:module';
 import { compressGlb, makeVrm0, naturalBones, pack, TEXTURED } from './vrm0.mjs';
 import { parseGlb } from '../meaning/glb.mjs';
 import { encodePng } from '../browser/png.mjs';
+import { encodeGreyJpeg } from './jpeg.mjs';
 
 const validator = createRequire(import.meta.url)('gltf-validator');
 
@@ -297,6 +298,32 @@ test('textures that cannot be kept are refused with the field named', async () =
     assert.equal(r.status, status, `${field}: ${r.body}`);
     assert.equal(r.json().error.field, field, r.body.toString());
     assert.match(r.json().error.message, message);
+  }
+  assert.deepEqual(await ids(), before);
+});
+
+// JPEGs are read through as PNGs are (libjpeg, to the EOI): a whole one is
+// kept byte for byte; one cut anywhere after its frame header, or whose
+// frame says more rows than its scan has, is refused with the field.
+test('a JPEG texture must be whole', async () => {
+  const good = makeVrm0({ texture: true });
+  const jpeg = encodeGreyJpeg(16, 8);
+  const withJpeg = (b) => editGlb(good, (j) => { j.images[1].uri = `data:image/jpeg;base64,${b.toString('base64')}`; });
+  const r = await post(withJpeg(jpeg), 'Grey belt');
+  assert.equal(r.status, 201, r.body.toString());
+  const { json, view } = chunks((await request(`${srv.url}/api/v1/avatars/${r.json().id}/model.glb?compress=none`)).body);
+  const kept = json.images.filter((img) => img.mimeType === 'image/jpeg');
+  assert.equal(kept.length, 1);
+  assert.ok(view(kept[0].bufferView).equals(jpeg));
+  const before = await ids();
+  const taller = Buffer.from(jpeg);
+  taller.writeUInt16BE(16, jpeg.sof + 5);
+  for (const bad of [jpeg.subarray(0, jpeg.length - 1), jpeg.subarray(0, jpeg.length - 2),
+    jpeg.subarray(0, jpeg.length - 4), jpeg.subarray(0, jpeg.sof + 30), taller]) {
+    const res = await post(withJpeg(bad), 'Cut belt');
+    assert.equal(res.status, 400, res.body.toString());
+    assert.equal(res.json().error.field, 'images[1].uri');
+    assert.match(res.json().error.message, /not a whole JPEG/);
   }
   assert.deepEqual(await ids(), before);
 });

@@ -22,6 +22,7 @@
 
 #include "formats/glb.h"
 #include "formats/gltfin.h"
+#include "jpegmake.h"
 
 static struct avatar def;
 static uint8_t *file;
@@ -32,11 +33,16 @@ static uint32_t rd32(const uint8_t *p)
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
+/* A whole 64 x 32 JPEG, made by libjpeg in setup (jpegmake.h). */
+static unsigned char *jpeg;
+static size_t jpeg_len;
+
 static int setup(void **state)
 {
     (void)state;
     if (avatar_generate(&def) < 0 || glb_write(&def, &file, &file_len) < 0)
         return -1;
+    jpegmake(64, 32, 0, &jpeg, &jpeg_len);
     return 0;
 }
 
@@ -45,6 +51,7 @@ static int teardown(void **state)
     (void)state;
     avatar_free(&def);
     free(file);
+    free(jpeg);
     return 0;
 }
 
@@ -380,12 +387,6 @@ static void test_mutations(void **state)
     json_decref(doc);
 }
 
-/* A JPEG as far as its frame header (64 x 32 pixels), which is all the
- * reader looks at: start of image, a JFIF segment, SOF0, end of image. */
-static const uint8_t jpeg[] = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x10, 'J',  'F',  'I',  'F',  0x00, 0x01, 0x01,
-                               0x00, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00, 0xFF, 0xC0, 0x00, 0x11, 0x08, 0x00,
-                               0x20, 0x00, 0x40, 0x03, 0x01, 0x22, 0x00, 0x02, 0x11, 0x01, 0x03, 0x11, 0x01,
-                               0xFF, 0xD9};
 
 /* A data URI of n bytes, in base64 (RFC 4648). Owned by the caller. */
 static char *data_uri(const char *mime, const uint8_t *b, size_t n)
@@ -430,7 +431,7 @@ static json_t *textured_doc(const uint8_t *b, size_t n, const char *mime)
  * where the reader finds the same bytes again. */
 static void test_textures(void **state)
 {
-    json_t *doc = textured_doc(jpeg, sizeof(jpeg), "image/jpeg");
+    json_t *doc = textured_doc(jpeg, jpeg_len, "image/jpeg");
     struct avatar a, b;
     struct gltf_fault f;
     uint8_t *glb;
@@ -441,8 +442,8 @@ static void test_textures(void **state)
     json_decref(doc);
     assert_int_equal(a.mesh.nimages, 1);
     assert_string_equal(a.mesh.images[0].mime, "image/jpeg");
-    assert_int_equal(a.mesh.images[0].len, sizeof(jpeg));
-    assert_memory_equal(a.mesh.images[0].data, jpeg, sizeof(jpeg));
+    assert_int_equal(a.mesh.images[0].len, jpeg_len);
+    assert_memory_equal(a.mesh.images[0].data, jpeg, jpeg_len);
     assert_int_equal(a.mesh.nparts, 1);
     assert_int_equal(a.mesh.parts[0].first_tri, 0);
     assert_int_equal(a.mesh.parts[0].ntris, def.mesh.ntris);
@@ -458,7 +459,7 @@ static void test_textures(void **state)
     assert_int_equal(gltfin_read(glb, len, &b, &f), 0);
     free(glb);
     assert_int_equal(b.mesh.nimages, 1);
-    assert_memory_equal(b.mesh.images[0].data, jpeg, sizeof(jpeg));
+    assert_memory_equal(b.mesh.images[0].data, jpeg, jpeg_len);
     assert_int_equal(b.mesh.nparts, 2);
     assert_int_equal(b.mesh.parts[1].first_tri, 100);
     assert_int_equal(b.mesh.parts[1].image, 0);
@@ -476,35 +477,45 @@ static void test_textures(void **state)
 static void test_texture_refusals(void **state)
 {
     static const uint8_t gif[] = "GIF89a\x10\x00\x10\x00";
-    uint8_t big[sizeof(jpeg)];
+    uint8_t *big = malloc(jpeg_len);
+    size_t sof = 2;
     json_t *doc;
 
     (void)state;
     doc = textured_doc(gif, sizeof(gif), NULL);
     expect_fault(doc, -EINVAL, "images[0].uri");
-    doc = textured_doc(jpeg, sizeof(jpeg), "image/png");
+    doc = textured_doc(jpeg, jpeg_len, "image/png");
     expect_fault(doc, -EINVAL, "images[0].mimeType");
-    memcpy(big, jpeg, sizeof(jpeg));
-    big[25] = 0x20; /* 8224 pixels high */
-    doc = textured_doc(big, sizeof(big), NULL);
+    assert_non_null(big);
+    memcpy(big, jpeg, jpeg_len);
+    while (big[sof] != 0xFF || big[sof + 1] != 0xC0)
+        sof++;
+    big[sof + 5] = 0x20; /* 8224 pixels high */
+    doc = textured_doc(big, jpeg_len, NULL);
     expect_fault(doc, -EFBIG, "images[0].uri");
-    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    free(big);
+    /* Cut in half, or before its EOI (the header all there): not whole. */
+    doc = textured_doc(jpeg, jpeg_len / 2, NULL);
+    expect_fault(doc, -EINVAL, "images[0].uri");
+    doc = textured_doc(jpeg, jpeg_len - 2, "image/jpeg");
+    expect_fault(doc, -EINVAL, "images[0].uri");
+    doc = textured_doc(jpeg, jpeg_len, NULL);
     json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "uri", json_string("skin.png"));
     expect_fault(doc, -EINVAL, "images[0].uri");
-    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    doc = textured_doc(jpeg, jpeg_len, NULL);
     json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "uri",
                         json_string("data:image/png;base64,#not64#"));
     expect_fault(doc, -EINVAL, "images[0].uri");
-    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    doc = textured_doc(jpeg, jpeg_len, NULL);
     json_object_set_new(json_object_get(json_object_get(json_array_get(json_object_get(doc, "materials"), 0),
                                                         "pbrMetallicRoughness"),
                                         "baseColorTexture"),
                         "texCoord", json_integer(1));
     expect_fault(doc, -EINVAL, "materials[0].pbrMetallicRoughness.baseColorTexture.texCoord");
-    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    doc = textured_doc(jpeg, jpeg_len, NULL);
     json_object_del(json_array_get(json_object_get(doc, "textures"), 0), "source");
     expect_fault(doc, -EINVAL, "textures[0].source");
-    doc = textured_doc(jpeg, sizeof(jpeg), NULL);
+    doc = textured_doc(jpeg, jpeg_len, NULL);
     json_object_set_new(json_array_get(json_object_get(doc, "images"), 0), "bufferView", json_integer(9999));
     expect_fault(doc, -EINVAL, "images[0]");
 }
