@@ -270,6 +270,73 @@ static void test_optional_bones(void **state)
     avatar_free(&a);
 }
 
+/* The morph of def named `name`: its index, or a failure. */
+static int def_morph(const char *name)
+{
+    for (int k = 0; k < def.mesh.nmorphs; k++)
+        if (strcmp(def.mesh.morph_names[k], name) == 0)
+            return k;
+    fail_msg("no morph %s", name);
+    return -1;
+}
+
+/* A VRM 1.0 file whose targets are not named as ARKit's (a VRoid-style
+ * "Fcl_" name each) and whose only word on them is VRMC_vrm's preset
+ * expressions: aa binds jawOpen's target at half weight, blinkLeft and
+ * blinkRight the eyes'. They come back as the ARKit morphs the VRM 1.0
+ * specification's presets mean (aa the open jaw), with the bound deltas
+ * times the bind's weight, and no morph for an unbound target. */
+static void test_vrm1_presets(void **state)
+{
+    json_t *doc = file_json(), *vrm, *mesh_node_binds, *names = json_array();
+    const char *want[] = {"jawOpen", "eyeBlinkLeft", "eyeBlinkRight"};
+    const double weight[] = {0.5, 1.0, 1.0};
+    struct avatar a;
+    struct gltf_fault f;
+    json_int_t node = -1;
+    size_t i;
+    json_t *n;
+
+    (void)state;
+    json_array_foreach(json_object_get(doc, "nodes"), i, n)
+        if (json_object_get(n, "mesh") && json_object_get(n, "skin"))
+            node = (json_int_t)i;
+    assert_true(node >= 0);
+    for (int k = 0; k < def.mesh.nmorphs; k++) {
+        char name[32];
+
+        snprintf(name, sizeof(name), "Fcl_%d", k);
+        json_array_append_new(names, json_string(name));
+    }
+    json_object_set_new(json_object_get(json_array_get(json_object_get(doc, "meshes"), 0), "extras"), "targetNames", names);
+    vrm = json_object_get(json_object_get(doc, "extensions"), "VRMC_vrm");
+    assert_non_null(vrm);
+    mesh_node_binds = json_object();
+    for (int m = 0; m < 3; m++)
+        json_object_set_new(mesh_node_binds, m == 0 ? "aa" : m == 1 ? "blinkLeft" : "blinkRight",
+                            json_pack("{s:[{s:I, s:i, s:f}]}", "morphTargetBinds", "node", node, "index",
+                                      def_morph(want[m]), "weight", weight[m]));
+    json_object_set_new(vrm, "expressions", json_pack("{s:o}", "preset", mesh_node_binds));
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    json_decref(doc);
+    assert_int_equal(a.mesh.nmorphs, 3);
+    for (int m = 0; m < 3; m++) {
+        int j = -1, k = def_morph(want[m]);
+
+        for (int x = 0; x < a.mesh.nmorphs; x++)
+            if (strcmp(a.mesh.morph_names[x], want[m]) == 0)
+                j = x;
+        assert_true(j >= 0);
+        for (uint32_t v = 0; v < def.mesh.nverts; v += 3) {
+            vec3 d;
+
+            glm_vec3_scale(&def.mesh.morph_pos[(size_t)k * 3 * def.mesh.nverts + 3 * v], (float)weight[m], d);
+            assert_vec3_near(&a.mesh.morph_pos[(size_t)j * 3 * a.mesh.nverts + 3 * v], d, 1e-6f);
+        }
+    }
+    avatar_free(&a);
+}
+
 static void expect_fault(json_t *doc, int want_rc, const char *field)
 {
     struct avatar a;
@@ -607,6 +674,7 @@ int main(void)
         cmocka_unit_test(test_faces_minus_z),
         cmocka_unit_test(test_a_pose),
         cmocka_unit_test(test_optional_bones),
+        cmocka_unit_test(test_vrm1_presets),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_mutations),
         cmocka_unit_test(test_textures),
