@@ -215,6 +215,35 @@ static void place_eyes(struct figure *fg, const vec3 *rest)
     }
 }
 
+/* Finger joints the file lacks (VRM makes a finger's Intermediate and
+ * Distal optional: a two- or one-jointed finger), placed down the finger
+ * from the joint above, the default's segment scaled as that joint's own
+ * is. They have no skin: the finger's stays on the joints the file has.
+ * The default order puts a parent first, so an Intermediate is placed
+ * before its Distal. */
+static void place_finger_ends(struct figure *fg, const vec3 *rest)
+{
+    for (int b = 0; b < fg->def.n; b++) {
+        const char *name = fg->def.bones[b].name;
+        int p = fg->def.bones[b].parent, pp = p >= 0 ? fg->def.bones[p].parent : -1;
+        float had, len;
+        vec3 dir;
+
+        if (fg->present[b] || (!strstr(name, "Intermediate") && !strstr(name, "Distal")) || pp < 0 ||
+            !fg->present[p] || !fg->present[pp])
+            continue;
+        glm_vec3_sub(fg->start[p], fg->start[pp], dir);
+        had = glm_vec3_norm(dir);
+        len = glm_vec3_distance((float *)rest[b], (float *)rest[p]);
+        if (had < 1e-6f)
+            glm_vec3_sub((float *)rest[b], (float *)rest[p], dir);
+        else
+            glm_vec3_scale(dir, len / glm_vec3_distance((float *)rest[p], (float *)rest[pp]), dir);
+        glm_vec3_add(fg->start[p], dir, fg->start[b]);
+        fg->present[b] = 1;
+    }
+}
+
 static int refuse(struct gltf_fault *f, const char *fmt, float x)
 {
     snprintf(f->field, sizeof(f->field), "nodes");
@@ -339,6 +368,7 @@ int figure_conform(struct figure *fg, struct skel *out, struct gltf_fault *fault
     skel_rest_positions(&fg->def, rest);
     face_forward(fg);
     place_eyes(fg, rest);
+    place_finger_ends(fg, rest);
     t_pose(fg, rest);
     rc = ground(fg, fault);
     if (rc < 0)

@@ -507,11 +507,14 @@ static int bone_above(const struct doc *d, int n)
 /* --- the humanoid --------------------------------------------------------- */
 
 /* The bones the engine needs to sign (hand.c, collide.c, body.c, ik.c):
- * all of the default skeleton but these. */
+ * all of the default skeleton but these; a finger's Intermediate and
+ * Distal are placed by figure.c when the file lacks them. */
 static int optional_bone(const char *name)
 {
     static const char *const opt[] = {"upperChest", "jaw", "leftEye", "rightEye", "leftToes", "rightToes"};
 
+    if (strstr(name, "Intermediate") || strstr(name, "Distal"))
+        return 1;
     for (size_t i = 0; i < sizeof(opt) / sizeof(opt[0]); i++)
         if (strcmp(name, opt[i]) == 0)
             return 1;

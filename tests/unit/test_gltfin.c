@@ -351,6 +351,52 @@ static void expect_fault(json_t *doc, int want_rc, const char *field)
     json_decref(doc);
 }
 
+/* Fingers of fewer joints (VRM makes Intermediate and Distal optional):
+ * the index without its Distal, the little finger without its two last
+ * joints, the right thumb without its Distal. The missing joints are
+ * placed down the finger, so the skeleton keeps its 55 bones: the
+ * straightened fingers' joints where the default has them (the same
+ * proportions), the thumb's continuing its proximal bone's line. */
+static void test_optional_fingers(void **state)
+{
+    static const char *const gone[] = {"leftIndexDistal", "leftLittleIntermediate", "leftLittleDistal",
+                                       "rightThumbDistal"};
+    json_t *doc = file_json();
+    struct avatar a;
+    struct gltf_fault f;
+    vec3 ra[SKEL_MAX_BONES], rd[SKEL_MAX_BONES], seg;
+
+    (void)state;
+    for (size_t i = 0; i < 4; i++)
+        drop_bone(doc, gone[i]);
+    assert_int_equal(read_doc(doc, &a, &f), 0);
+    json_decref(doc);
+    assert_int_equal(a.skel.n, def.skel.n);
+    skel_rest_positions(&a.skel, ra);
+    skel_rest_positions(&def.skel, rd);
+    for (size_t i = 0; i < 3; i++)
+        assert_vec3_near(ra[skel_find(&a.skel, gone[i])], rd[skel_find(&def.skel, gone[i])], 1e-4f);
+    /* The thumb: the default's length from the proximal joint, on the line
+     * from the metacarpal's start through the proximal's. */
+    {
+        int d = skel_find(&a.skel, "rightThumbDistal"), p = skel_find(&a.skel, "rightThumbProximal"),
+            m = skel_find(&a.skel, "rightThumbMetacarpal");
+        vec3 line, cross;
+
+        glm_vec3_sub(ra[d], ra[p], seg);
+        assert_true(fabsf(glm_vec3_norm(seg) - glm_vec3_distance(rd[d], rd[p])) < 1e-4f);
+        glm_vec3_sub(ra[p], ra[m], line);
+        glm_vec3_cross(seg, line, cross);
+        assert_true(glm_vec3_norm(cross) < 1e-4f * glm_vec3_norm(line) && glm_vec3_dot(seg, line) > 0);
+    }
+    /* Still refused: a finger without its Proximal. */
+    doc = file_json();
+    drop_bone(doc, "leftRingProximal");
+    expect_fault(doc, -EINVAL, "extensions.VRMC_vrm.humanoid.humanBones.leftRingProximal");
+    avatar_free(&a);
+}
+
+
 static void test_refusals(void **state)
 {
     json_t *doc;
@@ -675,6 +721,7 @@ int main(void)
         cmocka_unit_test(test_a_pose),
         cmocka_unit_test(test_optional_bones),
         cmocka_unit_test(test_vrm1_presets),
+        cmocka_unit_test(test_optional_fingers),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_mutations),
         cmocka_unit_test(test_textures),
