@@ -328,6 +328,23 @@ test('a JPEG texture must be whole', async () => {
   assert.deepEqual(await ids(), before);
 });
 
+// VRM makes a finger's last joints optional: a figure without them is
+// taken, the joints placed down the finger, and signs are made on it.
+test('fingers without their last joints are completed, not refused, and sign', async () => {
+  const r = await post(makeVrm0({ drop: ['leftIndexDistal', 'leftLittleIntermediate', 'leftLittleDistal'] }), 'Short fingers');
+  assert.equal(r.status, 201, r.body.toString());
+  const av = await getJson(`/api/v1/avatars/${r.json().id}`);
+  const got = restStarts(av.skeleton.bones);
+  const want = naturalBones();
+  assert.equal(av.skeleton.bones.length, 53);
+  // The straightened index continues at the fixture's proportions, where its Distal was.
+  assert.ok(near(got.leftIndexDistal, want.leftIndexDistal, 3e-3), `${got.leftIndexDistal} vs ${want.leftIndexDistal}`);
+  const list = await getJson('/api/v1/signs?q=' + encodeURIComponent('дідусь'));
+  const motion = await getJson(`/api/v1/signs/${list.signs[0].id}/motion?avatar=${r.json().id}`);
+  assert.deepEqual(motion.bones, av.skeleton.bones.map((b) => b.name));
+  assert.ok(motion.frames.length > 5);
+});
+
 test('bad files are refused with the field named, and nothing is written', async () => {
   const before = await ids();
   const good = makeVrm0();
