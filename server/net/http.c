@@ -929,6 +929,20 @@ int http_defer(const struct http_request *req, struct http_reply *rep)
  * what the answers of that long freed, and is reused meanwhile. */
 #define TRIM_MS 100
 
+/* Between those trims, free() must not give memory back on its own: glibc
+ * maps a block past its mmap threshold anew each time (and unmaps it on
+ * free), and shrinks a thread's heap whenever its free top passes the trim
+ * threshold, so every answer faulted its 400 KB of JSON and its frame
+ * arrays in again. Both thresholds fixed high leave a heap's pages to be
+ * reused until trim_heaps gives them back. */
+#define HEAP_KEEP_BYTES (64u << 20)
+
+static void keep_heaps(void)
+{
+    mallopt(M_MMAP_THRESHOLD, (int)HEAP_KEEP_BYTES);
+    mallopt(M_TRIM_THRESHOLD, (int)HEAP_KEEP_BYTES);
+}
+
 static void trim_heaps(void)
 {
     static _Atomic uint64_t last;
@@ -1280,6 +1294,7 @@ int http_start(const struct http_config *cfg, http_handler handler, void *ctx,
         rc = -errno;
         goto fail;
     }
+    keep_heaps();
     rc = canned_responses(s);
     if (rc == 0)
         rc = pool_new(cfg->workers, cfg->queue, cfg->per_ip_jobs, &s->pool);
