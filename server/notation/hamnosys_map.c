@@ -21,7 +21,7 @@
 /* --- tables shared by reading and writing --- */
 
 enum { S = FSTATE_STRAIGHT, SH = FSTATE_STRAIGHT_HORIZONTAL, B = FSTATE_BENT, HB = FSTATE_HALF_BENT,
-       P = FSTATE_PRESSED };
+       P = FSTATE_PRESSED, DB = FSTATE_DOUBLE_BENT, DH = FSTATE_DOUBLE_HOOKED };
 
 /* The twelve base forms: the fingers they select (bit 0 the index), the
  * selected fingers' state and the others', mutual and thumb positions. */
@@ -48,16 +48,16 @@ static const struct base {
 
 static const char *const thumb_mods[] = {"hamthumboutmod", "hamthumbacrossmod", "hamthumbopenmod"};
 
-/* Finger bendings and the finger state each becomes (exact: 1). */
+/* Finger bendings and the finger state each becomes. */
 static const struct bend {
     const char *name;
-    int state, exact;
+    int state;
 } bends[] = {
-    {"hamfingerstraightmod", SH, 1}, /* bent at the knuckle only */
-    {"hamfingerbendmod", HB, 1},     /* rounded */
-    {"hamfingerhookmod", B, 1},      /* hooked */
-    {"hamdoublehooked", P, 0},       /* all joints bent: the finger folded */
-    {"hamdoublebent", P, 0},
+    {"hamfingerstraightmod", SH}, /* bent at the knuckle only */
+    {"hamfingerbendmod", HB},     /* rounded */
+    {"hamfingerhookmod", B},      /* hooked */
+    {"hamdoublehooked", DH},      /* the end joints bent tight */
+    {"hamdoublebent", DB},        /* bent at the knuckle and the middle joint */
 };
 #define NBENDS ((int)(sizeof(bends) / sizeof(bends[0])))
 
@@ -394,8 +394,6 @@ static int read_shape(struct reader *r, int nd, struct rhand *h)
                 sp.thumb = find_in(thumb_mods, 3, name_of(r, c));
         } else if (k->kind == HN_MOD) {
             sp.bend = find_bend(name_of(r, c));
-            if (!bends[sp.bend].exact)
-                note(r, c, "the fingers pressed (folded)");
         } else if (k->kind == HN_FINGERS && finger_contact(r, c, &sp)) {
             continue;
         } else if (k->kind == HN_FINGERS) {
@@ -415,8 +413,6 @@ static int read_shape(struct reader *r, int nd, struct rhand *h)
                     note(r, d, "the thumb among the fingers: left out (the thumb modifiers place it)");
                 }
             }
-            if (bend >= 0 && !bends[bend].exact)
-                note(r, c, "the finger pressed (folded)");
             if (bend >= 0 && last >= 0)
                 sp.fbend[last] = bend;
             else if (last >= 0)

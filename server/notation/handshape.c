@@ -9,6 +9,8 @@ static const float state_flex[FSTATE_N][3] = {
     [FSTATE_BENT] = {15, 92, 70},
     [FSTATE_HALF_BENT] = {40, 50, 22},
     [FSTATE_PRESSED] = {88, 98, 65},
+    [FSTATE_DOUBLE_BENT] = {50, 90, 15},
+    [FSTATE_DOUBLE_HOOKED] = {10, 100, 75},
 };
 
 /* Spread, degrees, positive away from the middle finger (for the middle

@@ -4,7 +4,7 @@
 
 static const char *const finger[] = {"thumb", "index", "middle", "ring", "little"};
 static const char *const finger_state[] = {"straight", "straight_horizontal", "bent", "half_bent",
-                                           "pressed"};
+                                           "pressed", "double_bent", "double_hooked"};
 static const char *const mutual[] = {"spread", "together", "stacked", "pads", "pressed_over"};
 static const char *const thumb[] = {"side", "out", "across", "holds", "touch_index",
                                     "touch_middle", "touch_ring", "touch_little", "opposed"};

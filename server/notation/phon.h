@@ -41,6 +41,8 @@ enum phon_finger_state {
     FSTATE_BENT,                /* зігнутий: hooked */
     FSTATE_HALF_BENT,           /* напівзігнутий: rounded */
     FSTATE_PRESSED,             /* притиснутий до долоні чи інших пальців */
+    FSTATE_DOUBLE_BENT,         /* двічі зігнутий: at the knuckle and the middle joint (hamdoublebent) */
+    FSTATE_DOUBLE_HOOKED,       /* двічі загнутий: hooked tight at both end joints (hamdoublehooked) */
     FSTATE_N
 };
 

@@ -43,6 +43,12 @@ const STATE_RANGES = {
   half_bent: [[30, 50], [45, 55], [20, 25]],
   bent: [[0, 25], [90, 95], [70, 70]],
   pressed: [[85, 90], [95, 100], [60, 70]],
+  // not in anatomy.md: HamNoSys's words for its bending diacritics
+  // (double-bent: an angle at the knuckle and at the middle joint, the end
+  // joint left nearly straight; double-hooked: the knuckle nearly straight,
+  // the two end joints bent tighter than the hook of "bent")
+  double_bent: [[40, 60], [85, 95], [0, 20]],
+  double_hooked: [[0, 15], [95, 100], [71, 80]],
 };
 const JOINT_RANGES = [[0, 90], [0, 100], [0, 80]];
 // the six axes shared by palm orientations and finger directions
@@ -186,7 +192,8 @@ test('phon.c parses into every set that phon.h declares', () => {
   assert.ok(nsets >= 19, `phon.h sets: ${nsets}`);
   assert.equal(phonSets.length, nsets);
   for (const s of phonSets) assert.ok(s.ids.length > 0, s.name);
-  assert.deepEqual(phon.finger_states, ['straight', 'straight_horizontal', 'bent', 'half_bent', 'pressed']);
+  assert.deepEqual(phon.finger_states,
+    ['straight', 'straight_horizontal', 'bent', 'half_bent', 'pressed', 'double_bent', 'double_hooked']);
 });
 
 test('the inventory has every set of phon.c, with the same ids in the same order', () => {

@@ -256,6 +256,8 @@ static void test_refusals(void **state)
 
 /* --- readings, against what the symbols mean --- */
 
+static void assert_round_trip(const json_t *d);
+
 static void test_meaning_hand(void **state)
 {
     json_t *notes = json_array(), *d;
@@ -294,6 +296,26 @@ static void test_meaning_hand(void **state)
                    "hamextfingeru hampalml hamchest", notes);
     assert_string_equal(dom(d, 0, "handshape"), "letter_o");
     json_decref(d);
+    /* the double bendings: of all selected fingers, or of one after its digit */
+    {
+        static const char *const cases[][3] = {
+            {"hamflathand hamdoublebent", "index", "double_bent"},
+            {"hamfinger2345 hamdoublehooked", "little", "double_hooked"},
+            {"hamfinger23 hammiddlefinger hamdoublebent", "middle", "double_bent"},
+        };
+        char names[128];
+
+        for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+            snprintf(names, sizeof(names), "%s hamextfingero hampalml hamchest", cases[i][0]);
+            d = read_names(names, notes);
+            assert_string_equal(json_string_value(json_object_get(json_object_get(json_object_get(
+                                    json_object_get(json_array_get(json_object_get(d, "phases"), 0), "dominant"),
+                                    "handshape"), "fingers"), cases[i][1])),
+                                cases[i][2]);
+            assert_round_trip(d);
+            json_decref(d);
+        }
+    }
     assert_int_equal(json_array_size(notes), 0);
     json_decref(notes);
 }
