@@ -164,15 +164,41 @@ static int moves(const struct motion *m, int f)
     return !same_pose(&m->frames[(size_t)(f - 1) * nchan], &m->frames[(size_t)f * nchan], (int)nchan);
 }
 
+/* Whether frame f of m is one of its key frames. */
+static int is_key(const struct motion *m, int f)
+{
+    for (int k = 0; k < m->nkeys; k++)
+        if (m->key_frames[k] == f)
+            return 1;
+    return 0;
+}
+
+/* Whether the run of moving frames that frame f (moving) is in ends at a
+ * key state: a step between two phases, which a sentence re-times
+ * (add_part), not a movement. */
+static int in_step(const struct motion *m, int f)
+{
+    while (f < m->nframes - 1 && !is_key(m, f) && moves(m, f + 1))
+        f++;
+    return is_key(m, f);
+}
+
 float sequence_fastest(const struct skel *s, const struct motion *m)
 {
     size_t nchan = 3 * (size_t)s->n;
     float fastest = 0.0f;
+    int step = 0;
 
-    for (int f = 1; f < m->nframes; f++)
-        if (moves(m, f))
+    for (int f = 1; f < m->nframes; f++) {
+        if (!moves(m, f))
+            continue;
+        /* A run's first moving frame decides for the whole run. */
+        if (f == 1 || !moves(m, f - 1) || is_key(m, f - 1))
+            step = in_step(m, f);
+        if (!step)
             fastest = fmaxf(fastest, transition_step(s, &m->frames[(size_t)(f - 1) * nchan],
-                                                 &m->frames[(size_t)f * nchan]));
+                                                     &m->frames[(size_t)f * nchan]));
+    }
     return fastest;
 }
 
@@ -202,30 +228,69 @@ static int append_at(struct sentence *st, const struct motion *m, float x)
     return append(st, f, w, 1);
 }
 
-/* Appends part p with every run of a held pose cut to `hold` frames and
- * every run of moving frames resampled `tempo` times faster, and its
- * segment. Each key frame ends a run, so that it is kept as it is and
- * its key follows it. */
+/* Appends m's step between phases from frame `from` to its key frame `to`
+ * as a transition between the same two poses in n frames (formula 4 in
+ * the sentence's mode), the last of them the key state itself. */
+static int append_step(struct sentence *st, const struct motion *m, int from, int to, int n,
+                       int mode)
+{
+    size_t nchan = (size_t)st->nchan, nmorphs = (size_t)st->nmorphs;
+    float *f = malloc(sizeof(float) * nchan * (size_t)n);
+    float *w = malloc(sizeof(float) * (nmorphs ? nmorphs : 1) * (size_t)n);
+    int rc = f && w ? 0 : -ENOMEM;
+
+    if (rc == 0) {
+        transition_fill(st->nchan, &m->frames[(size_t)from * nchan], &m->frames[(size_t)to * nchan], n,
+                        mode, f);
+        transition_fill(st->nmorphs, &m->morphs[(size_t)from * nmorphs],
+                        &m->morphs[(size_t)to * nmorphs], n, mode, w);
+        memcpy(&f[(size_t)(n - 1) * nchan], &m->frames[(size_t)to * nchan], sizeof(float) * nchan);
+        memcpy(&w[(size_t)(n - 1) * nmorphs], &m->morphs[(size_t)to * nmorphs], sizeof(float) * nmorphs);
+        rc = append(st, f, w, n);
+    }
+    free(f);
+    free(w);
+    return rc;
+}
+
+/* Appends part p with every run of a held pose cut to `hold` frames, and
+ * its segment. A moving run that ends at a key state is the step between
+ * two phases, timed (synth.c) for citation form: it takes the frames a
+ * transition between the same poses takes (transition_leg_frames, at
+ * least SEQUENCE_STEP_LEAST); every other moving run (a movement) is
+ * resampled `tempo` times faster. Neither is made slower than as stored.
+ * Each key frame ends a run, so that it is kept as it is and its key
+ * follows it. */
 static int add_part(struct sentence *st, const struct skel *s, const struct seq_part *p, int hold,
-                    float tempo, int least)
+                    float tempo, int least, const struct seq_opts *o)
 {
     const struct motion *m = p->m;
     struct motion view = *m;
     int *keys = calloc((size_t)(m->nkeys ? m->nkeys : 1), sizeof(int));
     int start = st->nframes, from = 0, rc = keys ? 0 : -ENOMEM;
+    size_t nchan = 3 * (size_t)s->n;
+    int citation = tempo <= 1.0f;
 
     tempo = tempo_cap(s, p, tempo);
     if (rc == 0)
         rc = append_at(st, m, 0.0f);
     for (int f = 1; rc == 0 && f < m->nframes; f++) {
-        int moving = moves(m, f), key = 0, n;
+        int moving = moves(m, f), key = is_key(m, f), n, step = 0;
 
-        for (int k = 0; k < m->nkeys; k++)
-            key |= m->key_frames[k] == f;
         if (f < m->nframes - 1 && !key && moves(m, f + 1) == moving)
             continue;
         /* The run (from, f]. */
-        n = moving ? (int)fmaxf(1.0f, lroundf((float)(f - from) / tempo)) : f - from < hold ? f - from : hold;
+        if (moving && key && !citation)
+            step = transition_leg_frames(s, &m->frames[(size_t)from * nchan], &m->frames[(size_t)f * nchan],
+                                         o->koef, o->mode, SEQUENCE_STEP_LEAST);
+        if (step > 0 && step < f - from) {
+            rc = append_step(st, m, from, f, step, o->mode);
+            n = 0;
+        } else {
+            n = !moving ? (f - from < hold ? f - from : hold)
+                : step > 0 ? f - from
+                           : (int)fmaxf(1.0f, lroundf((float)(f - from) / tempo));
+        }
         for (int j = 1; rc == 0 && j <= n; j++)
             rc = append_at(st, m, moving ? (float)from + (float)(f - from) * (float)j / (float)n : (float)f);
         from = f;
@@ -344,7 +409,7 @@ int sequence_build(const struct collide_body *cb, const struct skel *s,
         }
         rc = add_transition(&st, cb, s, parts[i].m->frames, parts[i].m->morphs, o);
         if (rc == 0)
-            rc = add_part(&st, s, &parts[i], hold, tempo, least);
+            rc = add_part(&st, s, &parts[i], hold, tempo, least, o);
     }
     if (rc == 0)
         rc = add_transition(&st, cb, s, neutral, NULL, o);

@@ -16,20 +16,27 @@
 #define SEQUENCE_MAX_PARTS 200
 
 /* The pace inside a sentence (frames at 30 fps). A sign's held poses (key
- * state, end) last at most 0.1 s each, the sign at least 0.57 s (its end
- * held longer); a letter of a fingerspelled word is held 1 frame, its
- * word's first and last 3 more. Movements run up to SEQUENCE_SIGN_TEMPO or
- * SEQUENCE_LETTER_TEMPO times faster than in citation form, but never so
- * fast that a joint turns more than TRANSITION_STEP a frame. A sentence of
- * one sign or letter is the dictionary's citation form: its motion as
- * synthesised, each key state held 0.5 s (0.2 s after a movement), the
- * whole at least 0.8 s (synth.c). README "The pace" gives the figures. */
-#define SEQUENCE_SIGN_HOLD 3
-#define SEQUENCE_SIGN_LEAST 15
-#define SEQUENCE_SIGN_TEMPO 2.0f
+ * state, end) last at most 0.07 s each, the sign at least 0.6 s (its end
+ * held longer); a letter of a fingerspelled word is held 2 frames, its
+ * word's first and last 3 more. The step between two phases of a sign
+ * takes what a transition between the same poses takes (formula 4), its
+ * movements run up to SEQUENCE_SIGN_TEMPO (a letter's SEQUENCE_LETTER_TEMPO)
+ * times faster than in citation form, but never so fast that a joint turns
+ * more than TRANSITION_STEP a frame, nor slower than in citation form. A
+ * sentence of one sign or letter is the dictionary's citation form: its
+ * motion as synthesised, each key state held 0.5 s (0.2 s after a
+ * movement), the whole at least 0.8 s (synth.c). README "The pace" gives
+ * the figures. */
+#define SEQUENCE_SIGN_HOLD 2
+#define SEQUENCE_SIGN_LEAST 18
+#define SEQUENCE_SIGN_TEMPO 3.0f
 #define SEQUENCE_LETTER_HOLD 2
 #define SEQUENCE_EDGE_HOLD 3
 #define SEQUENCE_LETTER_TEMPO 2.0f
+/* A step between two phases of a sign takes the frames of a transition
+ * between the same poses (transition_leg_frames), at least these: a
+ * repeated contact goes from one key state to the next in 2 frames. */
+#define SEQUENCE_STEP_LEAST 2
 
 /* One sign of the sentence. */
 struct seq_part {
@@ -70,8 +77,9 @@ struct seq_opts {
 };
 
 /* The most any joint turns (degrees, as transition_step measures it)
- * between two consecutive frames of m on skeleton s: what caps m's tempo
- * inside a sentence. It depends on m and s alone and costs two forward
+ * between two consecutive frames of m's movements on skeleton s (the steps
+ * between its phases left out: a sentence re-times those): what caps the
+ * tempo of m's movements inside a sentence. It depends on m and s alone and costs two forward
  * kinematics a frame, so a caller that keeps m keeps it beside it. */
 float sequence_fastest(const struct skel *s, const struct motion *m);
 

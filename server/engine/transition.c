@@ -51,6 +51,12 @@ int transition_frames(float koef, float lmax)
 
 /* --- steps ----------------------------------------------------------------- */
 
+/* The angle (degrees) between two unit quaternions' rotations. */
+static float quat_angle(const versor a, const versor b)
+{
+    return glm_deg(2.0f * acosf(fminf(1.0f, fabsf(glm_quat_dot((float *)a, (float *)b)))));
+}
+
 /* The angle (degrees) between the rotations of two rigid matrices. */
 static float rotation_between(const mat4 a, const mat4 b)
 {
@@ -58,7 +64,7 @@ static float rotation_between(const mat4 a, const mat4 b)
 
     glm_mat4_quat((vec4 *)a, qa);
     glm_mat4_quat((vec4 *)b, qb);
-    return glm_deg(2.0f * acosf(fminf(1.0f, fabsf(glm_quat_dot(qa, qb)))));
+    return quat_angle(qa, qb);
 }
 
 /* Which bones are fingers: descendants of a hand. Their world rotation
@@ -76,21 +82,110 @@ static void find_fingers(const struct skel *s, int *finger)
     }
 }
 
-float transition_step(const struct skel *s, const float *a, const float *b)
+/* transition_step of poses a and b whose world matrices are ga and gb. */
+static float step_of(const struct skel *s, const int *finger, const float *a, const mat4 *ga,
+                     const float *b, const mat4 *gb)
 {
-    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
-    int finger[SKEL_MAX_BONES];
     float most = 0.0f;
 
-    find_fingers(s, finger);
-    skel_fk(s, a, ga);
-    skel_fk(s, b, gb);
     for (int c = 0; c < 3 * s->n; c++)
         most = fmaxf(most, fabsf(glm_deg(remainderf(b[c] - a[c], 2.0f * GLM_PIf))));
     for (int i = 0; i < s->n; i++)
         if (!finger[i])
             most = fmaxf(most, rotation_between(ga[i], gb[i]));
     return most;
+}
+
+float transition_step(const struct skel *s, const float *a, const float *b)
+{
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    int finger[SKEL_MAX_BONES];
+
+    find_fingers(s, finger);
+    skel_fk(s, a, ga);
+    skel_fk(s, b, gb);
+    return step_of(s, finger, a, ga, b, gb);
+}
+
+/* The world rotations of pose's bones but the fingers (as quaternions). */
+static void pose_turns(const struct skel *s, const int *finger, const float *pose, versor *q)
+{
+    mat4 g[SKEL_MAX_BONES];
+
+    skel_fk(s, pose, g);
+    for (int i = 0; i < s->n; i++)
+        if (!finger[i])
+            glm_mat4_quat(g[i], q[i]);
+}
+
+/* The largest step between consecutive frames of the k-frame leg a..b
+ * (a and b included), as transition_step counts it. */
+static float leg_step(const struct skel *s, const int *finger, const float *a, const float *b,
+                      int k, int mode)
+{
+    float f[NCHAN_MAX], most = 0.0f;
+    versor q[2][SKEL_MAX_BONES];
+    int nchan = 3 * s->n;
+
+    /* The channels go in equal steps (or minimum jerk's), the largest at
+     * w's steepest; only the world rotations need the frames. */
+    for (int c = 0; c < nchan; c++)
+        most = fmaxf(most, fabsf(glm_deg(remainderf(b[c] - a[c], 2.0f * GLM_PIf))));
+    most *= mode == TRANSITION_SMOOTH ? weight(mode, 0.5f + 0.5f / (float)k) -
+                                            weight(mode, 0.5f - 0.5f / (float)k)
+                                      : 1.0f / (float)k;
+    pose_turns(s, finger, a, q[0]);
+    for (int i = 1; i <= k; i++) {
+        int cur = i & 1;
+
+        if (i < k)
+            frame_at(nchan, a, b, k, i, mode, f);
+        pose_turns(s, finger, i < k ? f : b, q[cur]);
+        for (int j = 0; j < s->n; j++)
+            if (!finger[j])
+                most = fmaxf(most, quat_angle(q[0][j], q[1][j]));
+    }
+    return most;
+}
+
+/* The fastest a leg's frames turn against their mean (the peak of w's
+ * slope): minimum jerk's is 15/8 at its middle. */
+static float peak_slope(int mode)
+{
+    return mode == TRANSITION_SMOOTH ? 1.875f : 1.0f;
+}
+
+/* The frames formula (4) gives a..b, or those that spread the end poses'
+ * turn (as w spreads it) in TRANSITION_STEPs if more: nearly the frames
+ * the leg needs, without looking at them. */
+static int frames_guess(const struct skel *s, const float *a, const float *b, float koef,
+                        int mode, int least)
+{
+    int k = (int)ceilf(koef * transition_lmax(s, a, b) - 1e-4f);
+    float est = peak_slope(mode) * transition_step(s, a, b) / TRANSITION_STEP;
+
+    if (est > (float)k)
+        k = (int)ceilf(est - 1e-4f);
+    return k < least ? least : k;
+}
+
+int transition_leg_frames(const struct skel *s, const float *a, const float *b, float koef,
+                          int mode, int least)
+{
+    int finger[SKEL_MAX_BONES];
+    int k = frames_guess(s, a, b, koef, mode, least);
+
+    /* A bone's world rotation may turn faster on the way than its ends
+     * show: the frames are checked and k raised (a round or two reach it). */
+    find_fingers(s, finger);
+    for (int round = 0; round < 4; round++) {
+        float worst = leg_step(s, finger, a, b, k, mode);
+
+        if (worst <= TRANSITION_STEP)
+            break;
+        k = (int)ceilf((float)k * worst / TRANSITION_STEP);
+    }
+    return k;
 }
 
 /* --- L_max ---------------------------------------------------------------- */

@@ -53,6 +53,14 @@ float transition_lmax(const struct skel *s, const float *a, const float *b);
 /* k = ceil(koef * lmax), and at least TRANSITION_MIN_FRAMES. */
 int transition_frames(float koef, float lmax);
 
+/* The frames of one leg from pose a to pose b (s->n angle triples,
+ * radians) in mode: formula (4)'s k = ceil(koef * L_max) and at least
+ * `least`, or more where that would turn a joint more than TRANSITION_STEP
+ * between two of its frames (checked over the frames themselves: koef 8
+ * alone turns a hand's world rotation up to 50 deg a frame). */
+int transition_leg_frames(const struct skel *s, const float *a, const float *b, float koef,
+                          int mode, int least);
+
 /* The largest turn between poses a and b (s->n angle triples, radians)
  * in degrees: of any angle channel (the short way round) or of the world
  * rotation of any bone but a finger's. */
@@ -77,7 +85,8 @@ int transition_estimate_koef(const struct skel *s, const struct motion *clips, i
                              float *koef);
 
 /* The transition from pose a to pose b (s->n angle triples, radians) for
- * sentence assembly: formula (4) frames with k from koef, checked frame by
+ * sentence assembly: formula (4) frames with k from transition_leg_frames
+ * (no joint faster than TRANSITION_STEP a frame), checked frame by
  * frame against the collision pairs of cb. Contacts the end poses already
  * make are allowed: each pair may penetrate as deep as it does in a or b,
  * plus TRANSITION_COLLIDE_SLACK. When a frame goes deeper, the transition

@@ -126,10 +126,10 @@ test('a fingerspelled word runs at 3 or more letters a second, its first and las
   }
 });
 
-// Every one-phase sign of the seed lexicon in tens, as it lists them, and
-// a sentence with two-phase and four-phase signs among one-phase ones;
-// ten multi-phase signs still fall short (todo: the figures they reach are
-// in the message).
+// Every one-phase sign of the seed lexicon in tens, as it lists them, a
+// sentence with two-phase and four-phase signs among one-phase ones, and
+// ten multi-phase signs: the steps between their phases at the sentence's
+// pace, not the dictionary's.
 const SENTENCES = [
   ['Я (ЗАЙМЕННИК)', 'ТИ', 'ВІН', 'ВОНА', 'МИ', 'ВИ', 'ВОНИ', 'МІЙ', 'ВІТАННЯ', 'ДЯКУЮ'],
   ['БУДЬ ЛАСКА', 'ВИБАЧТЕ', 'ДО ПОБАЧЕННЯ', 'ДОБРЕ', 'ХТО', 'ЩО', 'ДЕ', 'КОЛИ', 'ЧОМУ', 'ЯК'],
@@ -158,11 +158,21 @@ test('ten signs in a sentence run at 1.2 or more a second with transitions at mo
   for (const s of SENTENCES) checkPace(s, await sentence(s));
 });
 
-test('ten multi-phase signs at the sentence pace', { todo: 'the steps between their phases are timed for citation form (synth.c); about 0.76 signs a second' }, async () => {
+test('ten multi-phase signs at the sentence pace', async () => {
   checkPace(MULTI_PHASE, await sentence(MULTI_PHASE));
 });
 
-test('transitions turn no joint more than 20° a frame', { todo: 'formula (4) at koef 8 moves some joints 40° a frame; held to 20° the plans pass 9 of 11342 sign pairs through the body (test_collide)' }, async () => {
+// todo: formula (4) at koef 8 turns some joints 40-51° a frame. Held to 20°
+// (transition_leg_frames, tried on the transitions), the transitions take
+// twice the frames: sentences fall to 1.06-1.24 signs a second with 23-34%
+// transitions, words to 2.5-3.3 letters a second, and 6 of 11342 sign pairs
+// (Г Ґ Л М П Т -> ПРАЦЮВАТИ) touch fingers 1-5 mm past the slack in
+// test_collide. The poses set the floor: between consecutive signs the
+// forearm and hand turn 150-180° (ДЕНЬ НІЧ ЧАС ГРОШІ МАМА), ПРАЦЮВАТИ's and
+// ШКОЛА's left upper arm 201° (z -72° -> 129°, the long way round), which
+// at 20° a frame alone need more transition frames than a quarter of
+// 1.2 signs a second leaves.
+test('transitions turn no joint more than 20° a frame', { todo: 'see above: held to 20° the pace and share tests fail with these poses' }, async () => {
   for (const s of SENTENCES) {
     const step = transitionStep(await sentence(s));
     assert.ok(step.deg <= STEP_DEG, `${s.join(' ')}: ${step.what} turns ${step.deg.toFixed(1)}° in one frame`);

@@ -160,7 +160,8 @@ static void test_a_pair_is_planned_once(void **state)
 
 /* A forearm bent 0, 10 and 35 degrees in three frames: its fastest step
  * is the second, 25 degrees (the forearm and the hand below it turn by
- * that much; nothing else moves). A pose held still has none. */
+ * that much; nothing else moves). A pose held still has none, nor a step
+ * between two key states. */
 static void test_fastest_step(void **state)
 {
     struct motion m, still;
@@ -179,8 +180,74 @@ static void test_fastest_step(void **state)
     m.frames[6 * avatar.skel.n + 3 * fore + 1] = glm_rad(35.0f);
     assert_float_equal(sequence_fastest(&avatar.skel, &m), 25.0f, 1e-3f);
     assert_float_equal(sequence_fastest(&avatar.skel, &still), 0.0f, 0.0f);
+    /* The same bend ending at a key state is a step between two phases,
+     * which a sentence times as a transition: no movement is left. */
+    m.nkeys = 2;
+    m.key_frames = (int[]){0, 2};
+    assert_float_equal(sequence_fastest(&avatar.skel, &m), 0.0f, 0.0f);
+    m.nkeys = 0;
+    m.key_frames = NULL;
     motion_free(&m);
     motion_free(&still);
+    avatar_free(&avatar);
+}
+
+/* A two-phase sign made by hand: the forearm straight, held 15 frames,
+ * then bent 60 degrees in a 30-frame step (citation timing) to its second
+ * key state, held 15. In a sentence of two the step takes what formula
+ * (4) gives the same two poses at koef 1 (the hand moves under 0.5 m: 1
+ * frame, raised to SEQUENCE_STEP_LEAST), or more so that no joint turns
+ * past TRANSITION_STEP (19.5 deg): ceil(60 / 19.5) = 4 equal steps of 15
+ * degrees, after the first key's 2-frame hold. Alone it keeps its 30. */
+static void test_step_between_phases(void **state)
+{
+    struct motion neutral, two, out;
+    struct seq_part posture = {.m = &neutral, .sign = 1, .gloss = "P", .kind = "posture", .word = -1};
+    struct seq_part parts[2] = {{.m = &two, .sign = 2, .gloss = "T", .kind = "sign", .word = -1},
+                                {.m = &two, .sign = 2, .gloss = "T", .kind = "sign", .word = -1}};
+    struct seq_opts o = {.mode = TRANSITION_LINEAR, .koef = 1.0f, .fps = 30, .speed = 1.0f};
+    int key_frames[2] = {0, 45}, fore;
+    size_t n;
+    json_t *segs = NULL, *keys;
+
+    (void)state;
+    assert_int_equal(avatar_generate(&avatar), 0);
+    assert_int_equal(collide_init(&avatar, &body), 0);
+    fore = skel_find(&avatar.skel, "rightLowerArm");
+    n = 3 * (size_t)avatar.skel.n;
+    pose(&neutral, NULL, 0.0f);
+    pose(&two, NULL, 0.0f);
+    free(two.frames);
+    free(two.morphs);
+    two.nframes = 61;
+    two.frames = calloc(n * 61, sizeof(float));
+    two.morphs = calloc(61, sizeof(float));
+    assert_non_null(two.frames);
+    assert_non_null(two.morphs);
+    for (int f = 16; f < 61; f++)
+        two.frames[(size_t)f * n + 3 * (size_t)fore + 1] =
+            glm_rad(-60.0f) * (f >= 45 ? 1.0f : 0.5f - 0.5f * cosf(GLM_PIf * (float)(f - 15) / 30.0f));
+    two.nkeys = 2;
+    two.key_frames = key_frames;
+    assert_int_equal(sequence_build(&body, &avatar.skel, &posture, parts, 2, &o, &out, &segs), 0);
+    keys = json_object_get(json_array_get(segs, 2), "keys");
+    assert_string_equal(json_string_value(json_object_get(json_array_get(segs, 2), "gloss")), "T");
+    assert_int_equal(json_integer_value(json_array_get(keys, 1)) - json_integer_value(json_array_get(keys, 0)), 2 + 4);
+    for (int i = 1; i <= 4; i++)
+        assert_float_equal(glm_deg(out.frames[(size_t)(json_integer_value(json_array_get(keys, 0)) + 2 + i) * n +
+                                              3 * (size_t)fore + 1]),
+                           -15.0f * (float)i, 1e-3f);
+    json_decref(segs);
+    motion_free(&out);
+    assert_int_equal(sequence_build(&body, &avatar.skel, &posture, parts, 1, &o, &out, &segs), 0);
+    keys = json_object_get(json_array_get(segs, 2), "keys");
+    assert_int_equal(json_integer_value(json_array_get(keys, 1)) - json_integer_value(json_array_get(keys, 0)), 45);
+    json_decref(segs);
+    motion_free(&out);
+    two.key_frames = NULL;
+    two.nkeys = 0;
+    motion_free(&two);
+    motion_free(&neutral);
     avatar_free(&avatar);
 }
 
@@ -189,6 +256,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_pair_is_planned_once),
         cmocka_unit_test(test_fastest_step),
+        cmocka_unit_test(test_step_between_phases),
     };
 
     return cmocka_run_group_tests_name("sequence", tests, NULL, NULL);

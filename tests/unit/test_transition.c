@@ -1,7 +1,8 @@
 /* Unit tests of formula (4) on a two-bone skeleton, against numbers worked
  * out by hand: the in-between frames, the short way round, L_max in the
- * root frame, k from koef, the minimum-jerk mode, and koef re-estimated
- * from recorded clips. */
+ * root frame, k from koef, the minimum-jerk mode, the frames a leg needs
+ * to turn no joint more than TRANSITION_STEP a frame, and koef
+ * re-estimated from recorded clips. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -129,6 +130,28 @@ static void test_steps(void **state)
     assert_float_equal(transition_step(&s, a, a), 0.0f, 1e-3f);
 }
 
+/* The arm turning 90 deg about z (its end moves sqrt 2 m): at koef 1
+ * formula (4) alone would take 2 frames, 45 deg each; held to
+ * TRANSITION_STEP (19.5) it takes ceil(90 / 19.5) = 5 equal steps of 18
+ * deg, or in minimum jerk, whose steepest step is 15/8 of the mean,
+ * ceil(1.875 * 90 / 19.5) = 9 (its middle step w(5/9) - w(4/9) = 0.2072 of
+ * 90 deg = 18.6 deg). koef 30 asks for more than that, ceil(30 sqrt 2) =
+ * 43, and `least` more still. */
+static void test_leg_frames(void **state)
+{
+    struct skel s;
+    float a[6] = {0}, b[6] = {0};
+
+    (void)state;
+    small_skel(&s);
+    b[5] = glm_rad(90.0f);
+    assert_int_equal(transition_leg_frames(&s, a, b, 1.0f, TRANSITION_LINEAR, 2), 5);
+    assert_int_equal(transition_leg_frames(&s, a, b, 1.0f, TRANSITION_SMOOTH, 2), 9);
+    assert_int_equal(transition_leg_frames(&s, a, b, 30.0f, TRANSITION_LINEAR, 2), 43);
+    assert_int_equal(transition_leg_frames(&s, a, b, 30.0f, TRANSITION_LINEAR, 50), 50);
+    assert_int_equal(transition_leg_frames(&s, a, a, 1.0f, TRANSITION_LINEAR, 2), 2);
+}
+
 static void test_estimate_koef(void **state)
 {
     static float f1[43 * 6], f2[31 * 6], f3[61 * 6];
@@ -157,6 +180,7 @@ int main(void)
         cmocka_unit_test(test_smooth_frames),   cmocka_unit_test(test_smooth_rests_at_ends),
         cmocka_unit_test(test_lmax_root_frame), cmocka_unit_test(test_frames),
         cmocka_unit_test(test_estimate_koef),   cmocka_unit_test(test_steps),
+        cmocka_unit_test(test_leg_frames),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
