@@ -1,7 +1,8 @@
 /* body: the locations of paper §4 on an avatar, and the distance to its body.
  *
  * Heights come from the skeleton (eyes, jaw, head tail, shoulder line,
- * chest, spine, legs) so they scale with the avatar; the surface comes from
+ * chest, spine, legs) so they scale with the avatar, the eye line from the
+ * eyelids' skin where the blink morph shows it; the surface comes from
  * the mesh: a site is where a ray aimed at the body from the front (from the
  * side for the ears, from above for above_head, from below for under_chin)
  * first meets a triangle of the body, with the normal interpolated from the
@@ -25,9 +26,11 @@ static const char *body_bones[] = {"hips", "spine", "chest", "upperChest", "neck
 /* Where a ray for a site starts from. */
 enum aim { AIM_FRONT, AIM_SIDE, AIM_ABOVE, AIM_BELOW };
 
-/* Landmarks of the skeleton in the rest pose (metres, world space). */
+/* Landmarks of the skeleton in the rest pose (metres, world space), and of
+ * the face's skin where its morph targets show it. */
 struct marks {
     float crown, eye_y, eye_x, head_z;
+    float lid_y; /* the eyelids' height (the blink's skin), else eye_y */
     vec3 jaw, chin; /* the jaw bone's start and end */
     float shoulder_y, shoulder_x, shoulder_z, upper_chest, neck, chest, spine, hips;
     float thigh_y, thigh_x;
@@ -128,6 +131,47 @@ static int marks_read(const struct skel *s, struct marks *k)
     return 0;
 }
 
+/* The middle of the skin that morph `name` moves on the signer's left
+ * (+X): each vertex weighted by how far the morph moves it, those it moves
+ * less than half its most left out (the skin the morph only drags along).
+ * Returns 0, or -ENOENT for a mesh without the morph. */
+static int morph_middle_left(const struct mesh *m, const char *name, vec3 out)
+{
+    const float *d = NULL;
+    float most = 0, sum = 0;
+
+    for (int t = 0; t < m->nmorphs && !d; t++)
+        if (strcmp(m->morph_names[t], name) == 0)
+            d = &m->morph_pos[(size_t)t * 3 * m->nverts];
+    if (!d)
+        return -ENOENT;
+    for (uint32_t v = 0; v < m->nverts; v++)
+        most = fmaxf(most, glm_vec3_norm((float *)&d[3 * v]));
+    glm_vec3_zero(out);
+    for (uint32_t v = 0; v < m->nverts; v++) {
+        float w = glm_vec3_norm((float *)&d[3 * v]);
+
+        if (w < 0.5f * most || m->pos[3 * v] <= 0.0f)
+            continue;
+        glm_vec3_muladds(&m->pos[3 * v], w, out);
+        sum += w;
+    }
+    if (sum <= 0)
+        return -ENOENT;
+    glm_vec3_scale(out, 1.0f / sum, out);
+    return 0;
+}
+
+/* The face's landmarks on its skin: the eye line at the eyelids' height
+ * (the blink's skin, over the eyeball's middle), the eye bone's for an
+ * avatar without the morph. */
+static void marks_skin(const struct mesh *m, struct marks *k)
+{
+    vec3 c;
+
+    k->lid_y = morph_middle_left(m, "eyeBlinkLeft", c) == 0 ? c[1] : k->eye_y;
+}
+
 /* The height of a level and its lateral offset for the left and right
  * sides, as fractions between landmarks (the face by the eye, mouth and
  * chin; the torso by its spine bones). */
@@ -139,7 +183,7 @@ static void level_place(const struct marks *k, int level, bool centre, float *y,
     case LEVEL_ABOVE_HEAD: *y = k->crown, *lateral = 1.25f * k->eye_x; break;
     case LEVEL_FOREHEAD: *y = glm_lerp(k->eye_y, k->crown, 0.5f), *lateral = 1.25f * k->eye_x; break;
     case LEVEL_BROWS: *y = glm_lerp(k->eye_y, k->crown, 0.22f), *lateral = k->eye_x; break;
-    case LEVEL_EYES_EARS: *y = k->eye_y, *lateral = 0; break;
+    case LEVEL_EYES_EARS: *y = k->lid_y, *lateral = 0; break;
     case LEVEL_CHEEKS: *y = glm_lerp(k->eye_y, mouth, 0.6f), *lateral = 1.4f * k->eye_x; break;
     case LEVEL_MOUTH: *y = mouth, *lateral = 0.7f * k->eye_x; break;
     /* the chin's sides are under the mouth's corners */
@@ -275,6 +319,7 @@ int body_site(const struct avatar *a, int level, int side, struct body_site *out
     if (rc < 0)
         return rc;
     body_mask(&a->skel, body);
+    marks_skin(&a->mesh, &k);
     site_ray(&k, level, side_sign[side], &ray);
     rc = ray_cast(a, body, &ray, out);
     out->seen_y = level == LEVEL_NECK_SHOULDERS ? shoulder_top(a, body, &k) : out->point[1];

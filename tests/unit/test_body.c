@@ -114,6 +114,36 @@ static void test_sides(void **state)
     assert_true(sites[LEVEL_BELOW_WAIST][SIDE_LEFT].point[0] > 0.05f);
 }
 
+/* The eye line is the eyes' opening on the skin: between the lowest and
+ * the highest vertex that the left blink moves, in front of the eye and
+ * at the ear beside it; the eye bone (the eyeball's centre) may lie lower
+ * than the lids' middle. */
+static void test_eye_line_on_lids(void **state)
+{
+    const struct mesh *m = &avatar.mesh;
+    float lo = INFINITY, hi = -INFINITY;
+    int t = 0;
+
+    (void)state;
+    while (t < m->nmorphs && strcmp(m->morph_names[t], "eyeBlinkLeft") != 0)
+        t++;
+    assert_true(t < m->nmorphs);
+    for (uint32_t v = 0; v < m->nverts; v++) {
+        const float *d = &m->morph_pos[((size_t)t * m->nverts + v) * 3];
+
+        if (m->pos[3 * v] > 0 && glm_vec3_norm((float *)d) > 0.002f) {
+            lo = fminf(lo, m->pos[3 * v + 1]);
+            hi = fmaxf(hi, m->pos[3 * v + 1]);
+        }
+    }
+    print_message("left blink moves y %.3f..%.3f; eye line %.3f\n", (double)lo, (double)hi,
+                  (double)sites[LEVEL_EYES_EARS][SIDE_LEFT].point[1]);
+    for (int s = 0; s < SIDE_N; s++) {
+        assert_true(sites[LEVEL_EYES_EARS][s].point[1] > lo);
+        assert_true(sites[LEVEL_EYES_EARS][s].point[1] < hi);
+    }
+}
+
 static void test_site_einval(void **state)
 {
     struct body_site b;
@@ -207,6 +237,7 @@ int main(void)
         cmocka_unit_test(test_sites_on_skin),  cmocka_unit_test(test_normals_outward),
         cmocka_unit_test(test_level_order),    cmocka_unit_test(test_sides),
         cmocka_unit_test(test_site_einval),    cmocka_unit_test(test_distance_sign),
+        cmocka_unit_test(test_eye_line_on_lids),
         cmocka_unit_test(test_optional_bones),
     };
 
