@@ -590,14 +590,21 @@ static int solve_from(struct synth *sy, int pi, struct placed hp[2], int nhands,
         }
         glm_vec3_add(hp[i].target, (float *)disp[i], t);
         /* a hand held still in the air before the torso takes the nearest
-         * orientation its arm allows there. Not a contact: its orientation
-         * is tilted to fit its site (tilt_contacts); not one close before
-         * the face, whose fingers would turn into it; not one of two hands,
-         * which their relation puts against each other and whose places
-         * are not settled (settle_hands) to what a turned hand shifts; not
-         * a moving one, whose frames turn to the asked orientation */
-        sy->arm_body[hp[i].side].nearest = !hp[i].h.contact && !is_face_level(hp[i].h.level) && nhands == 1 &&
-                                           !sy->d->phase[pi].has_movement;
+         * orientation its arm allows there. Not one close before the face,
+         * whose fingers would turn into it; not one of two hands, which
+         * their relation puts against each other and whose places are not
+         * settled (settle_hands) to what a turned hand shifts; not a moving
+         * one, whose frames turn to the asked orientation. A contact is
+         * tilted to fit its site (tilt_contacts), but one hand on the face
+         * above the mouth (the right hand on the left cheek or temple:
+         * the forearm across, the wrist at its limits) takes the nearest
+         * orientation too, which tilts no further than the arm needs; at
+         * the mouth and below, a turned hand lays its palm over the mouth
+         * and nose */
+        sy->arm_body[hp[i].side].nearest = nhands == 1 &&
+                                           (hp[i].h.contact ? hp[i].h.level <= LEVEL_CHEEKS
+                                                            : !is_face_level(hp[i].h.level) &&
+                                                                  !sy->d->phase[pi].has_movement);
         rc = reach(sy, &hp[i], t, pose, &miss);
         sy->arm_body[hp[i].side].nearest = 0;
         /* the second hand's lean would move the first one */

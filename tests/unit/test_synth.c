@@ -360,6 +360,37 @@ static void test_every_location(void **state)
             }
 }
 
+/* The right hand flat on the left cheek, brow and temple (palm to the
+ * face, fingers up), its forearm across the face: the fingers point up, as
+ * the description says, within 30 degrees (measured along the middle
+ * finger in the posed skeleton), not leaning over to the left. */
+static void test_left_face_fingers_up(void **state)
+{
+    static const char *const levels[] = {"brows", "eyes_ears", "cheeks"};
+    int mid = skel_find(&avatar.skel, "rightMiddleProximal"), tip = skel_find(&avatar.skel, "rightMiddleDistal");
+
+    (void)state;
+    for (size_t k = 0; k < sizeof(levels) / sizeof(levels[0]); k++) {
+        json_t *d = one("flat", "self", "up", levels[k], "left", 1);
+        struct desc_error err;
+        struct motion m;
+        mat4 g[SKEL_MAX_BONES];
+        vec3 a, b;
+        float off;
+
+        assert_int_equal(make(d, 0, &m, &err), 0);
+        skel_fk(&avatar.skel, m.frames, g);
+        skel_bone_start(g, mid, a);
+        skel_bone_end(&avatar.skel, g, tip, b);
+        glm_vec3_sub(b, a, b);
+        off = glm_deg(glm_vec3_angle(b, (vec3){0, 1, 0}));
+        print_message("%s left contact: fingers %.0f deg from up\n", levels[k], (double)off);
+        assert_true(off < 30.0f);
+        motion_free(&m);
+        json_decref(d);
+    }
+}
+
 /* The right hand on the left thigh is beyond the arm's reach as the trunk
  * stands: the signer leans (the spine turns inside its range) and the
  * hand touches the skin; on the right thigh no lean is needed. */
@@ -905,6 +936,7 @@ int main(void)
         cmocka_unit_test(test_every_orientation),
         cmocka_unit_test(test_every_location),
         cmocka_unit_test(test_lean_reaches_far_contact),
+        cmocka_unit_test(test_left_face_fingers_up),
         cmocka_unit_test(test_every_movement),
         cmocka_unit_test(test_tense_and_halting),
         cmocka_unit_test(test_zigzag),
