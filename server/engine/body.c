@@ -163,13 +163,17 @@ static int morph_middle_left(const struct mesh *m, const char *name, vec3 out)
 }
 
 /* The face's landmarks on its skin: the eye line at the eyelids' height
- * (the blink's skin, over the eyeball's middle), the eye bone's for an
- * avatar without the morph. */
+ * (the blink's skin, over the eyeball's middle). The eye bone's height for
+ * an avatar without the morph, or whose blink moves skin further from the
+ * eye than half the eyes' spacing (an imported figure's morph may move
+ * anything). */
 static void marks_skin(const struct mesh *m, struct marks *k)
 {
     vec3 c;
 
-    k->lid_y = morph_middle_left(m, "eyeBlinkLeft", c) == 0 ? c[1] : k->eye_y;
+    k->lid_y = k->eye_y;
+    if (morph_middle_left(m, "eyeBlinkLeft", c) == 0 && fabsf(c[1] - k->eye_y) < 0.5f * k->eye_x)
+        k->lid_y = c[1];
 }
 
 /* The height of a level and its lateral offset for the left and right
@@ -322,6 +326,11 @@ int body_site(const struct avatar *a, int level, int side, struct body_site *out
     marks_skin(&a->mesh, &k);
     site_ray(&k, level, side_sign[side], &ray);
     rc = ray_cast(a, body, &ray, out);
+    if (rc < 0 && k.lid_y != k.eye_y) { /* no skin at the lids' height: the eye bone's */
+        k.lid_y = k.eye_y;
+        site_ray(&k, level, side_sign[side], &ray);
+        rc = ray_cast(a, body, &ray, out);
+    }
     out->seen_y = level == LEVEL_NECK_SHOULDERS ? shoulder_top(a, body, &k) : out->point[1];
     if (rc == 0 && ray.force_up)
         glm_vec3_copy((vec3){0, 1, 0}, out->normal);
