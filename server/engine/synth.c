@@ -509,6 +509,10 @@ static int reach(struct synth *sy, const struct placed *p, const vec3 target, fl
     for (int k = 0; rc == -ERANGE && !p->h.contact && k < PULL_TRIES && *miss > REACH_SLACK; k++) {
         shoulder_of(sy->s, p->side, pose, sh);
         glm_vec3_sub(sh, t, in);
+        /* a hand on one side keeps to it: the right hand at the left
+         * thigh comes up and in, not across to the right */
+        if (p->h.side != SIDE_CENTRE)
+            in[0] = 0.0f;
         glm_vec3_scale_as(in, fminf(*miss + 0.01f, glm_vec3_norm(in) * 0.5f), in);
         glm_vec3_add(t, in, t);
         rc = ik_arm(sy->s, p->side, t, p->rot, p->point, &sy->arm_body[p->side], pose, miss);

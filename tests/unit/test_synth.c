@@ -391,6 +391,30 @@ static void test_left_face_fingers_up(void **state)
     }
 }
 
+/* The right hand held in the air before the left thigh is beyond the
+ * arm's reach: it stops short, up and in, but stays before the left thigh
+ * (its knuckles at least 90% as far left as the thigh's bone), not pulled
+ * across to the midline. */
+static void test_far_hand_keeps_side(void **state)
+{
+    json_t *d = one("flat", "self", "down", "below_waist", "left", 0);
+    int knuckle = skel_find(&avatar.skel, "rightMiddleProximal"), thigh = skel_find(&avatar.skel, "leftUpperLeg");
+    vec3 rest[SKEL_MAX_BONES], k;
+    mat4 g[SKEL_MAX_BONES];
+    struct desc_error err;
+    struct motion m;
+
+    (void)state;
+    assert_int_equal(make(d, 0, &m, &err), 0);
+    skel_rest_positions(&avatar.skel, rest);
+    skel_fk(&avatar.skel, m.frames, g);
+    skel_bone_start(g, knuckle, k);
+    print_message("knuckles at x %.3f, the left thigh's bone at %.3f\n", (double)k[0], (double)rest[thigh][0]);
+    assert_true(k[0] >= 0.9f * rest[thigh][0]);
+    motion_free(&m);
+    json_decref(d);
+}
+
 /* The right hand on the left thigh is beyond the arm's reach as the trunk
  * stands: the signer leans (the spine turns inside its range) and the
  * hand touches the skin; on the right thigh no lean is needed. */
@@ -937,6 +961,7 @@ int main(void)
         cmocka_unit_test(test_every_location),
         cmocka_unit_test(test_lean_reaches_far_contact),
         cmocka_unit_test(test_left_face_fingers_up),
+        cmocka_unit_test(test_far_hand_keeps_side),
         cmocka_unit_test(test_every_movement),
         cmocka_unit_test(test_tense_and_halting),
         cmocka_unit_test(test_zigzag),
