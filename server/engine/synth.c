@@ -949,23 +949,31 @@ static int place_freely(struct synth *sy, int pi, struct placed hp[2], int nhand
 
     memcpy(start, pose, sizeof(float) * (size_t)sy->nchan);
     for (int i = 0; i < nhands; i++) {
-        int last = pair ? nhands - 1 : i;
+        int last = pair ? nhands - 1 : i, still;
         float best;
         vec3 base[2], best_target[2], found;
 
         if (pair && (hp[0].h.contact || hp[1].h.contact))
             break;
-        if (!misplaced(sy, &hp[i], pose) && (last == i || !misplaced(sy, &hp[last], pose)))
+        still = !misplaced(sy, &hp[i], pose) && (last == i || !misplaced(sy, &hp[last], pose));
+        if (still && (!sy->d->phase[pi].has_movement || hp[i].h.contact))
             continue;
         for (int h = i; h <= last; h++) {
             glm_vec3_copy(hp[h].target, base[h]);
             glm_vec3_copy(base[h], best_target[h]);
         }
         best = trial_error(sy, pi, hp, nhands, i, last, start, trial);
+        /* a hand in the air placed well for its key state may still be
+         * carried by its movement to where the arm cannot keep the
+         * orientation (ВИ's index swept across the chest turns to the
+         * left): then its key state moves too, but not further out, where
+         * the movement would stretch the arm straight and its elbow flip */
+        if (still && best <= ORIENT_OK)
+            continue;
         /* across and along first, then up and down around the best */
         for (size_t a = 0; a < sizeof(dx) / sizeof(dx[0]); a++)
             for (size_t b = 0; b < sizeof(dz) / sizeof(dz[0]); b++)
-                if ((a | b) && (last == i || dz[b] <= PAIR_OUT))
+                if ((a | b) && (last == i || dz[b] <= PAIR_OUT) && (!still || dz[b] <= 0.0f))
                     try_target(sy, pi, hp, nhands, i, last, start, trial, (const vec3 *)base,
                                (vec3){dx[a], 0, dz[b]}, &best, best_target);
         glm_vec3_sub(best_target[i], base[i], found);

@@ -1,8 +1,8 @@
 /* Unit tests of synthesis on the default avatar: every inventory member and
  * every seed sign synthesises, every joint stays in range, contacts land on
  * the skin, the arms stay out of the body, letters differ where their
- * descriptions differ, left-handed
- * signing mirrors, and bad descriptions are refused with the field's path. */
+ * descriptions differ, a pointing index sweeps without turning away,
+ * left-handed signing mirrors, and bad descriptions are refused with the field's path. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -389,6 +389,42 @@ static void test_lean_reaches_far_contact(void **state)
         motion_free(&m);
         json_decref(d);
     }
+}
+
+/* ВИ: the index, palm down, points away from chest right and sweeps 25 cm
+ * to the left. Where the arm could not keep the finger pointing away at
+ * the end of the sweep (it turned to the left, 33 degrees), the key state
+ * is placed where it can: the straight index points away within 30
+ * degrees at the key state and in the last frame. */
+static void test_sweep_keeps_pointing(void **state)
+{
+    json_t *d = one("index", "down", "away", "chest", "right", 0);
+    json_t *ph = json_array_get(json_object_get(d, "phases"), 0);
+    int prox = skel_find(&avatar.skel, "rightIndexProximal"), dist = skel_find(&avatar.skel, "rightIndexDistal");
+    struct desc_error err;
+    struct motion m;
+
+    (void)state;
+    json_object_set_new(json_object_get(ph, "dominant"), "distance", json_real(0.3));
+    json_object_set_new(ph, "movement", json_pack("{s:s, s:f}", "direction", "left", "size", 0.25));
+    if (make(d, 0, &m, &err) < 0)
+        fail_msg("%s: %s", err.field, err.message);
+    for (int k = 0; k < 2; k++) {
+        const float *pose = k ? &m.frames[(size_t)(m.nframes - 1) * (size_t)m.nbones * 3] : m.key_states;
+        mat4 g[SKEL_MAX_BONES];
+        vec3 from, to;
+        float off;
+
+        assert_int_equal(skel_fk(&avatar.skel, pose, g), 0);
+        skel_bone_start(g, prox, from);
+        glm_mat4_mulv3(g[dist], avatar.skel.bones[dist].tail, 1.0f, to);
+        glm_vec3_sub(to, from, to);
+        off = glm_deg(glm_vec3_angle(to, (vec3){0, 0, 1}));
+        print_message("ВИ %s: the index %.0f deg from away\n", k ? "last frame" : "key state", off);
+        assert_true(off < 30.0f);
+    }
+    motion_free(&m);
+    json_decref(d);
 }
 
 static json_t *moving(const char *key, const char *id, const char *speed, int repeat, int hands)
@@ -909,6 +945,7 @@ int main(void)
         cmocka_unit_test(test_tense_and_halting),
         cmocka_unit_test(test_zigzag),
         cmocka_unit_test(test_finger_play),
+        cmocka_unit_test(test_sweep_keeps_pointing),
         cmocka_unit_test(test_every_relation_and_symmetry),
         cmocka_unit_test(test_touching_hands_meet),
         cmocka_unit_test(test_face_and_head),
