@@ -16,6 +16,7 @@
 #define HAND_SPEED 0.7f       /* m/s of the hand between two phases */
 #define MIN_BETWEEN 5         /* frames between two phases, at least */
 #define TURN_STEP 15.0f       /* degrees a bone turns in a frame between two phases, at most */
+#define MOVE_TURN 18.0f       /* degrees a bone turns or an angle changes in a frame of a movement, at most */
 #define STATIC_HOLD 0.5f      /* s a phase without movement or hold is shown */
 #define END_HOLD 0.2f         /* s held at the end of a movement, at least */
 #define CITATION_MIN 0.8f     /* s a sign alone lasts at least */
@@ -1565,6 +1566,33 @@ static int frames_between(const struct skel *s, const float *a, const float *b)
                                                   ceilf(0.5f * GLM_PIf * most / glm_rad(TURN_STEP))));
 }
 
+/* A frame of a movement turns no bone and changes no angle more than
+ * MOVE_TURN from the frame before: where the arm's solve answers a small
+ * move of the hand with a large turn (a fist sliding down over the chin, an
+ * elbow taking another swivel), the frame goes that share of the way there,
+ * and the frames after catch up. */
+static void limit_turn(const struct synth *sy, float *pose)
+{
+    const float *last = &sy->frames[(size_t)(sy->nframes - 1) * (size_t)sy->nchan];
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    float most = 0.0f, t;
+
+    skel_fk(sy->s, last, ga);
+    skel_fk(sy->s, pose, gb);
+    for (int i = 0; i < sy->s->n; i++)
+        most = fmaxf(most, turn_angle(ga[i], gb[i]));
+    for (int c = 0; c < sy->nchan; c++) {
+        float d = fabsf(pose[c] - last[c]);
+
+        most = fmaxf(most, sy->wraps[c] ? fminf(d, 2.0f * GLM_PIf - fmodf(d, 2.0f * GLM_PIf)) : d);
+    }
+    if (most <= glm_rad(MOVE_TURN))
+        return;
+    t = glm_rad(MOVE_TURN) / most;
+    for (int c = 0; c < sy->nchan; c++)
+        motion_lerp(1, &last[c], &pose[c], t, sy->wraps[c], &pose[c]);
+}
+
 /* The frames of phase pi after its key state: movement (or wrist
  * movement), head movement, and the hold. */
 static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhands,
@@ -1594,6 +1622,7 @@ static int phase_frames(struct synth *sy, int pi, struct placed hp[2], int nhand
             if (rc == 0)
                 rc = keep_out(sy, pi, hp, nhands, disp, &ko, pose);
             sy->arm_body[HAND_LEFT].keep_elbow = sy->arm_body[HAND_RIGHT].keep_elbow = 0;
+            limit_turn(sy, pose);
         }
         for (int i = 0; rc == 0 && ph->wrist >= 0 && i < nhands; i++)
             wrist_at(sy->s, ph->wrist, hp[i].side, cycles, t, pose);

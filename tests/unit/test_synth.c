@@ -30,6 +30,7 @@
 #define ARMPIT 0.5f       /* of the upper arm from the shoulder: left out of the arm check */
 #define ARM_EVERY 3       /* frames between two checks of arms and hands */
 #define CROSSED_MM 25.0f  /* the left arm in the right one's capsules (ik's slack is 10) */
+#define STEP_DEG 20.0f    /* a bone turns at most this far between two frames at 30 fps (issue 9) */
 
 static struct avatar avatar;
 static struct collide_body body;
@@ -220,6 +221,24 @@ static float arms_crossed(const float *pose)
                  collide_capsule_depth(&right, g[fore][3], b, avatar.capsule_radius[fore]));
 }
 
+/* The most (degrees) a bone's world rotation turns from pose a to pose b. */
+static float frame_turn(const float *a, const float *b)
+{
+    mat4 ga[SKEL_MAX_BONES], gb[SKEL_MAX_BONES];
+    float most = 0.0f;
+
+    skel_fk(&avatar.skel, a, ga);
+    skel_fk(&avatar.skel, b, gb);
+    for (int i = 0; i < avatar.skel.n; i++) {
+        float tr = 0.0f;
+
+        for (int k = 0; k < 3; k++)
+            tr += glm_vec3_dot(ga[i][k], gb[i][k]);
+        most = fmaxf(most, glm_deg(acosf(glm_clamp(0.5f * (tr - 1.0f), -1.0f, 1.0f))));
+    }
+    return most;
+}
+
 /* Checks one seed entry; returns 0 or prints what is wrong and returns -1. */
 static int check_entry(json_t *entry)
 {
@@ -244,6 +263,16 @@ static int check_entry(json_t *entry)
                       &axis) < 0) {
             print_error("%s: frame %d: %s axis %d out of range\n", gloss, f,
                         avatar.skel.bones[bone].name, axis);
+            bad = -1;
+            break;
+        }
+    }
+    for (int f = 1; f < m.nframes; f++) {
+        float turn = frame_turn(&m.frames[(size_t)(f - 1) * 3 * (size_t)m.nbones],
+                                &m.frames[(size_t)f * 3 * (size_t)m.nbones]);
+
+        if (turn > STEP_DEG) {
+            print_error("%s: frame %d: a bone turns %.1f degrees in one frame\n", gloss, f, turn);
             bad = -1;
             break;
         }
