@@ -117,6 +117,31 @@ static void solve_with(int side, const vec3 target, const mat4 rot, const vec3 p
     skel_bone_start(g, hand, r->wrist);
 }
 
+/* The right arm's body (the torso's solids at rest) for solves that keep
+ * out of it; cb is static in the caller, as collide_init fills it whole. */
+static void rest_arm_body(struct collide_body *cb, struct ik_body *body)
+{
+    struct collide_solids solids;
+    mat4 g[SKEL_MAX_BONES];
+    float rest[3 * SKEL_MAX_BONES] = {0};
+
+    assert_int_equal(collide_init(&avatar, cb), 0);
+    assert_int_equal(skel_fk(skel, rest, g), 0);
+    collide_solids_pose(cb, g, &solids);
+    assert_int_equal(collide_arm_body(cb, &solids, HAND_RIGHT, body), 0);
+}
+
+/* The palm normal and the fingers' direction of the right hand in r. */
+static void right_hand_axes(const struct result *r, vec3 palm, vec3 fingers)
+{
+    mat4 g[SKEL_MAX_BONES];
+    int hand = side_bone(HAND_RIGHT, "Hand");
+
+    assert_int_equal(skel_fk(skel, r->angles, g), 0);
+    glm_vec3_negate_to(g[hand][1], palm);
+    glm_vec3_negate_to(g[hand][0], fingers);
+}
+
 static void solve(int side, const vec3 target, const mat4 rot, const vec3 point, struct result *r)
 {
     solve_with(side, target, rot, point, NULL, r);
@@ -380,16 +405,12 @@ static void test_keeps_out_of_body(void **state)
         {SIDE_RIGHT, {0, 0, -1}, {1, 0, 0}},
     };
     static struct collide_body cb;
-    struct collide_solids solids;
     struct ik_body body;
     mat4 g[SKEL_MAX_BONES];
-    float rest[3 * SKEL_MAX_BONES] = {0}, worst_free = 0.0f;
+    float worst_free = 0.0f;
 
     (void)state;
-    assert_int_equal(collide_init(&avatar, &cb), 0);
-    assert_int_equal(skel_fk(skel, rest, g), 0);
-    collide_solids_pose(&cb, g, &solids);
-    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    rest_arm_body(&cb, &body);
     for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
         struct body_site site;
         struct result free_arm, kept;
@@ -486,27 +507,19 @@ static void test_einval(void **state)
 static void test_nearest_orientation(void **state)
 {
     static struct collide_body cb;
-    struct collide_solids solids;
     struct ik_body body;
-    mat4 g[SKEL_MAX_BONES], rot;
-    float rest[3 * SKEL_MAX_BONES] = {0};
-    int hand = side_bone(HAND_RIGHT, "Hand");
+    mat4 rot;
     vec3 point, target = {0.0f, 1.27f, 0.37f}, palm, fingers;
     struct result r, plain;
 
     (void)state;
-    assert_int_equal(collide_init(&avatar, &cb), 0);
-    assert_int_equal(skel_fk(skel, rest, g), 0);
-    collide_solids_pose(&cb, g, &solids);
-    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    rest_arm_body(&cb, &body);
     body.wrist_share = 0.78f;
     body.nearest = 1;
     palm_point(HAND_RIGHT, point);
     orientation(HAND_RIGHT, (vec3){0, 1, 0}, (vec3){0, 0, 1}, rot);
     solve_with(HAND_RIGHT, target, rot, point, &body, &r);
-    assert_int_equal(skel_fk(skel, r.angles, g), 0);
-    glm_vec3_negate_to(g[hand][1], palm);
-    glm_vec3_negate_to(g[hand][0], fingers);
+    right_hand_axes(&r, palm, fingers);
     print_message("palm up, fingers away: palm %.0f deg off, fingers %.0f deg off, elbow %.1f cm over the shoulder\n",
                   glm_deg(glm_vec3_angle(palm, (vec3){0, 1, 0})), glm_deg(glm_vec3_angle(fingers, (vec3){0, 0, 1})),
                   100 * (r.elbow[1] - r.shoulder[1]));
@@ -541,28 +554,20 @@ static void test_nearest_orientation(void **state)
 static void test_hanging_hand(void **state)
 {
     static struct collide_body cb;
-    struct collide_solids solids;
     struct ik_body body;
-    mat4 g[SKEL_MAX_BONES], rot;
-    float rest[3 * SKEL_MAX_BONES] = {0};
-    int hand = side_bone(HAND_RIGHT, "Hand");
+    mat4 rot;
     vec3 point, target = {-0.19f, 1.27f, 0.39f}, palm, fingers;
     struct result r, plain;
 
     (void)state;
-    assert_int_equal(collide_init(&avatar, &cb), 0);
-    assert_int_equal(skel_fk(skel, rest, g), 0);
-    collide_solids_pose(&cb, g, &solids);
-    assert_int_equal(collide_arm_body(&cb, &solids, HAND_RIGHT, &body), 0);
+    rest_arm_body(&cb, &body);
     body.wrist_share = 0.78f;
     glm_vec3_copy((vec3){-0.05f, 0, 0}, point); /* the hand's centre on its axis */
     orientation(HAND_RIGHT, (vec3){0, 0, -1}, (vec3){0, -1, 0}, rot);
     solve_with(HAND_RIGHT, target, rot, point, &body, &plain);
     body.nearest = 1;
     solve_with(HAND_RIGHT, target, rot, point, &body, &r);
-    assert_int_equal(skel_fk(skel, r.angles, g), 0);
-    glm_vec3_negate_to(g[hand][1], palm);
-    glm_vec3_negate_to(g[hand][0], fingers);
+    right_hand_axes(&r, palm, fingers);
     print_message("palm self, fingers down: elbow %.1f cm below the shoulder (plain solve %.1f), "
                   "palm %.0f deg off, fingers %.0f deg off\n",
                   100 * (r.shoulder[1] - r.elbow[1]), 100 * (plain.shoulder[1] - plain.elbow[1]),
