@@ -55,7 +55,9 @@ test('the inventory has every set of the paper with uk and en labels', async () 
       assert.ok(m.en.length > 0);
     }
   }
-  assert.equal(body.sets.finger_states.length, 5);
+  // the paper's five, then the two double bendings that HamNoSys writes (hamdoublebent, hamdoublehooked)
+  assert.deepEqual(body.sets.finger_states.map((m) => m.id),
+    ['straight', 'straight_horizontal', 'bent', 'half_bent', 'pressed', 'double_bent', 'double_hooked']);
   assert.equal(body.sets.location_levels.length, 12);
   // the paper's 15, and the 8 diagonals out of the frontal plane that HamNoSys writes (ol ... di)
   assert.equal(body.sets.movement_directions.length, 23);
