@@ -117,18 +117,18 @@ static void solve_with(int side, const vec3 target, const mat4 rot, const vec3 p
     skel_bone_start(g, hand, r->wrist);
 }
 
-/* The right arm's body (the torso's solids at rest) for solves that keep
- * out of it; cb is static in the caller, as collide_init fills it whole. */
-static void rest_arm_body(struct collide_body *cb, struct ik_body *body)
+/* The right arm's body for solves that keep out of it: the torso's solids
+ * at rest, in the caller's solids (the body points into them) and cb
+ * (static in the caller, as collide_init fills it whole). */
+static void rest_arm_body(struct collide_body *cb, struct collide_solids *solids, struct ik_body *body)
 {
-    struct collide_solids solids;
     mat4 g[SKEL_MAX_BONES];
     float rest[3 * SKEL_MAX_BONES] = {0};
 
     assert_int_equal(collide_init(&avatar, cb), 0);
     assert_int_equal(skel_fk(skel, rest, g), 0);
-    collide_solids_pose(cb, g, &solids);
-    assert_int_equal(collide_arm_body(cb, &solids, HAND_RIGHT, body), 0);
+    collide_solids_pose(cb, g, solids);
+    assert_int_equal(collide_arm_body(cb, solids, HAND_RIGHT, body), 0);
 }
 
 /* The palm normal and the fingers' direction of the right hand in r. */
@@ -405,12 +405,12 @@ static void test_keeps_out_of_body(void **state)
         {SIDE_RIGHT, {0, 0, -1}, {1, 0, 0}},
     };
     static struct collide_body cb;
+    struct collide_solids solids;
     struct ik_body body;
-    mat4 g[SKEL_MAX_BONES];
     float worst_free = 0.0f;
 
     (void)state;
-    rest_arm_body(&cb, &body);
+    rest_arm_body(&cb, &solids, &body);
     for (size_t c = 0; c < sizeof(cases) / sizeof(cases[0]); c++) {
         struct body_site site;
         struct result free_arm, kept;
@@ -507,13 +507,14 @@ static void test_einval(void **state)
 static void test_nearest_orientation(void **state)
 {
     static struct collide_body cb;
+    struct collide_solids solids;
     struct ik_body body;
     mat4 rot;
     vec3 point, target = {0.0f, 1.27f, 0.37f}, palm, fingers;
     struct result r, plain;
 
     (void)state;
-    rest_arm_body(&cb, &body);
+    rest_arm_body(&cb, &solids, &body);
     body.wrist_share = 0.78f;
     body.nearest = 1;
     palm_point(HAND_RIGHT, point);
@@ -554,13 +555,14 @@ static void test_nearest_orientation(void **state)
 static void test_hanging_hand(void **state)
 {
     static struct collide_body cb;
+    struct collide_solids solids;
     struct ik_body body;
     mat4 rot;
     vec3 point, target = {-0.19f, 1.27f, 0.39f}, palm, fingers;
     struct result r, plain;
 
     (void)state;
-    rest_arm_body(&cb, &body);
+    rest_arm_body(&cb, &solids, &body);
     body.wrist_share = 0.78f;
     glm_vec3_copy((vec3){-0.05f, 0, 0}, point); /* the hand's centre on its axis */
     orientation(HAND_RIGHT, (vec3){0, 0, -1}, (vec3){0, -1, 0}, rot);
