@@ -318,8 +318,10 @@ static const char token_usage[] =
     "  revoke deletes one\n";
 
 static const char clip_usage[] =
-    "usage: zhestd clip import FILE [--name NAME] [--avatar ID] [--db PATH] [--schema DIR]\n"
-    "  stores a recorded transition (Motion JSON: fps, bones, frames in degrees)\n"
+    "usage: zhestd clip import FILE.json|FILE.bvh [--name NAME] [--avatar ID] [--db PATH]\n"
+    "                          [--schema DIR]\n"
+    "  stores a recorded transition (Motion JSON: fps, bones, frames in degrees; or a\n"
+    "  BVH motion capture, retargeted to the avatar's skeleton as by sign import)\n"
     "  and re-estimates koef, the frames per metre of formula (4), from all clips\n";
 
 static const char sign_usage[] =
@@ -474,48 +476,6 @@ static int cmd_token(int argc, char **argv)
     return EXIT_SUCCESS;
 }
 
-/* zhestd clip import FILE: stores the clip and prints the new koef. */
-static int cmd_clip(int argc, char **argv)
-{
-    struct admin_options o;
-    struct store *st = NULL;
-    struct avatar a = {0};
-    json_error_t jerr;
-    json_t *motion = NULL;
-    char err[256] = "";
-    float koef = 0;
-    int nclips = 0, rc = parse_admin_options(argc, argv, clip_usage, &o);
-
-    if (rc != 0)
-        return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
-    if (o.nargs != 2 || strcmp(o.args[0], "import") != 0) {
-        fputs(clip_usage, stderr);
-        return EXIT_USAGE;
-    }
-    motion = json_load_file(o.args[1], 0, &jerr);
-    if (!motion) {
-        fprintf(stderr, "zhestd: clip: %s:%d: %s\n", o.args[1], jerr.line, jerr.text);
-        return EXIT_USAGE;
-    }
-    rc = open_admin_store(&o, &st, err, sizeof err);
-    if (rc == 0 && (rc = store_avatar_get(st, o.avatar, &a)) < 0)
-        snprintf(err, sizeof err, "no avatar %s (start zhestd once to make the default)", o.avatar);
-    if (rc == 0)
-        rc = clip_import(st, &a, o.name ? o.name : o.args[1], motion, err, sizeof err);
-    if (rc == 0)
-        rc = clip_koef(st, &a, &koef, &nclips);
-    avatar_free(&a);
-    store_close(st);
-    json_decref(motion);
-    if (rc < 0) {
-        fprintf(stderr, "zhestd: clip: %s\n", err[0] ? err : strerror(-rc));
-        return rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
-    }
-    printf("koef %.4g frames per metre, from %d recorded clip%s\n", (double)koef, nclips,
-           nclips == 1 ? "" : "s");
-    return EXIT_SUCCESS;
-}
-
 /* Reads a whole file of at most max bytes; *out is malloc'd (free). */
 static int read_file(const char *path, size_t max, char **out, size_t *len)
 {
@@ -543,6 +503,55 @@ done:
     *out = buf;
     *len = n;
     return 0;
+}
+
+/* zhestd clip import FILE (.json or .bvh): stores the clip and prints the new koef. */
+static int cmd_clip(int argc, char **argv)
+{
+    struct admin_options o;
+    struct store *st = NULL;
+    struct avatar a = {0};
+    json_error_t jerr;
+    json_t *motion = NULL;
+    char err[640] = "", *text = NULL;
+    size_t len = 0;
+    float koef = 0;
+    int bvh, nclips = 0, rc = parse_admin_options(argc, argv, clip_usage, &o);
+
+    if (rc != 0)
+        return rc > 0 ? EXIT_SUCCESS : EXIT_USAGE;
+    if (o.nargs != 2 || strcmp(o.args[0], "import") != 0) {
+        fputs(clip_usage, stderr);
+        return EXIT_USAGE;
+    }
+    bvh = strlen(o.args[1]) > 4 && strcmp(o.args[1] + strlen(o.args[1]) - 4, ".bvh") == 0;
+    if (bvh && (rc = read_file(o.args[1], 64u << 20, &text, &len)) < 0) {
+        fprintf(stderr, "zhestd: clip: %s: %s\n", o.args[1], strerror(-rc));
+        return EXIT_USAGE;
+    }
+    if (!bvh && !(motion = json_load_file(o.args[1], 0, &jerr))) {
+        fprintf(stderr, "zhestd: clip: %s:%d: %s\n", o.args[1], jerr.line, jerr.text);
+        return EXIT_USAGE;
+    }
+    rc = open_admin_store(&o, &st, err, sizeof err);
+    if (rc == 0 && (rc = store_avatar_get(st, o.avatar, &a)) < 0)
+        snprintf(err, sizeof err, "no avatar %s (start zhestd once to make the default)", o.avatar);
+    if (rc == 0)
+        rc = bvh ? clip_import_bvh(st, &a, o.name ? o.name : o.args[1], text, len, err, sizeof err)
+                 : clip_import(st, &a, o.name ? o.name : o.args[1], motion, err, sizeof err);
+    if (rc == 0)
+        rc = clip_koef(st, &a, &koef, &nclips);
+    avatar_free(&a);
+    store_close(st);
+    json_decref(motion);
+    free(text);
+    if (rc < 0) {
+        fprintf(stderr, "zhestd: clip: %s\n", err[0] ? err : strerror(-rc));
+        return rc == -EINVAL ? EXIT_USAGE : EXIT_FAILURE;
+    }
+    printf("koef %.4g frames per metre, from %d recorded clip%s\n", (double)koef, nclips,
+           nclips == 1 ? "" : "s");
+    return EXIT_SUCCESS;
 }
 
 /* zhestd sign import FILE.sigml: prints each new sign's id and gloss. */

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "engine/transition.h"
+#include "formats/bvh.h"
+#include "formats/retarget.h"
 
 #define CLIP_MAX_FRAMES 3600 /* two minutes at 30 fps */
 /* The plausible range of koef at MOTION_FPS: a hand between signs moves at
@@ -73,12 +75,31 @@ static int read_frames(const struct avatar *a, const json_t *bones, const json_t
     return 0;
 }
 
+/* Stores clip m of avatar a unless its koef is out of range (a clip that
+ * moves less than a centimetre is kept: the estimate skips it). */
+static int keep(struct store *st, const struct avatar *a, const char *name, const struct motion *m,
+                char *err, size_t errlen)
+{
+    float k;
+    int rc = 0;
+
+    if (transition_estimate_koef(&a->skel, m, 1, &k) == 0 && !(k >= KOEF_MIN && k <= KOEF_MAX)) {
+        snprintf(err, errlen, "frames: the clip moves at %.4g frames per metre; koef must be %g to %g",
+                 (double)k, (double)KOEF_MIN, (double)KOEF_MAX);
+        rc = -EINVAL;
+    }
+    if (rc == 0)
+        rc = store_clip_put(st, name, a->id, m);
+    if (rc < 0 && rc != -EINVAL)
+        snprintf(err, errlen, "cannot store the clip");
+    return rc;
+}
+
 int clip_import(struct store *st, const struct avatar *a, const char *name, const json_t *motion,
                 char *err, size_t errlen)
 {
     const json_t *fps = json_object_get(motion, "fps"), *frames = json_object_get(motion, "frames");
     struct motion m = {.nbones = a->skel.n};
-    float k;
     int rc;
 
     err[0] = '\0';
@@ -94,18 +115,44 @@ int clip_import(struct store *st, const struct avatar *a, const char *name, cons
     m.fps = (int)json_integer_value(fps);
     m.nframes = (int)json_array_size(frames);
     rc = read_frames(a, json_object_get(motion, "bones"), frames, &m, err, errlen);
-    /* -ENOENT: it moves less than a centimetre, and the estimate skips it. */
-    if (rc == 0 && transition_estimate_koef(&a->skel, &m, 1, &k) == 0 &&
-        !(k >= KOEF_MIN && k <= KOEF_MAX)) {
-        snprintf(err, errlen, "frames: the clip moves at %.4g frames per metre; koef must be %g to %g",
-                 (double)k, (double)KOEF_MIN, (double)KOEF_MAX);
-        rc = -EINVAL;
-    }
     if (rc == 0)
-        rc = store_clip_put(st, name, a->id, &m);
-    if (rc < 0 && rc != -EINVAL)
+        rc = keep(st, a, name, &m, err, errlen);
+    else if (rc != -EINVAL)
         snprintf(err, errlen, "cannot store the clip");
     free(m.frames);
+    return rc;
+}
+
+int clip_import_bvh(struct store *st, const struct avatar *a, const char *name, const char *text,
+                    size_t len, char *err, size_t errlen)
+{
+    struct bvh *b = calloc(1, sizeof(*b));
+    struct motion m = {0};
+    int driven[SKEL_MAX_BONES];
+    char why[512];
+    int rc = b ? 0 : -ENOMEM;
+
+    err[0] = why[0] = '\0';
+    if (rc == 0)
+        rc = bvh_parse(text, len, b, why, sizeof(why));
+    if (rc == 0)
+        rc = retarget_bvh(b, &a->skel, &m, driven, why, sizeof(why));
+    if (rc == 0 && (m.nframes < 2 || m.nframes > CLIP_MAX_FRAMES)) {
+        snprintf(why, sizeof(why), "%d frames at %d fps; a clip is 2 to %d", m.nframes, MOTION_FPS,
+                 CLIP_MAX_FRAMES);
+        rc = -EINVAL;
+    }
+    if (rc == -EINVAL)
+        snprintf(err, errlen, "bvh: %s", why);
+    /* Retargeted, it is a clip like a Motion JSON one: same check, same row. */
+    if (rc == 0)
+        rc = keep(st, a, name, &m, err, errlen);
+    else if (rc != -EINVAL)
+        snprintf(err, errlen, "cannot read the clip");
+    motion_free(&m);
+    if (b)
+        bvh_free(b);
+    free(b);
     return rc;
 }
 

@@ -19,6 +19,15 @@
 int clip_import(struct store *st, const struct avatar *a, const char *name, const json_t *motion,
                 char *err, size_t errlen);
 
+/* The same for a clip recorded as BVH (text, len bytes): read and
+ * retargeted to avatar a as `sign import` does (formats/retarget.h: rest
+ * pose corrected, resampled to MOTION_FPS, root translation dropped), then
+ * checked and stored as above. Returns 0, or -EINVAL with "bvh: why" in
+ * err (not BVH; joints that do not map, named; too long) or the koef
+ * refusal, or -ENOMEM, or the store's error. */
+int clip_import_bvh(struct store *st, const struct avatar *a, const char *name, const char *text,
+                    size_t len, char *err, size_t errlen);
+
 /* koef for avatar a: estimated from its recorded clips when there are any
  * and the estimate is within 2..120 (and stored), else the stored setting, else TRANSITION_KOEF_DEFAULT
  * (stored). *nclips gets how many clips it came from. Returns 0 or < 0. */
