@@ -76,3 +76,74 @@ test('bad clips are refused with the field named, and nothing is stored', async 
     await rm(dir, { recursive: true, force: true });
   }
 });
+
+// A BVH rig of the dance-capture family (Mixamo's names without a prefix,
+// centimetres, T-pose, ZXY), both arms and the spine; `move(f)` gives the
+// left forearm's Y rotation at frame f, every other channel 0.
+function danceBvh(fps, nframes, move) {
+  const joints = [['Hips', null, [0, 95, 0]], ['Spine', 'Hips', [0, 10, 0]], ['Spine1', 'Spine', [0, 12, 0]],
+    ['Spine2', 'Spine1', [0, 12, 0]], ['Neck', 'Spine2', [0, 14, 0]], ['Head', 'Neck', [0, 9, 0], [0, 18, 0]]];
+  for (const [side, s] of [['Left', 1], ['Right', -1]]) {
+    joints.push([`${side}Shoulder`, 'Spine2', [2.5 * s, 11.5, 0]], [`${side}Arm`, `${side}Shoulder`, [15.5 * s, 1.5, 0]],
+      [`${side}ForeArm`, `${side}Arm`, [28 * s, 0, 0]], [`${side}Hand`, `${side}ForeArm`, [25 * s, 0, 0], [9 * s, 0, 0]]);
+  }
+  return rigBvh(joints, fps, nframes, (j, f) => (joints[j][0] === 'LeftForeArm' ? [0, 0, move(f)] : [0, 0, 0]));
+}
+
+// BVH text of joints [name, parent, offset, end site?] (parents first),
+// root with position channels; rot(j, f) gives joint j's Z, X, Y degrees.
+function rigBvh(joints, fps, nframes, rot) {
+  const write = (j, pad) => {
+    const [name, parent, off, end] = joints[j];
+    let t = `${pad}${parent ? 'JOINT' : 'ROOT'} ${name}\n${pad}{\n${pad}  OFFSET ${off.join(' ')}\n` +
+      `${pad}  CHANNELS ${parent ? 3 : 6}${parent ? '' : ' Xposition Yposition Zposition'} Zrotation Xrotation Yrotation\n`;
+    joints.forEach((k, i) => { if (k[1] === name) t += write(i, pad + '  '); });
+    if (end) t += `${pad}  End Site\n${pad}  {\n${pad}    OFFSET ${end.join(' ')}\n${pad}  }\n`;
+    return `${t}${pad}}\n`;
+  };
+  const rows = [];
+  for (let f = 0; f < nframes; f++) rows.push([...joints[0][2], ...joints.flatMap((_, j) => rot(j, f))].join(' '));
+  return `HIERARCHY\n${write(0, '')}MOTION\nFrames: ${nframes}\nFrame Time: ${1 / fps}\n${rows.join('\n')}\n`;
+}
+
+test('a BVH clip feeds koef as the same motion in Motion JSON does; a rig that does not map is refused', async () => {
+  const dir = await mkdtemp(path.join(os.tmpdir(), 'zhest-clips-'));
+  const db = path.join(dir, 'zhest.db');
+  const clip = (file) => spawnSync(zhestd, ['clip', 'import', file, '--db', db, '--schema', schema], { encoding: 'utf8' });
+  const koefOf = (r) => Number(/koef ([\d.]+)/.exec(r.stdout)[1]);
+  try {
+    const srv = await startServer({ db });
+    await srv.stop();
+    // The left forearm turns 90 degrees about the vertical in a third of a
+    // second. The default skeleton's farthest bone end past the elbow is the
+    // middle fingertip, 0.44 m out along the arm and 0.01 m forward
+    // (skeleton.c: elbow x 0.46, middle distal 0.877 + 0.023, z 0.01), so it
+    // travels the chord L = 2 r sin(45°): koef = 10 frames / L.
+    const expected = 10 / (2 * Math.hypot(0.44, 0.01) * Math.sin(Math.PI / 4));
+    // Recorded at 60 fps: 21 frames, resampled to 11 at 30.
+    await writeFile(path.join(dir, 'turn.bvh'), danceBvh(60, 21, (f) => 90 * f / 20));
+    const fromBvh = clip(path.join(dir, 'turn.bvh'));
+    assert.equal(fromBvh.status, 0, fromBvh.stderr);
+    assert.match(fromBvh.stdout, /from 1 recorded clip$/m);
+    assert.ok(Math.abs(koefOf(fromBvh) - expected) < 0.01, `${fromBvh.stdout} vs ${expected}`);
+
+    // Joints of no rig we know: refused with their names, nothing stored.
+    await writeFile(path.join(dir, 'odd.bvh'), rigBvh([['Root', null, [0, 90, 0]], ['Bone1', 'Root', [0, 10, 0]],
+      ['Bone2', 'Bone1', [0, 10, 0], [0, 10, 0]]], 30, 3, (j, f) => [0, 0, 10 * f]));
+    const odd = clip(path.join(dir, 'odd.bvh'));
+    assert.equal(odd.status, 2, odd.stderr);
+    assert.match(odd.stderr, /bvh: .*hips, leftUpperArm, leftLowerArm, leftHand.*Root, Bone1, Bone2/);
+
+    // The same turn as Motion JSON at 30 fps: the estimate over both is the
+    // same koef, and the count shows the refused clip was not stored.
+    await writeFile(path.join(dir, 'turn.json'), JSON.stringify({
+      fps: 30, bones: ['leftLowerArm'], frames: Array.from({ length: 11 }, (_, f) => [0, 9 * f, 0]) }));
+    const fromJson = clip(path.join(dir, 'turn.json'));
+    assert.equal(fromJson.status, 0, fromJson.stderr);
+    assert.match(fromJson.stdout, /from 2 recorded clips$/m);
+    assert.ok(Math.abs(koefOf(fromJson) - expected) < 0.01, `${fromJson.stdout} vs ${expected}`);
+    console.log(`koef by hand ${expected.toFixed(4)}, from the BVH clip ${koefOf(fromBvh)}, with the JSON clip ${koefOf(fromJson)}; refused: ${odd.stderr.trim()}`);
+  } finally {
+    await rm(dir, { recursive: true, force: true });
+  }
+});
