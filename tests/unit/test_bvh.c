@@ -8,7 +8,8 @@
  * joints, ZXY, arms hanging at rest, no fingers) and a dance clip at 120
  * fps without root position and with buttock joints. For those, every
  * bone our skeleton and the rig share must point the way the rig's does,
- * frame by frame. */
+ * frame by frame. A transition recorded as BVH then gives the koef worked
+ * out by hand, as its Motion JSON twin does (store/clip.h). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -24,6 +25,8 @@
 
 #include "formats/bvh.h"
 #include "formats/retarget.h"
+#include "store/clip.h"
+#include "tmpdb.h"
 
 static void assert_near(const float *a, const float *b, float tol)
 {
@@ -211,6 +214,7 @@ struct rig {
     int root_position;
     int fps, nframes;
     float amplitude; /* degrees */
+    const char *turning; /* if set, only this joint moves: Y from 0 to amplitude */
 };
 
 static int parent_of(const struct rig *r, int j)
@@ -254,10 +258,15 @@ static char *rig_text(const struct rig *r)
     fprintf(f, "MOTION\nFrames: %d\nFrame Time: %.9f\n", r->nframes, 1.0 / r->fps);
     for (int fr = 0; fr < r->nframes; fr++) {
         for (int c = 0; c < nch; c++) {
-            int pos = r->root_position && c < 3;
+            int pos = r->root_position && c < 3, rc = c - (r->root_position ? 3 : 0);
             double v = pos ? r->joints[0].offset[c] + 2.0 * sin(0.1 * fr)
                            : r->amplitude * sin(0.9 * c + 2.0 * GLM_PI * fr / r->nframes) *
                                  sin(GLM_PI * fr / (r->nframes - 1));
+
+            if (r->turning && !pos)
+                v = strcmp(r->joints[rc / 3].name, r->turning) == 0 && r->order[rc % 3] == 'Y'
+                        ? (double)r->amplitude * fr / (r->nframes - 1)
+                        : 0.0;
 
             fprintf(f, "%s%.4f", c ? " " : "", v);
         }
@@ -451,7 +460,7 @@ static void test_mixamo(void **state)
     static char names[64][2][48];
     struct fix_joint joints[64];
     int n = mirror(mixamo_centre, N(mixamo_centre), mixamo_left, N(mixamo_left), joints, names);
-    struct rig r = {"mixamo", joints, n, "ZYX", 1, 30, 20, 40};
+    struct rig r = {"mixamo", joints, n, "ZYX", 1, 30, 20, 40, NULL};
     static const struct pair pairs[] = {
         {"spine", "chest", MX "Spine", MX "Spine1"},
         {"chest", "upperChest", MX "Spine1", MX "Spine2"},
@@ -487,7 +496,7 @@ static void test_elbow_rig_hanging_arms(void **state)
     static char names[64][2][48];
     struct fix_joint joints[64];
     int n = mirror(elbow_centre, N(elbow_centre), elbow_left, N(elbow_left), joints, names);
-    struct rig r = {"mocap (elbow names)", joints, n, "ZXY", 1, 60, 31, 35};
+    struct rig r = {"mocap (elbow names)", joints, n, "ZXY", 1, 60, 31, 35, NULL};
     static const struct pair pairs[] = {
         {"neck", "head", "Neck", "Head"},
         {"leftUpperArm", "leftLowerArm", "LeftShoulder", "LeftElbow"},
@@ -530,7 +539,7 @@ static void test_dance_120fps_buttocks(void **state)
     static char names[64][2][48];
     struct fix_joint joints[64];
     int n = mirror(dance_centre, N(dance_centre), dance_left, N(dance_left), joints, names);
-    struct rig r = {"dance (120 fps)", joints, n, "YXZ", 0, 120, 121, 45};
+    struct rig r = {"dance (120 fps)", joints, n, "YXZ", 0, 120, 121, 45, NULL};
     static const struct pair pairs[] = {
         {"leftUpperLeg", "leftLowerLeg", "LeftUpLeg", "LeftLeg"},
         {"rightUpperLeg", "rightLowerLeg", "RightUpLeg", "RightLeg"},
@@ -555,7 +564,7 @@ static void test_unmapped_rig_refused(void **state)
         {"Bone1", "Root", {0, 10, 0}, 0, {0}},
         {"Bone2", "Bone1", {0, 10, 0}, 1, {0, 10, 0}},
     };
-    struct rig r = {"unmapped", joints, 3, "ZXY", 1, 30, 3, 10};
+    struct rig r = {"unmapped", joints, 3, "ZXY", 1, 30, 3, 10, NULL};
     struct skel s;
     struct bvh *b = calloc(1, sizeof(*b));
     struct motion m;
@@ -574,6 +583,65 @@ static void test_unmapped_rig_refused(void **state)
     free(b);
 }
 
+/* A recorded transition as BVH feeds koef as its Motion JSON twin does:
+ * the dance rig's left forearm turns 90 degrees about the vertical in 21
+ * frames at 60 fps (11 at 30). The farthest bone end past our elbow is the
+ * middle fingertip, r = hypot(0.44, 0.01) m from it (skeleton.c), so it
+ * travels L = 2 r sin(45 deg) and koef = 10 / L. A rig that does not map is
+ * refused with its joints, and nothing is stored. */
+static void test_clip_koef_from_bvh(void **state)
+{
+    static char names[64][2][48];
+    struct fix_joint joints[64];
+    int n = mirror(dance_centre, N(dance_centre), dance_left, N(dance_left), joints, names);
+    struct rig r = {"turn", joints, n, "ZXY", 1, 60, 21, 90, "LeftForeArm"};
+    static const struct fix_joint odd_joints[] = {
+        {"Root", NULL, {0, 90, 0}, 0, {0}},
+        {"Bone1", "Root", {0, 10, 0}, 1, {0, 10, 0}},
+    };
+    struct rig odd = {"odd", odd_joints, 2, "ZXY", 1, 30, 3, 10, NULL};
+    const float want = 10.0f / (2.0f * hypotf(0.44f, 0.01f) * sinf(GLM_PI_4f));
+    struct tmpdb db;
+    struct store *st = NULL;
+    struct avatar a;
+    json_t *frames = json_array(), *motion;
+    char *text = rig_text(&r), *odd_text = rig_text(&odd), err[640];
+    float koef = 0;
+    int nclips = 0;
+
+    (void)state;
+    for (int f = 0; f < 11; f++)
+        json_array_append_new(frames, json_pack("[f, f, f]", 0.0, 9.0 * f, 0.0));
+    motion = json_pack("{s:i, s:[s], s:o}", "fps", 30, "bones", "leftLowerArm", "frames", frames);
+    assert_int_equal(tmpdb_open(&db, &st), 0);
+    assert_int_equal(avatar_generate(&a), 0);
+    assert_int_equal(store_avatar_put(st, &a), 0);
+
+    assert_int_equal(clip_import_bvh(st, &a, "turn.bvh", text, strlen(text), err, sizeof(err)), 0);
+    assert_int_equal(clip_koef(st, &a, &koef, &nclips), 0);
+    assert_int_equal(nclips, 1);
+    print_message("koef by hand %.4f, from the BVH clip %.4f\n", (double)want, (double)koef);
+    assert_true(fabsf(koef - want) < 1e-3f * want);
+
+    assert_int_equal(clip_import_bvh(st, &a, "odd.bvh", odd_text, strlen(odd_text), err, sizeof(err)),
+                     -EINVAL);
+    assert_non_null(strstr(err, "bvh: "));
+    assert_non_null(strstr(err, "Root, Bone1"));
+
+    /* Both clips give the same k / L: the estimate over them is unchanged. */
+    assert_int_equal(clip_import(st, &a, "turn.json", motion, err, sizeof(err)), 0);
+    assert_int_equal(clip_koef(st, &a, &koef, &nclips), 0);
+    assert_int_equal(nclips, 2);
+    assert_true(fabsf(koef - want) < 1e-3f * want);
+
+    json_decref(motion);
+    free(text);
+    free(odd_text);
+    avatar_free(&a);
+    store_close(st);
+    tmpdb_remove(&db);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -584,6 +652,7 @@ int main(void)
         cmocka_unit_test(test_elbow_rig_hanging_arms),
         cmocka_unit_test(test_dance_120fps_buttocks),
         cmocka_unit_test(test_unmapped_rig_refused),
+        cmocka_unit_test(test_clip_koef_from_bvh),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
