@@ -98,9 +98,11 @@ function bones() {
 // The file's frame: facing -Z, so x and z change sign.
 const toFile = (p) => [-p[0], p[1], -p[2]];
 
-// An axis-aligned box around the segment a..b grown by half-sizes h, as
-// 24 vertices (4 per face, each face its own normal) and 12 triangles.
-function box(a, b, h) {
+// An axis-aligned box around the segment a..b grown by half-sizes h, each
+// face its own normal: 4 vertices and 2 triangles per face, or with `step`
+// (metres) a grid of quads no larger than that. A face's vertices run row
+// by row, each row the other way (so one quad gives today's 4 corners).
+function box(a, b, h, step) {
   const lo = [0, 1, 2].map((k) => Math.min(a[k], b[k]) - h[k]);
   const hi = [0, 1, 2].map((k) => Math.max(a[k], b[k]) + h[k]);
   const pos = [];
@@ -111,19 +113,30 @@ function box(a, b, h) {
       const u = (axis + 1) % 3;
       const v = (axis + 2) % 3;
       const base = pos.length / 3;
-      for (const [su, sv] of [[0, 0], [1, 0], [1, 1], [0, 1]]) {
-        const p = [0, 0, 0];
-        p[axis] = sgn > 0 ? hi[axis] : lo[axis];
-        p[u] = su ? hi[u] : lo[u];
-        p[v] = sv ? hi[v] : lo[v];
-        pos.push(...p);
-        const n = [0, 0, 0];
-        n[axis] = sgn;
-        nrm.push(...n);
+      const nu = step ? Math.max(1, Math.ceil((hi[u] - lo[u]) / step)) : 1;
+      const nv = step ? Math.max(1, Math.ceil((hi[v] - lo[v]) / step)) : 1;
+      const at = (i, j) => base + j * (nu + 1) + (j % 2 ? nu - i : i);
+      for (let j = 0; j <= nv; j++) {
+        for (let k = 0; k <= nu; k++) {
+          const i = j % 2 ? nu - k : k;
+          const p = [0, 0, 0];
+          p[axis] = sgn > 0 ? hi[axis] : lo[axis];
+          p[u] = lo[u] + ((hi[u] - lo[u]) * i) / nu;
+          p[v] = lo[v] + ((hi[v] - lo[v]) * j) / nv;
+          pos.push(...p);
+          const n = [0, 0, 0];
+          n[axis] = sgn;
+          nrm.push(...n);
+        }
       }
       // Counter-clockwise seen from outside.
-      if (sgn > 0) idx.push(base, base + 1, base + 2, base, base + 2, base + 3);
-      else idx.push(base, base + 2, base + 1, base, base + 3, base + 2);
+      for (let j = 0; j < nv; j++) {
+        for (let i = 0; i < nu; i++) {
+          const [p0, p1, p2, p3] = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+          if (sgn > 0) idx.push(p0, p1, p2, p0, p2, p3);
+          else idx.push(p0, p2, p1, p0, p3, p2);
+        }
+      }
     }
   }
   return { pos, nrm, idx };
@@ -161,7 +174,9 @@ function mixamoName(name) {
 
 // Builds the VRM 0.x file. opts.drop: VRM 0.x bone names left out of
 // humanBones; opts.mixamo: no VRM extension, the nodes named as Mixamo's;
-// opts.rename: {VRM 0.x bone name: node name} for some nodes.
+// opts.rename: {VRM 0.x bone name: node name} for some nodes; opts.step:
+// the boxes' faces as grids of quads at most that many metres wide (skin
+// to measure contacts on, not only corners; no texture with it).
 // Returns a Buffer.
 export function makeVrm0(opts = {}) {
   const list = bones();
@@ -206,7 +221,7 @@ export function makeVrm0(opts = {}) {
     // The box runs to the next joint of the bone's own chain.
     const child = list.find((x) => x.parent === b.name && !/UpperLeg|Shoulder|Eye/.test(x.name));
     const end = b.to ?? (child ? child.start : b.start);
-    const bx = box(toFile(b.start), toFile(end), b.box);
+    const bx = box(toFile(b.start), toFile(end), b.box, opts.step);
     const g = groups[opts.split && b.name === 'head' ? HEAD : opts.texture ? TEXTURED.findIndex((t) => t.bones.includes(b.name)) + 1 : 0];
     const base = g.pos.length / 3;
     g.pos.push(...bx.pos);

@@ -7,15 +7,17 @@ import { mainBone } from './kin.mjs';
 const FACE_BONES = /^(head|jaw|leftEye|rightEye)$/;
 const LIMB = /Arm|Hand|Thumb|Index|Middle|Ring|Little|Shoulder|Leg|Foot|Toes/;
 
-// Centroid of the vertices that morph `names` move by more than 30% of its
-// largest displacement; `pick(x)` keeps one side. Returns [x, y, z].
+// Centroid of the vertices that morphs `names` move by more than 30% of
+// each one's largest displacement; `pick(x)` keeps one side. Morphs the
+// avatar lacks are skipped (an imported figure may have only some of the
+// ARKit set); null when it has none of them. Returns [x, y, z] or null.
 function morphCentroid(mesh, names, pick = () => true) {
   const P = mesh.positions;
   let n = 0;
   const c = [0, 0, 0];
   for (const name of names) {
     const d = mesh.morphs[name];
-    if (!d) throw new Error(`the model has no morph target ${name}`);
+    if (!d) continue;
     let max = 0;
     for (let v = 0; v < mesh.count; v++) max = Math.max(max, Math.hypot(d[v * 3], d[v * 3 + 1], d[v * 3 + 2]));
     for (let v = 0; v < mesh.count; v++) {
@@ -25,7 +27,7 @@ function morphCentroid(mesh, names, pick = () => true) {
       }
     }
   }
-  return c.map((x) => x / n);
+  return n ? c.map((x) => x / n) : null;
 }
 
 // Landmarks and, from them, the sites. Returns { landmarks, levels } where
@@ -34,7 +36,9 @@ function morphCentroid(mesh, names, pick = () => true) {
 // one-sided for above_head and below_waist), the bone that carries the site
 // when the body moves, whether the level is at the face, the x of its left
 // site (the right one is -sideX), the half-width of the centre band and the
-// outer |x| limit of the side bands.
+// outer |x| limit of the side bands. A face level whose landmarks the
+// avatar's morphs do not give (all of them without both eye blinks) is left
+// out, so a sign placed there fails as an unknown level.
 export function findSites(mesh, skeleton) {
   const P = mesh.positions;
   const mb = mainBone(mesh, skeleton);
@@ -46,7 +50,7 @@ export function findSites(mesh, skeleton) {
   const eyeR = morphCentroid(mesh, ['eyeBlinkRight'], (x) => x < 0);
   const brows = morphCentroid(mesh, ['browInnerUp', 'browDownLeft', 'browDownRight', 'browOuterUpLeft', 'browOuterUpRight']);
   const cheekL = morphCentroid(mesh, ['cheekPuff'], (x) => x > 0.02);
-  const eyeY = (eyeL[1] + eyeR[1]) / 2;
+  const eyeY = eyeL && eyeR ? (eyeL[1] + eyeR[1]) / 2 : NaN;
 
   // Chin: the lowest face vertex near the midline that is in front of the
   // mouth's depth less 3 cm (so the throat below and behind it does not count).
@@ -56,7 +60,7 @@ export function findSites(mesh, skeleton) {
   for (let v = 0; v < mesh.count; v++) {
     if (!FACE_BONES.test(boneName(v))) continue;
     const x = P[v * 3]; const y = P[v * 3 + 1]; const z = P[v * 3 + 2];
-    if (Math.abs(x) < 0.01 && z > mouth[2] - 0.03 && y < mouth[1] && (!chin || y < chin[1])) chin = [x, y, z];
+    if (mouth && Math.abs(x) < 0.01 && z > mouth[2] - 0.03 && y < mouth[1] && (!chin || y < chin[1])) chin = [x, y, z];
     if (!top || y > top[1]) top = [x, y, z];
     // Ears: the head's lateral extremes at eye height.
     if (Math.abs(y - eyeY) < 0.01) earX = Math.max(earX, Math.abs(x));
@@ -88,9 +92,14 @@ export function findSites(mesh, skeleton) {
     slices[k].half = Math.max(slices[k].half, Math.abs(P[v * 3]));
     if (Math.abs(P[v * 3]) < 0.04) slices[k].front = Math.max(slices[k].front, P[v * 3 + 2]);
   }
-  // Chest: the torso's most forward point in the upper half of the trunk.
+  // Chest: the torso's most forward point in the upper half of the trunk;
+  // where several slices are that far forward (a flat front, as on a box
+  // figure's chest) the middle of them.
   const midY = (hipY + shoulderTop[1]) / 2;
-  const chest = slices.filter((s) => s.y > midY).reduce((a, s) => (s.front > a.front ? s : a));
+  const upperSlices = slices.filter((s) => s.y > midY && s.front > -1);
+  const front = Math.max(...upperSlices.map((s) => s.front));
+  const flat = upperSlices.filter((s) => s.front > front - 1e-6);
+  const chest = { y: (flat[0].y + flat[flat.length - 1].y) / 2, front };
   // Waist: the narrowest section between the hip joint and the chest.
   const waist = slices.filter((s) => s.y > hipY + 0.05 && s.y < chest.y - 0.05 && s.half > 0)
     .reduce((a, s) => (s.half < a.half ? s : a));
@@ -103,28 +112,32 @@ export function findSites(mesh, skeleton) {
   // on the trunk the centre is within half the shoulders' half-width plus
   // 2 cm and a side starts at half of it. A side ends 12 cm beyond the ears
   // (15 cm beyond the shoulders' tops): a hand further out is not there.
-  const eyeHalf = Math.abs(eyeL[0]) / 2;
+  // VRM makes the upper chest optional; without it the chest carries its sites.
+  const upper = skeleton.some((b) => b.name === 'upperChest') ? 'upperChest' : 'chest';
+  const eyes = Boolean(eyeL && eyeR);
+  const eyeHalf = eyes ? Math.abs(eyeL[0]) / 2 : NaN;
   const face = (y, sideX, bone = 'head') => ({ y, lo: y - TOL, hi: y + TOL, bone, face: true, sideX, centreHalf: eyeHalf + 0.02, sideMin: eyeHalf, outer: earX + 0.12 });
   const torso = (y, sideX, bone) => ({ y, lo: y - TOL, hi: y + TOL, bone, face: false, sideX, centreHalf: shoulderTop[0] / 2 + 0.02, sideMin: shoulderTop[0] / 2, outer: shoulderTop[0] + 0.15 });
   const levels = {
     // Above the head: anywhere above the top of the head less 3 cm.
-    above_head: { ...face(top[1] + 0.1, earX), lo: top[1] - TOL, hi: Infinity },
+    above_head: eyes && { ...face(top[1] + 0.1, earX), lo: top[1] - TOL, hi: Infinity },
     // Forehead: a third of the way from the brow line to the top of the head.
-    forehead: face(brows[1] + (top[1] - brows[1]) / 3, eyeL[0]),
-    brows: face(brows[1], eyeL[0]),
+    forehead: eyes && brows && face(brows[1] + (top[1] - brows[1]) / 3, eyeL[0]),
+    brows: eyes && brows && face(brows[1], eyeL[0]),
     // Eye line; at the sides the ears (the head's extremes at eye height).
-    eyes_ears: face(eyeY, earX),
-    cheeks: face(cheekL[1], cheekL[0]),
-    mouth: face(mouth[1], Math.abs(mouth[0]) + 0.025),
-    chin: face(chin[1], 0.03),
+    eyes_ears: eyes && face(eyeY, earX),
+    cheeks: eyes && cheekL && face(cheekL[1], cheekL[0]),
+    mouth: eyes && mouth && face(mouth[1], Math.abs(mouth[0]) + 0.025),
+    chin: eyes && chin && face(chin[1], 0.03),
     // Under the chin: 2 cm below the chin's lowest front point.
-    under_chin: face(chin[1] - 0.02, 0.03),
+    under_chin: eyes && chin && face(chin[1] - 0.02, 0.03),
     // Neck and shoulders: the height of the shoulders' tops.
-    neck_shoulders: torso(shoulderTop[1], shoulderTop[0], 'upperChest'),
-    chest: torso(chest.y, shoulderTop[0] * 0.6, 'upperChest'),
+    neck_shoulders: torso(shoulderTop[1], shoulderTop[0], upper),
+    chest: torso(chest.y, shoulderTop[0] * 0.6, upper),
     waist: torso(waist.y, waist.half * 0.7, 'spine'),
     // Below the waist: anywhere from the knee to 3 cm under the waist.
     below_waist: { ...torso((hipY + kneeY) / 2, Math.abs(upperLeg.offset[0]), 'hips'), lo: kneeY, hi: waist.y - TOL },
   };
+  for (const id of Object.keys(levels)) if (!levels[id]) delete levels[id];
   return { landmarks, levels };
 }
