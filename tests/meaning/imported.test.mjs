@@ -29,7 +29,7 @@ const SIGNS = ['ДІДУСЬ', 'ДЯКУЮ', 'ТЕЛЕФОН', 'МІЙ', 'ХОТ
 const PLACE = new Set(['contact', 'height', 'side', 'clear', 'location']);
 
 // Where synthesis for this figure misses today, as the check measured it
-// (03:55 UTC 2026-12-18 on main 570c412): each such sign is a todo with its
+// (2026-12-18 on main e32088b): each such sign is a todo with its
 // figures, not a looser tolerance.
 const TODO = {
   ДІДУСЬ: 'chin: the fingers stop 2.6 cm from the skin (wanted ≤ 1.5 cm)',
